@@ -1,0 +1,58 @@
+# footfe — nonlinear finite-element solver of the human foot.
+cmake_minimum_required(VERSION 3.18)
+project(footfe VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+
+option(FF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(FF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+
+# The library: every .c under src/ except the command-line front end.
+file(GLOB_RECURSE FF_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
+list(FILTER FF_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(footfe_lib STATIC ${FF_LIB_SOURCES})
+set_target_properties(footfe_lib PROPERTIES OUTPUT_NAME footfe)
+target_include_directories(footfe_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                      PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
+target_compile_definitions(footfe_lib PUBLIC FF_VERSION="${PROJECT_VERSION}"
+                                       PRIVATE FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(footfe_lib PUBLIC OpenMP::OpenMP_C PkgConfig::ASSIMP PkgConfig::YAML
+                      PkgConfig::CJSON ZLIB::ZLIB PNG::PNG ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
+
+file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
+add_executable(footfe ${FF_CLI_SOURCES})
+target_include_directories(footfe PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(footfe PRIVATE footfe_lib)
+
+# Tools (generators, benchmarks): each tools/*.c and bench/*.c is one program.
+file(GLOB FF_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.c ${PROJECT_SOURCE_DIR}/bench/*.c)
+foreach(src ${FF_TOOL_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE footfe_lib)
+endforeach()
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,59 @@
+/* File formats: Abaqus/CalculiX decks in and out, VTK XML (VTU, PVD) and CSV out.
+ * Every writer writes to a temporary name beside the target and renames it on success, so a
+ * failed run never leaves a half-written file that looks complete. Units: mm, N, MPa, s. */
+#ifndef FOOTFE_IO_H
+#define FOOTFE_IO_H
+
+#include "footfe/model.h"
+#include "footfe/result.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Read an Abaqus/CalculiX deck (the documented subset, README "Deck subset") into m
+ * (initialised by the caller with ff_model_init). Errors name file, line and what was expected. */
+int ff_inp_read(const char *path, ff_model *m, ff_ctx *ctx);
+/* Write m as a deck that ff_inp_read and ccx both read (footfe extensions only where a law has
+ * no Abaqus keyword). */
+int ff_inp_write(const char *path, const ff_model *m, ff_ctx *ctx);
+
+/* An extra data array for a VTU file. */
+typedef struct ff_field {
+  const char *name;
+  int on_cells;       /* 1: one tuple per cell (hex cells first, then rod cells), 0: per point */
+  int ncomp;          /* components per tuple */
+  int is_int;         /* 1: data is int32_t, 0: double */
+  const void *data;
+} ff_field;
+
+/* Write an UnstructuredGrid (binary, zlib-compressed): hex8 as VTK_HEXAHEDRON, rods as VTK_LINE.
+ * With r != NULL the standard result fields are added (displacement, reaction_force;
+ * cauchy_stress, von_mises, principal_stress, max_principal_strain, material, axial_force).
+ * extra fields are appended as given. */
+int ff_vtu_write(const char *path, const ff_model *m, const ff_result *r, const ff_field *extra,
+                 int nextra, ff_ctx *ctx);
+/* Write a ParaView collection of n VTU files (names relative to the .pvd) at the given times. */
+int ff_pvd_write(const char *path, int n, const char *const *files, const double *times, ff_ctx *ctx);
+
+/* nodes.csv: id,x,y,z,ux,uy,uz,rfx,rfy,rfz ; elements.csv:
+ * id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force */
+int ff_csv_write_nodes(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx);
+int ff_csv_write_elements(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx);
+/* The *NODE PRINT / *EL PRINT requests of step s, each as a CSV file in dir. */
+int ff_csv_write_requests(const char *dir, const ff_model *m, int s, const ff_result *r, ff_ctx *ctx);
+
+/* Atomic file writing: open "<path>.tmp-<pid>" for writing; commit renames it to path, abort removes it. */
+typedef struct ff_outfile {
+  void *fp;        /* FILE * */
+  char *path;
+  char *tmp_path;
+} ff_outfile;
+int ff_outfile_open(ff_outfile *f, const char *path, ff_ctx *ctx);
+int ff_outfile_commit(ff_outfile *f, ff_ctx *ctx);
+void ff_outfile_abort(ff_outfile *f);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,116 @@
+/* The finite-element model: nodes, hex8 and rod2 elements, materials, sets, boundary
+ * conditions, loads and steps. Read from an Abaqus/CalculiX deck (footfe/io.h) or built by the
+ * foot mesher; consumed by the solver. Plain struct-of-arrays; indices are 0-based, the user's
+ * node and element ids are kept beside them for output. Units: mm, N, MPa, s. */
+#ifndef FOOTFE_MODEL_H
+#define FOOTFE_MODEL_H
+
+#include "footfe/core.h"
+#include "footfe/material.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A material as referenced by sections: a solid law, a rod law, or both (e.g. *ELASTIC used by
+ * C3D8 and T3D2 elements alike). Parameter blocks are owned. */
+typedef struct ff_material {
+  char *name;
+  const ff_solid_ops *solid; /* NULL if the material has no solid law */
+  void *solid_params;
+  const ff_rod_ops *rod;     /* NULL if the material has no rod law */
+  void *rod_params;
+  double rod_scale;          /* factor on the rod law's force (plantar fascia 0.70), default 1 */
+} ff_material;
+
+/* A named set of node indices or of element indices. Element indices are unified: e < nhex is
+ * hex e, e >= nhex is rod e - nhex. */
+typedef struct ff_set {
+  char *name;
+  int n;
+  int *item;
+} ff_set;
+
+/* A prescribed value on one degree of freedom (dof 0, 1, 2 = x, y, z). */
+typedef struct ff_dof_value {
+  int node;
+  int dof;
+  double value;
+} ff_dof_value;
+
+/* Output request fields (bit mask). */
+enum {
+  FF_OUT_U = 1u,   /* displacement */
+  FF_OUT_RF = 2u,  /* reaction force */
+  FF_OUT_S = 4u,   /* Cauchy stress (element average) and von Mises */
+  FF_OUT_E = 8u,   /* strain */
+  FF_OUT_AXIAL = 16u /* rod axial force */
+};
+
+typedef struct ff_output_request {
+  int elements;    /* 0: *NODE PRINT (set is a node set), 1: *EL PRINT (set is an element set) */
+  int set;         /* index into nset or elset; -1 for all */
+  unsigned fields; /* FF_OUT_* */
+  int frequency;   /* every n-th increment (0 = last only) */
+} ff_output_request;
+
+typedef struct ff_step {
+  char *name;
+  int nlgeom;      /* 1: large deformation (NLGEOM), 0: linear (small strain, one solve) */
+  int direct;      /* 1: fixed increments (*STATIC, DIRECT) */
+  double dt0;      /* initial increment, as a fraction of... the step time units */
+  double period;   /* step time period */
+  double dtmin, dtmax;
+  int max_inc;     /* maximum number of increments (*STEP, INC=), default 100 */
+  int max_iter;    /* Newton iterations per increment, default 25 (seed 001) */
+  int nbc;         /* prescribed displacements active in this step (model-level ones included) */
+  ff_dof_value *bc;
+  int nload;       /* concentrated loads (N), dead loads ramped over the step */
+  ff_dof_value *load;
+  int nreq;
+  ff_output_request *req;
+} ff_step;
+
+typedef struct ff_model {
+  char *source;    /* path of the file the model came from, or a description */
+  char *heading;   /* *HEADING text, may be NULL */
+
+  int nnode;
+  double *x;       /* 3*nnode reference coordinates (mm) */
+  int *node_id;    /* user id of each node */
+
+  int nhex;
+  int *hex;        /* 8*nhex node indices, Abaqus C3D8 order */
+  int *hex_id;     /* user id */
+  int *hex_mat;    /* material index, -1 if no section assigned */
+
+  int nrod;
+  int *rod;        /* 2*nrod node indices */
+  int *rod_id;
+  int *rod_mat;
+  double *rod_area;  /* cross-section (mm^2) */
+  double *rod_share; /* fraction of a bundle law carried by this rod (1/n for n rods), default 1 */
+
+  int nmat;
+  ff_material *mat;
+
+  int nnset;
+  ff_set *nset;
+  int nelset;
+  ff_set *elset;
+
+  int nstep;
+  ff_step *step;
+} ff_model;
+
+void ff_model_init(ff_model *m);
+void ff_model_free(ff_model *m);
+/* Index of a set by name (case-insensitive), -1 if absent. */
+int ff_model_find_nset(const ff_model *m, const char *name);
+int ff_model_find_elset(const ff_model *m, const char *name);
+int ff_model_find_material(const ff_model *m, const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
