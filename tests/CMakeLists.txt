@@ -1,6 +1,7 @@
 # Every tests/test_*.c is one test program. Its label (unit, verification, regression, slow)
 # is read from a line "ctest-label: LABEL" in the file; tests labelled slow are excluded from
 # the default run (ctest -LE slow) and run with ctest -L slow.
+# A test that cannot run here (missing optional data) prints why and returns 77 (skipped).
 # Optional "ctest-args: ..." gives command-line arguments; "ctest-timeout: N" a timeout in s.
 file(GLOB FF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${FF_TEST_SOURCES})
@@ -28,6 +29,6 @@ foreach(src ${FF_TEST_SOURCES})
   if(timeout_line)
     string(REGEX REPLACE ".*ctest-timeout:[ ]*([0-9]+).*" "\\1" timeout "${timeout_line}")
   endif()
-  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout}
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} SKIP_RETURN_CODE 77
                        ENVIRONMENT "FF_SOURCE_DIR=${PROJECT_SOURCE_DIR};FF_FOOTFE=$<TARGET_FILE:footfe>")
 endforeach()

@@ -14,6 +14,11 @@ extern "C" {
 
 /* A material as referenced by sections: a solid law, a rod law, or both (e.g. *ELASTIC used by
  * C3D8 and T3D2 elements alike). Parameter blocks are owned. */
+/* Hex8 formulations. FF_HEX_DEFAULT integrates split laws with the element's mean dilatation
+ * (Q1/P0, no volumetric locking) and other laws fully; FF_HEX_FULL integrates every law fully
+ * with 2x2x2 Gauss points (the plain element, e.g. to compare with a code that does so). */
+enum { FF_HEX_DEFAULT = 0, FF_HEX_FULL = 1 };
+
 typedef struct ff_material {
   char *name;
   const ff_solid_ops *solid; /* NULL if the material has no solid law */
@@ -83,6 +88,7 @@ typedef struct ff_model {
   int *hex;        /* 8*nhex node indices, Abaqus C3D8 order */
   int *hex_id;     /* user id */
   int *hex_mat;    /* material index, -1 if no section assigned */
+  int *hex_form;   /* FF_HEX_* formulation of each hex */
 
   int nrod;
   int *rod;        /* 2*nrod node indices */

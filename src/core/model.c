@@ -23,6 +23,7 @@ void ff_model_free(ff_model *m) {
   free(m->hex);
   free(m->hex_id);
   free(m->hex_mat);
+  free(m->hex_form);
   free(m->rod);
   free(m->rod_id);
   free(m->rod_mat);
