@@ -9,6 +9,7 @@ pkgs=(
   libsuitesparse-dev   # CHOLMOD sparse Cholesky
   libassimp-dev        # surface mesh import (STL, OBJ, PLY, ...)
   libgomp1             # OpenMP runtime
+  libopenblas0-pthread # optimised BLAS for the supernodal factorisation (reference BLAS is ~10x slower)
   libyaml-dev          # foot model and case files
   libcjson-dev         # summary.json and reports
   zlib1g-dev           # compressed VTU
