@@ -1,0 +1,96 @@
+/* The nonlinear static solver: load stepping with automatic cut-back and growth, Newton–Raphson
+ * with line search on the CHOLMOD-factorised consistent tangent.
+ *
+ * Outcomes are not errors: ff_solve returns FF_OK whenever the model could be set up, and the
+ * reason in ff_solve_stats says how the solve ended. On failure the result holds the last
+ * converged state. ff_solve returns an error code only for bad input (e.g. an unconstrained
+ * rigid-body mode, an element without material) or an internal failure. */
+#ifndef FOOTFE_SOLVER_H
+#define FOOTFE_SOLVER_H
+
+#include "footfe/model.h"
+#include "footfe/result.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+  FF_REASON_CONVERGED = 0,      /* every step reached its end */
+  FF_REASON_DIVERGED,           /* the residual grew without bound; cut back until below dtmin */
+  FF_REASON_ITERATION_LIMIT,    /* max_iter Newton iterations without convergence; likewise */
+  FF_REASON_STEP_TOO_SMALL,     /* the increment fell below the step's minimum */
+  FF_REASON_INVERTED_ELEMENT,   /* det F <= 0 could not be avoided by cutting back */
+  FF_REASON_SINGULAR_TANGENT,   /* the tangent was singular and cutting back did not help */
+  FF_REASON_NAN,                /* a NaN or infinity appeared and cutting back did not help */
+  FF_REASON_INCREMENT_LIMIT     /* a step needed more increments than allowed (*STEP, INC=) */
+} ff_reason;
+
+const char *ff_reason_name(ff_reason r);
+
+/* Per-iteration progress report. */
+typedef struct ff_progress {
+  int step, increment, iteration;
+  double load_factor;   /* fraction of the step's load being sought */
+  double residual;      /* ||R_free|| / reference force */
+  double energy;        /* |du . R| / first iteration's */
+  double line_search;   /* step length of the line search */
+  double elapsed;       /* s since the solve started */
+} ff_progress;
+
+typedef struct ff_solver_options {
+  double tol_force;     /* relative residual: ||R_free||_2 <= tol_force * F_ref (default 1e-6) */
+  double atol_force;    /* absolute residual in N (default 1e-9) */
+  double tol_energy;    /* relative energy: |du . R| <= tol_energy * |du_0 . R_0| (default 1e-12) */
+  int line_search;      /* 1: line search on (default); 0: full Newton steps */
+  double grow;          /* increment growth after an easy increment (default 1.5) */
+  int easy_iter;        /* an increment needing at most this many iterations is easy (default 5) */
+  double cutback;       /* increment factor on failure (default 0.25) */
+  int nthreads;         /* assembly threads (<= 0: runtime default) */
+  /* Called after every Newton iteration (may be NULL). */
+  void (*progress)(void *data, const ff_progress *p);
+  void *progress_data;
+  /* Called after every converged increment with the converged state (may be NULL); a non-zero
+   * return stops the solve with that error code. */
+  int (*increment_done)(void *data, const ff_model *m, const ff_result *r, int last_of_step);
+  void *increment_data;
+} ff_solver_options;
+
+void ff_solver_options_default(ff_solver_options *o);
+
+typedef struct ff_increment_log {
+  int step;
+  double time;          /* end time of the increment within the step */
+  int iterations;
+  int cutbacks;         /* attempts rejected before this increment converged */
+} ff_increment_log;
+
+typedef struct ff_solve_stats {
+  ff_reason reason;
+  char message[512];       /* human-readable detail of the reason */
+  int converged;           /* 1 if reason == FF_REASON_CONVERGED */
+  int nsteps_done;         /* steps completed */
+  int nincrements;         /* converged increments */
+  int niterations;         /* Newton iterations in all (converged and rejected attempts) */
+  int ncutbacks;
+  ff_increment_log *inc;   /* nincrements entries (owned) */
+  double *residuals;       /* niterations relative residuals, in order (owned) */
+  int ndof, nfree;
+  double nnz_factor, flops_factor;
+  const char *ordering;
+  double t_setup, t_assembly, t_factor, t_solve, t_total;
+  int nthreads;
+  int used_ldl;            /* an LDL' fallback was used at least once */
+  int overstretched_rods;  /* rods past the law's validity at the last converged state */
+} ff_solve_stats;
+
+void ff_solve_stats_free(ff_solve_stats *s);
+
+/* Solve every step of m. r must be allocated with ff_result_alloc; it ends holding the last
+ * converged state (with stresses). */
+int ff_solve(const ff_model *m, const ff_solver_options *opt, ff_result *r, ff_solve_stats *stats, ff_ctx *ctx);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,48 @@
+/* Global assembly: the sparsity pattern of the tangent over all 3*nnode dofs (upper triangle,
+ * compressed sparse columns, for CHOLMOD), each element's scatter map into it, and an element
+ * colouring such that no two elements of one colour share a node. Elements of a colour are
+ * evaluated in parallel and scattered without atomics; colours are processed in order, so every
+ * matrix and vector entry is summed in the same order whatever the thread count. */
+#ifndef FF_ASSEMBLY_H
+#define FF_ASSEMBLY_H
+
+#include "footfe/element.h"
+#include "footfe/model.h"
+#include "footfe/result.h"
+
+typedef struct ff_system {
+  int n;          /* number of dofs, 3*nnode */
+  long nnz;       /* stored entries of the upper triangle */
+  int *colptr;    /* n+1 */
+  int *rowind;    /* nnz, sorted within each column */
+  double *val;    /* nnz */
+  int *hex_off;   /* 64 per hex: 3 * rank of node min(na,nb) in the column list of max(na,nb) */
+  int *rod_off;   /* 4 per rod, likewise */
+  int ncolor;
+  int *color_ptr; /* ncolor+1 */
+  int *color_elem;/* unified element indices (hex e, rod nhex + r), grouped by colour */
+  double *elem_energy; /* scratch: energy per element, summed in a fixed order */
+} ff_system;
+
+int ff_system_create(const ff_model *m, ff_system *S, ff_ctx *ctx);
+void ff_system_destroy(ff_system *S);
+
+/* What one assembly pass computes. */
+typedef struct ff_assembly_args {
+  const double *u;          /* 3*nnode displacement */
+  int nlgeom;
+  int want_K;               /* assemble the tangent into S->val (fixed dofs get identity rows) */
+  const unsigned char *fixed; /* 3*nnode: 1 where the dof is prescribed */
+  double diag_fixed;        /* diagonal value for fixed dofs */
+  const double *du_presc;   /* optional 3*nnode: prescribed-dof increment; adds K * du_presc to fint */
+  double *fint;             /* out: 3*nnode internal force (N) */
+  ff_result *post;          /* optional: element stresses, strains, rod forces written here */
+  int nthreads;             /* <= 0: runtime default */
+} ff_assembly_args;
+
+/* Returns FF_ERR_NUMERIC (with *bad_elem the first failing unified element index, lowest index
+ * among failures) if an element is inverted; energy receives the total strain energy. */
+int ff_system_assemble(ff_system *S, const ff_model *m, const ff_assembly_args *args, double *energy,
+                       int *bad_elem);
+
+#endif

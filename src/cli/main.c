@@ -1,0 +1,39 @@
+/* footfe command-line front end: argument parsing, logging to the terminal, and the
+ * subcommands. Exit codes: 0 converged / done, 1 bad input, 2 did not converge, 3 internal error. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "footfe %s - nonlinear finite-element solver of the human foot (units: mm, N, MPa, s)\n"
+          "\n"
+          "usage:\n"
+          "  footfe solve DECK.inp -o DIR [--threads N] [--quiet] [--no-series]\n"
+          "      Solve an Abaqus/CalculiX deck; write result.vtu, result.pvd, nodes.csv, elements.csv,\n"
+          "      summary.json (and the deck's *NODE PRINT / *EL PRINT requests as CSV) into DIR.\n"
+          "  footfe --help | --version\n"
+          "\n"
+          "exit codes: 0 converged, 1 bad input, 2 did not converge, 3 internal error\n",
+          FF_VERSION);
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return FF_EXIT_INPUT;
+  }
+  if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+    usage(stdout);
+    return FF_EXIT_OK;
+  }
+  if (!strcmp(argv[1], "--version")) {
+    printf("footfe %s\n", FF_VERSION);
+    return FF_EXIT_OK;
+  }
+  if (!strcmp(argv[1], "solve")) return ff_cli_solve(argc - 1, argv + 1);
+  fprintf(stderr, "footfe: unknown command '%s' (try footfe --help)\n", argv[1]);
+  return FF_EXIT_INPUT;
+}

@@ -1,0 +1,225 @@
+/* footfe solve: read a deck, solve every step, write the results (see usage in main.c). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+#include <omp.h>
+
+#include "cli/cli.h"
+#include "footfe/io.h"
+#include "footfe/solver.h"
+
+typedef struct solve_job {
+  const char *outdir;
+  int series;        /* write a VTU per converged increment and result.pvd */
+  int quiet;
+  int nfiles, cap;
+  char **files;      /* series file names relative to outdir */
+  double *times;
+  double t_output;
+  ff_ctx *ctx;
+} solve_job;
+
+static void progress(void *data, const ff_progress *p) {
+  const solve_job *job = data;
+  if (job->quiet) return;
+  printf("step %d  inc %3d  load %8.4f  iter %2d  residual %9.3e  energy %9.3e  ls %4.2f  %7.2f s\n", p->step,
+         p->increment, p->load_factor, p->iteration, p->residual, p->energy, p->line_search, p->elapsed);
+  fflush(stdout);
+}
+
+static int write_pvd(solve_job *job) {
+  char path[4096];
+  snprintf(path, sizeof(path), "%s/result.pvd", job->outdir);
+  return ff_pvd_write(path, job->nfiles, (const char *const *)job->files, job->times, job->ctx);
+}
+
+static int increment_done(void *data, const ff_model *m, const ff_result *r, int last_of_step) {
+  solve_job *job = data;
+  if (!job->series) return FF_OK;
+  double t0 = ff_wtime();
+  int err = FF_OK;
+  if (job->nfiles >= job->cap) {
+    int cap = job->cap ? 2 * job->cap : 32;
+    char **f = realloc(job->files, sizeof(char *) * (size_t)cap);
+    if (!f) return ff_error(job->ctx, FF_ERR_MEMORY, __FILE__, __LINE__, "out of memory");
+    job->files = f;
+    double *t = realloc(job->times, sizeof(double) * (size_t)cap);
+    if (!t) return ff_error(job->ctx, FF_ERR_MEMORY, __FILE__, __LINE__, "out of memory");
+    job->times = t;
+    job->cap = cap;
+  }
+  char name[64], path[4096];
+  snprintf(name, sizeof(name), "series/result_%04d.vtu", job->nfiles + 1);
+  snprintf(path, sizeof(path), "%s/%s", job->outdir, name);
+  FF_TRY(ff_vtu_write(path, m, r, NULL, 0, job->ctx));
+  FF_TRY(ff_strdup(name, &job->files[job->nfiles], job->ctx));
+  /* Time of the series: step index plus the fraction of the step reached. */
+  double period = m->step[r->step].period > 0 ? m->step[r->step].period : 1.0;
+  job->times[job->nfiles] = r->step + r->time / period;
+  job->nfiles++;
+  FF_TRY(write_pvd(job));
+  (void)last_of_step;
+cleanup:
+  job->t_output += ff_wtime() - t0;
+  return err;
+}
+
+static int write_summary(const char *path, const ff_model *m, const ff_solve_stats *st, double t_output,
+                         double t_read, ff_ctx *ctx) {
+  int err = FF_OK;
+  char *text = NULL;
+  ff_outfile f = {0};
+  cJSON *root = cJSON_CreateObject();
+  FF_CHECK(ctx, root != NULL, FF_ERR_MEMORY, "out of memory (summary)");
+  cJSON_AddStringToObject(root, "units", "mm, N, MPa, s");
+  cJSON_AddStringToObject(root, "footfe_version", FF_VERSION);
+  cJSON_AddStringToObject(root, "model", m->source ? m->source : "");
+  cJSON_AddBoolToObject(root, "converged", st->converged);
+  cJSON_AddStringToObject(root, "reason", ff_reason_name(st->reason));
+  cJSON_AddStringToObject(root, "message", st->message);
+  cJSON_AddNumberToObject(root, "steps", m->nstep);
+  cJSON_AddNumberToObject(root, "steps_completed", st->nsteps_done);
+  cJSON_AddNumberToObject(root, "load_increments", st->nincrements);
+  cJSON_AddNumberToObject(root, "newton_iterations", st->niterations);
+  cJSON_AddNumberToObject(root, "cutbacks", st->ncutbacks);
+  cJSON *inc = cJSON_AddArrayToObject(root, "increments");
+  for (int i = 0; i < st->nincrements; i++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "step", st->inc[i].step + 1);
+    cJSON_AddNumberToObject(o, "time", st->inc[i].time);
+    cJSON_AddNumberToObject(o, "iterations", st->inc[i].iterations);
+    cJSON_AddNumberToObject(o, "cutbacks", st->inc[i].cutbacks);
+    cJSON_AddItemToArray(inc, o);
+  }
+  cJSON *res = cJSON_AddArrayToObject(root, "residual_history");
+  for (int i = 0; i < st->niterations; i++) cJSON_AddItemToArray(res, cJSON_CreateNumber(st->residuals[i]));
+  cJSON *t = cJSON_AddObjectToObject(root, "wall_time_s");
+  cJSON_AddNumberToObject(t, "read", t_read);
+  cJSON_AddNumberToObject(t, "setup", st->t_setup);
+  cJSON_AddNumberToObject(t, "assembly", st->t_assembly);
+  cJSON_AddNumberToObject(t, "factorisation", st->t_factor);
+  cJSON_AddNumberToObject(t, "solve", st->t_solve);
+  cJSON_AddNumberToObject(t, "output", t_output);
+  cJSON_AddNumberToObject(t, "total", st->t_total + t_output + t_read);
+  cJSON_AddNumberToObject(root, "dofs", st->ndof);
+  cJSON_AddNumberToObject(root, "free_dofs", st->nfree);
+  cJSON_AddNumberToObject(root, "factor_nonzeros", st->nnz_factor);
+  cJSON_AddNumberToObject(root, "factor_flops", st->flops_factor);
+  cJSON_AddStringToObject(root, "ordering", st->ordering ? st->ordering : "");
+  cJSON_AddBoolToObject(root, "ldlt_fallback_used", st->used_ldl);
+  cJSON_AddNumberToObject(root, "overstretched_rods", st->overstretched_rods);
+  cJSON_AddNumberToObject(root, "threads", st->nthreads);
+  cJSON_AddNumberToObject(root, "peak_memory_bytes", (double)ff_peak_rss());
+  cJSON_AddNumberToObject(root, "nodes", m->nnode);
+  cJSON_AddNumberToObject(root, "hex8_elements", m->nhex);
+  cJSON_AddNumberToObject(root, "rod_elements", m->nrod);
+  text = cJSON_Print(root);
+  FF_CHECK(ctx, text != NULL, FF_ERR_MEMORY, "out of memory (summary)");
+  FF_TRY(ff_outfile_open(&f, path, ctx));
+  fputs(text, (FILE *)f.fp);
+  fputc('\n', (FILE *)f.fp);
+  FF_TRY(ff_outfile_commit(&f, ctx));
+cleanup:
+  if (err) ff_outfile_abort(&f);
+  free(text);
+  cJSON_Delete(root);
+  return err;
+}
+
+int ff_cli_solve(int argc, char **argv) {
+  const char *deck = NULL, *outdir = NULL;
+  int nthreads = 0, quiet = 0, series = 1;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "-o") && i + 1 < argc) outdir = argv[++i];
+    else if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
+      char *end;
+      long v = strtol(argv[++i], &end, 10);
+      if (*end || v < 1 || v > 1024) {
+        fprintf(stderr, "footfe: error: --threads expects a positive integer, got '%s'\n", argv[i]);
+        return FF_EXIT_INPUT;
+      }
+      nthreads = (int)v;
+    } else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) quiet = 1;
+    else if (!strcmp(argv[i], "--no-series")) series = 0;
+    else if (argv[i][0] == '-') {
+      fprintf(stderr, "footfe: error: unknown option '%s' for solve (try footfe --help)\n", argv[i]);
+      return FF_EXIT_INPUT;
+    } else if (!deck) deck = argv[i];
+    else {
+      fprintf(stderr, "footfe: error: solve takes one deck, got a second '%s'\n", argv[i]);
+      return FF_EXIT_INPUT;
+    }
+  }
+  if (!deck || !outdir) {
+    fprintf(stderr, "footfe: error: usage: footfe solve DECK.inp -o DIR [--threads N] [--quiet]\n");
+    return FF_EXIT_INPUT;
+  }
+  ff_ctx ctx;
+  ff_ctx_init(&ctx);
+  ctx.log = ff_cli_log;
+  ctx.log_data = &quiet;
+  ctx.nthreads = nthreads;
+  if (nthreads > 0) omp_set_num_threads(nthreads);
+
+  int err = FF_OK, code = FF_EXIT_OK;
+  ff_model m;
+  ff_model_init(&m);
+  ff_result r = {0};
+  ff_solve_stats st = {0};
+  solve_job job = {.outdir = outdir, .series = series, .quiet = quiet, .ctx = &ctx};
+  char path[4096];
+
+  double t0 = ff_wtime();
+  FF_TRY(ff_inp_read(deck, &m, &ctx));
+  double t_read = ff_wtime() - t0;
+  FF_TRY(ff_cli_mkdirs(outdir, &ctx));
+  if (series) {
+    snprintf(path, sizeof(path), "%s/series", outdir);
+    FF_TRY(ff_cli_mkdirs(path, &ctx));
+  }
+  ff_log(&ctx, FF_LOG_INFO, "footfe %s: %s: %d nodes, %d hex8, %d rods, %d steps, %d threads", FF_VERSION, deck,
+         m.nnode, m.nhex, m.nrod, m.nstep, nthreads > 0 ? nthreads : omp_get_max_threads());
+  FF_TRY(ff_result_alloc(&r, &m, &ctx));
+  ff_solver_options opt;
+  ff_solver_options_default(&opt);
+  opt.nthreads = nthreads;
+  opt.progress = progress;
+  opt.progress_data = &job;
+  opt.increment_done = increment_done;
+  opt.increment_data = &job;
+  FF_TRY(ff_solve(&m, &opt, &r, &st, &ctx));
+
+  double t1 = ff_wtime();
+  snprintf(path, sizeof(path), "%s/result.vtu", outdir);
+  FF_TRY(ff_vtu_write(path, &m, &r, NULL, 0, &ctx));
+  snprintf(path, sizeof(path), "%s/nodes.csv", outdir);
+  FF_TRY(ff_csv_write_nodes(path, &m, &r, &ctx));
+  snprintf(path, sizeof(path), "%s/elements.csv", outdir);
+  FF_TRY(ff_csv_write_elements(path, &m, &r, &ctx));
+  FF_TRY(ff_csv_write_requests(outdir, &m, r.step, &r, &ctx));
+  job.t_output += ff_wtime() - t1;
+  snprintf(path, sizeof(path), "%s/summary.json", outdir);
+  FF_TRY(write_summary(path, &m, &st, job.t_output, t_read, &ctx));
+
+  if (st.converged) {
+    ff_log(&ctx, FF_LOG_INFO, "converged: %d increments, %d Newton iterations, %.2f s; results in %s",
+           st.nincrements, st.niterations, st.t_total + job.t_output + t_read, outdir);
+  } else {
+    fprintf(stderr, "footfe: did not converge: %s: %s\n", ff_reason_name(st.reason), st.message);
+    fprintf(stderr, "footfe: the last converged state (load factor %.4g of step %d) is written to %s\n",
+            m.step[r.step].period > 0 ? r.time / m.step[r.step].period : r.time, r.step + 1, outdir);
+    code = FF_EXIT_NOT_CONVERGED;
+  }
+
+cleanup:
+  if (err) code = ff_cli_report(&ctx, err);
+  for (int i = 0; i < job.nfiles; i++) free(job.files[i]);
+  free(job.files);
+  free(job.times);
+  ff_solve_stats_free(&st);
+  ff_result_free(&r);
+  ff_model_free(&m);
+  return code;
+}

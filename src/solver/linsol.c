@@ -1,0 +1,162 @@
+/* CHOLMOD behind the ff_linsol interface (see linsol.h). */
+#include "solver/linsol.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cholmod.h>
+
+struct ff_linsol_private {
+  cholmod_common cm;
+  cholmod_sparse A;     /* header only: arrays belong to the caller */
+  cholmod_factor *L;    /* supernodal LL' */
+  cholmod_factor *Ldl;  /* simplicial LDL' fallback, analysed on first need */
+  int use_ldl;          /* the last factorisation is Ldl */
+  cholmod_dense *B, *X; /* work vectors */
+  int n;
+  ff_linsol_stats st;
+};
+
+static const char *ordering_name(int ord) {
+  switch (ord) {
+    case CHOLMOD_NATURAL: return "natural";
+    case CHOLMOD_AMD: return "AMD";
+    case CHOLMOD_METIS: return "METIS";
+    case CHOLMOD_NESDIS: return "NESDIS";
+    case CHOLMOD_COLAMD: return "COLAMD";
+    default: return "unknown";
+  }
+}
+
+int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out, ff_ctx *ctx) {
+  int err = FF_OK;
+  struct ff_linsol_private *ls = NULL;
+  *out = NULL;
+  FF_CALLOC(ctx, ls, 1);
+  cholmod_start(&ls->cm);
+  ls->cm.print = 0;
+  ls->cm.supernodal = CHOLMOD_SUPERNODAL;
+  ls->cm.final_ll = 1;
+  ls->cm.quick_return_if_not_posdef = 1;
+  ls->n = n;
+  cholmod_sparse *A = &ls->A;
+  A->nrow = A->ncol = (size_t)n;
+  A->nzmax = (size_t)colptr[n];
+  A->p = (void *)colptr;
+  A->i = (void *)rowind;
+  A->nz = NULL;
+  A->x = NULL;
+  A->z = NULL;
+  A->stype = 1; /* upper triangle stored */
+  A->itype = CHOLMOD_INT;
+  A->xtype = CHOLMOD_PATTERN;
+  A->dtype = CHOLMOD_DOUBLE;
+  A->sorted = 1;
+  A->packed = 1;
+  double t0 = ff_wtime();
+  ls->L = cholmod_analyze(A, &ls->cm);
+  FF_CHECK(ctx, ls->L != NULL, FF_ERR_MEMORY, "CHOLMOD analysis failed (status %d)", ls->cm.status);
+  ls->st.t_analyse = ff_wtime() - t0;
+  ls->st.nnz_factor = ls->cm.lnz;
+  ls->st.flops = ls->cm.fl;
+  ls->st.ordering = ordering_name(ls->L->ordering);
+  ls->B = cholmod_allocate_dense((size_t)n, 1, (size_t)n, CHOLMOD_REAL, &ls->cm);
+  FF_CHECK(ctx, ls->B != NULL, FF_ERR_MEMORY, "out of memory (CHOLMOD work vector)");
+  *out = ls;
+cleanup:
+  if (err && ls) {
+    ff_linsol *p = &ls;
+    ff_linsol_destroy(p);
+  }
+  return err;
+}
+
+int ff_linsol_factor(ff_linsol ls, const double *val, ff_linsol_status *status, int *bad_dof, ff_ctx *ctx) {
+  int err = FF_OK;
+  *status = FF_LINSOL_OK;
+  *bad_dof = -1;
+  ls->A.x = (void *)val;
+  ls->A.xtype = CHOLMOD_REAL;
+  double t0 = ff_wtime();
+  ls->use_ldl = 0;
+  cholmod_factorize(&ls->A, ls->L, &ls->cm);
+  FF_CHECK(ctx, ls->cm.status >= CHOLMOD_OK || ls->cm.status == CHOLMOD_NOT_POSDEF, FF_ERR_MEMORY,
+           "CHOLMOD factorisation failed (status %d)", ls->cm.status);
+  if (ls->cm.status == CHOLMOD_NOT_POSDEF) {
+    /* Not positive definite: slack rods, a softening law or an instability. LDL' without
+     * pivoting on the same fill-reducing ordering handles indefinite but nonsingular tangents. */
+    if (!ls->Ldl) {
+      int save = ls->cm.supernodal;
+      ls->cm.supernodal = CHOLMOD_SIMPLICIAL;
+      ls->cm.final_ll = 0;
+      ls->A.xtype = CHOLMOD_PATTERN;
+      ls->Ldl = cholmod_analyze(&ls->A, &ls->cm);
+      ls->A.xtype = CHOLMOD_REAL;
+      ls->cm.supernodal = save;
+      FF_CHECK(ctx, ls->Ldl != NULL, FF_ERR_MEMORY, "CHOLMOD LDL' analysis failed (status %d)", ls->cm.status);
+    }
+    ls->cm.final_ll = 0;
+    ls->cm.quick_return_if_not_posdef = 0;
+    cholmod_factorize(&ls->A, ls->Ldl, &ls->cm);
+    ls->cm.final_ll = 1;
+    ls->cm.quick_return_if_not_posdef = 1;
+    ls->use_ldl = 1;
+    *status = FF_LINSOL_INDEFINITE;
+    /* A zero or tiny pivot means a singular matrix (e.g. an unconstrained rigid-body mode). */
+    const int *Lp = ls->Ldl->p;
+    const double *Lx = ls->Ldl->x;
+    const int *perm = ls->Ldl->Perm;
+    double dmax = 0;
+    for (int j = 0; j < ls->n; j++) {
+      double d = fabs(Lx[Lp[j]]);
+      if (d > dmax) dmax = d;
+    }
+    for (int j = 0; j < ls->n; j++) {
+      double d = fabs(Lx[Lp[j]]);
+      if (!(d > 1e-13 * dmax)) {
+        *status = FF_LINSOL_SINGULAR;
+        *bad_dof = perm ? perm[j] : j;
+        break;
+      }
+    }
+  } else {
+    /* Supernodal Cholesky succeeded; check the conditioning through the factor's diagonal
+     * estimate that CHOLMOD keeps (rcond). */
+    double rc = cholmod_rcond(ls->L, &ls->cm);
+    if (!(rc > 1e-15)) {
+      *status = FF_LINSOL_SINGULAR;
+      *bad_dof = -1;
+    }
+  }
+  ls->st.t_factor += ff_wtime() - t0;
+  ls->st.nfactor++;
+cleanup:
+  return err;
+}
+
+int ff_linsol_solve(ff_linsol ls, const double *b, double *x, ff_ctx *ctx) {
+  int err = FF_OK;
+  double t0 = ff_wtime();
+  memcpy(ls->B->x, b, sizeof(double) * (size_t)ls->n);
+  cholmod_dense *X = cholmod_solve(CHOLMOD_A, ls->use_ldl ? ls->Ldl : ls->L, ls->B, &ls->cm);
+  FF_CHECK(ctx, X != NULL, FF_ERR_MEMORY, "CHOLMOD solve failed (status %d)", ls->cm.status);
+  memcpy(x, X->x, sizeof(double) * (size_t)ls->n);
+  cholmod_free_dense(&X, &ls->cm);
+  ls->st.t_solve += ff_wtime() - t0;
+cleanup:
+  return err;
+}
+
+const ff_linsol_stats *ff_linsol_get_stats(ff_linsol ls) { return &ls->st; }
+
+void ff_linsol_destroy(ff_linsol *p) {
+  if (!p || !*p) return;
+  struct ff_linsol_private *ls = *p;
+  if (ls->L) cholmod_free_factor(&ls->L, &ls->cm);
+  if (ls->Ldl) cholmod_free_factor(&ls->Ldl, &ls->cm);
+  if (ls->B) cholmod_free_dense(&ls->B, &ls->cm);
+  cholmod_finish(&ls->cm);
+  free(ls);
+  *p = NULL;
+}

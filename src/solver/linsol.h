@@ -1,0 +1,38 @@
+/* Sparse symmetric linear solver: a small wrapper around CHOLMOD (the only file that includes
+ * it is linsol.c). The symbolic analysis (fill-reducing ordering, supernodal structure) is done
+ * once per pattern and reused by every numerical factorisation. If the matrix is not positive
+ * definite, the wrapper falls back to a simplicial LDL' factorisation of the same ordering and
+ * says so through status; a (numerically) singular matrix is reported as such. */
+#ifndef FF_LINSOL_H
+#define FF_LINSOL_H
+
+#include "footfe/core.h"
+
+typedef struct ff_linsol_private *ff_linsol;
+
+typedef enum {
+  FF_LINSOL_OK = 0,        /* factorised by supernodal Cholesky */
+  FF_LINSOL_INDEFINITE = 1,/* not positive definite: factorised by LDL' instead */
+  FF_LINSOL_SINGULAR = 2   /* singular (zero or tiny pivot at dof *bad_dof): no factor */
+} ff_linsol_status;
+
+typedef struct ff_linsol_stats {
+  double nnz_factor;   /* entries of L */
+  double flops;        /* flops of one Cholesky factorisation (CHOLMOD's count) */
+  double t_analyse;    /* s */
+  double t_factor;     /* s, accumulated */
+  double t_solve;      /* s, accumulated */
+  int nfactor;         /* factorisations done */
+  const char *ordering;/* ordering chosen */
+} ff_linsol_stats;
+
+/* n x n symmetric matrix given by its upper triangle in CSC (colptr[n+1], rowind sorted). The
+ * arrays must stay alive as long as the solver; values are passed to each factorisation. */
+int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *ls, ff_ctx *ctx);
+int ff_linsol_factor(ff_linsol ls, const double *val, ff_linsol_status *status, int *bad_dof, ff_ctx *ctx);
+/* x = A^-1 b (x and b may alias). */
+int ff_linsol_solve(ff_linsol ls, const double *b, double *x, ff_ctx *ctx);
+const ff_linsol_stats *ff_linsol_get_stats(ff_linsol ls);
+void ff_linsol_destroy(ff_linsol *ls);
+
+#endif
