@@ -12,6 +12,8 @@ set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 
 option(FF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# POSIX and BSD extras of glibc (M_PI, strdup, mkstemp, ...) while staying in C11.
+add_compile_definitions(_DEFAULT_SOURCE)
 if(FF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
