@@ -19,14 +19,14 @@
     return 1;                                             \
   } while (0)
 
-static char *tdup(const char *s) {
+static inline char *tdup(const char *s) {
   char *p = malloc(strlen(s) + 1);
   strcpy(p, s);
   return p;
 }
 
 /* Nodes 0..11: two slightly skewed 10 x 8 x 6 mm bricks side by side along x; node 12 anchors the rod. */
-static void fixture_model(ff_model *m) {
+static inline void fixture_model(ff_model *m) {
   ff_model_init(m);
   m->source = tdup("test fixture");
   m->nnode = 13;
@@ -93,7 +93,7 @@ static void fixture_model(ff_model *m) {
   m->step[0].req[2] = (ff_output_request){0, -1, FF_OUT_RF, 0};
 }
 
-static void fixture_result(const ff_model *m, ff_result *r, ff_ctx *ctx) {
+static inline void fixture_result(const ff_model *m, ff_result *r, ff_ctx *ctx) {
   ff_result_alloc(r, m, ctx);
   for (int i = 0; i < 3 * m->nnode; i++) {
     r->u[i] = 0.01 * sin(1.0 + i) / 3.0;

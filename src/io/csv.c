@@ -1,0 +1,206 @@
+/* CSV result tables (see footfe/io.h and docs/output.md): nodes.csv, elements.csv and one file
+ * per *NODE PRINT / *EL PRINT request. Numbers are written in the shortest of %.15g / %.17g that
+ * reads back to the same double (so the tables are exact yet mostly readable); fields that do
+ * not apply (stress of a rod, axial force of a hex, any result without a result) are empty.
+ * Text fields are quoted as RFC 4180 says when they hold a comma, quote or line break.
+ * Numbers use the C locale's decimal point, which the library never changes. */
+#include "footfe/io.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void put_num(FILE *fp, double v) {
+  char buf[40];
+  snprintf(buf, sizeof(buf), "%.15g", v);
+  if (strtod(buf, NULL) != v) snprintf(buf, sizeof(buf), "%.17g", v);
+  fputs(buf, fp);
+}
+
+static void put_text(FILE *fp, const char *s) {
+  if (!s) return;
+  if (!strpbrk(s, ",\"\r\n")) {
+    fputs(s, fp);
+    return;
+  }
+  fputc('"', fp);
+  for (; *s; s++) {
+    if (*s == '"') fputc('"', fp);
+    fputc(*s, fp);
+  }
+  fputc('"', fp);
+}
+
+/* ",v1,v2,..." or ",,,..." when v is NULL. */
+static void put_nums(FILE *fp, const double *v, int n) {
+  for (int i = 0; i < n; i++) {
+    fputc(',', fp);
+    if (v) put_num(fp, v[i]);
+  }
+}
+
+static const char *material_name(const ff_model *m, const int *mat, int e) {
+  int k = mat ? mat[e] : -1;
+  return (k >= 0 && k < m->nmat) ? m->mat[k].name : "";
+}
+
+static int check_result(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
+  int err = FF_OK;
+  FF_CHECK(ctx, m != NULL, FF_ERR_INTERNAL, "%s: no model", path);
+  if (r)
+    FF_CHECK(ctx, r->nnode == m->nnode && r->nhex == m->nhex && r->nrod == m->nrod, FF_ERR_INTERNAL,
+             "%s: result (%d nodes, %d hexes, %d rods) does not match the model (%d, %d, %d)", path,
+             r->nnode, r->nhex, r->nrod, m->nnode, m->nhex, m->nrod);
+cleanup:
+  return err;
+}
+
+int ff_csv_write_nodes(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_outfile of;
+  memset(&of, 0, sizeof(of));
+  FF_TRY(check_result(path, m, r, ctx));
+  FF_TRY(ff_outfile_open(&of, path, ctx));
+  FILE *fp = of.fp;
+  fputs("id,x,y,z,ux,uy,uz,rfx,rfy,rfz\n", fp);
+  for (int n = 0; n < m->nnode; n++) {
+    fprintf(fp, "%d", m->node_id ? m->node_id[n] : n + 1);
+    put_nums(fp, m->x + 3 * n, 3);
+    put_nums(fp, r ? r->u + 3 * n : NULL, 3);
+    put_nums(fp, r ? r->rf + 3 * n : NULL, 3);
+    fputc('\n', fp);
+  }
+  FF_TRY(ff_outfile_commit(&of, ctx));
+cleanup:
+  if (err) ff_outfile_abort(&of);
+  return err;
+}
+
+int ff_csv_write_elements(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_outfile of;
+  memset(&of, 0, sizeof(of));
+  FF_TRY(check_result(path, m, r, ctx));
+  FF_TRY(ff_outfile_open(&of, path, ctx));
+  FILE *fp = of.fp;
+  fputs("id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force\n", fp);
+  for (int e = 0; e < m->nhex; e++) {
+    fprintf(fp, "%d,C3D8,", m->hex_id ? m->hex_id[e] : e + 1);
+    put_text(fp, material_name(m, m->hex_mat, e));
+    put_nums(fp, r ? r->hex_vm + e : NULL, 1);
+    put_nums(fp, r ? r->hex_stress + 6 * e : NULL, 6);
+    fputs(",\n", fp);
+  }
+  for (int e = 0; e < m->nrod; e++) {
+    fprintf(fp, "%d,T3D2,", m->rod_id ? m->rod_id[e] : m->nhex + e + 1);
+    put_text(fp, material_name(m, m->rod_mat, e));
+    fputs(",,,,,,,", fp);
+    put_nums(fp, r ? r->rod_force + e : NULL, 1);
+    fputc('\n', fp);
+  }
+  FF_TRY(ff_outfile_commit(&of, ctx));
+cleanup:
+  if (err) ff_outfile_abort(&of);
+  return err;
+}
+
+/* The file name of request q of step s: node_print_<SET>.csv or el_print_<SET>.csv, SET being the
+ * set's name ("ALL" for all nodes or elements) with characters other than letters, digits, '-',
+ * '_' and '.' replaced by '_'. A second request on the same set in the step gets "_<q+1>"
+ * appended (q the 0-based request index) so that no request overwrites another. */
+static void request_name(const ff_model *m, const ff_step *st, int q, char *out, size_t size) {
+  const ff_output_request *rq = &st->req[q];
+  const char *set = rq->set < 0 ? "ALL" : (rq->elements ? m->elset[rq->set].name : m->nset[rq->set].name);
+  int dup = 0;
+  for (int k = 0; k < q; k++)
+    if (st->req[k].elements == rq->elements && st->req[k].set == rq->set) dup = 1;
+  int len = snprintf(out, size, "%s_", rq->elements ? "el_print" : "node_print");
+  for (const char *c = set; *c && (size_t)len + 1 < size; c++) {
+    int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+             *c == '-' || *c == '_' || *c == '.';
+    out[len++] = ok ? *c : '_';
+  }
+  out[len] = '\0';
+  if (dup) snprintf(out + len, size - (size_t)len, "_%d.csv", q + 1);
+  else snprintf(out + len, size - (size_t)len, ".csv");
+}
+
+static int write_request(const char *path, const ff_model *m, const ff_output_request *rq,
+                         const ff_result *r, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_outfile of;
+  memset(&of, 0, sizeof(of));
+  const ff_set *set = rq->set < 0 ? NULL : (rq->elements ? &m->elset[rq->set] : &m->nset[rq->set]);
+  int count = set ? set->n : (rq->elements ? m->nhex + m->nrod : m->nnode);
+  int limit = rq->elements ? m->nhex + m->nrod : m->nnode;
+  for (int i = 0; set && i < set->n; i++)
+    FF_CHECK(ctx, set->item[i] >= 0 && set->item[i] < limit, FF_ERR_INTERNAL,
+             "%s: set %s holds index %d (expected 0..%d)", path, set->name, set->item[i], limit - 1);
+  FF_TRY(ff_outfile_open(&of, path, ctx));
+  FILE *fp = of.fp;
+  unsigned fl = rq->fields;
+  /* step is 1-based, as steps are counted in a deck. */
+  if (rq->elements) {
+    fputs("step,increment,time,id,type", fp);
+    if (fl & FF_OUT_S) fputs(",von_mises,s11,s22,s33,s12,s23,s13", fp);
+    if (fl & FF_OUT_E) fputs(",max_principal_strain", fp);
+    if (fl & FF_OUT_AXIAL) fputs(",axial_force", fp);
+  } else {
+    fputs("step,increment,time,id", fp);
+    if (fl & FF_OUT_U) fputs(",ux,uy,uz", fp);
+    if (fl & FF_OUT_RF) fputs(",rfx,rfy,rfz", fp);
+  }
+  fputc('\n', fp);
+  for (int i = 0; i < count; i++) {
+    int k = set ? set->item[i] : i;
+    fprintf(fp, "%d,%d,", r->step + 1, r->increment);
+    put_num(fp, r->time);
+    if (rq->elements) {
+      int hex = k < m->nhex, e = hex ? k : k - m->nhex;
+      int id = hex ? (m->hex_id ? m->hex_id[e] : k + 1) : (m->rod_id ? m->rod_id[e] : k + 1);
+      fprintf(fp, ",%d,%s", id, hex ? "C3D8" : "T3D2");
+      if (fl & FF_OUT_S) {
+        put_nums(fp, hex ? r->hex_vm + e : NULL, 1);
+        put_nums(fp, hex ? r->hex_stress + 6 * e : NULL, 6);
+      }
+      if (fl & FF_OUT_E) put_nums(fp, hex ? r->hex_strain + e : NULL, 1);
+      if (fl & FF_OUT_AXIAL) put_nums(fp, hex ? NULL : r->rod_force + e, 1);
+    } else {
+      fprintf(fp, ",%d", m->node_id ? m->node_id[k] : k + 1);
+      if (fl & FF_OUT_U) put_nums(fp, r->u + 3 * k, 3);
+      if (fl & FF_OUT_RF) put_nums(fp, r->rf + 3 * k, 3);
+    }
+    fputc('\n', fp);
+  }
+  FF_TRY(ff_outfile_commit(&of, ctx));
+cleanup:
+  if (err) ff_outfile_abort(&of);
+  return err;
+}
+
+int ff_csv_write_requests(const char *dir, const ff_model *m, int s, const ff_result *r, ff_ctx *ctx) {
+  int err = FF_OK;
+  char *path = NULL;
+  const char *d = (dir && dir[0]) ? dir : ".";
+  FF_TRY(check_result(d, m, r, ctx));
+  FF_CHECK(ctx, r != NULL, FF_ERR_INTERNAL, "%s: output requests need a result", d);
+  FF_CHECK(ctx, s >= 0 && s < m->nstep, FF_ERR_INTERNAL, "%s: step %d of %d", d, s, m->nstep);
+  const ff_step *st = &m->step[s];
+  size_t dlen = strlen(d);
+  for (int q = 0; q < st->nreq; q++) {
+    const ff_output_request *rq = &st->req[q];
+    int nsets = rq->elements ? m->nelset : m->nnset;
+    FF_CHECK(ctx, rq->set >= -1 && rq->set < nsets, FF_ERR_INTERNAL,
+             "step %s: output request %d refers to set %d of %d", st->name ? st->name : "?", q + 1, rq->set, nsets);
+    char name[160];
+    request_name(m, st, q, name, sizeof(name));
+    free(path);
+    path = NULL;
+    FF_CALLOC(ctx, path, dlen + strlen(name) + 2);
+    snprintf(path, dlen + strlen(name) + 2, "%s/%s", d, name);
+    FF_TRY(write_request(path, m, rq, r, ctx));
+  }
+cleanup:
+  free(path);
+  return err;
+}
