@@ -1,0 +1,14 @@
+/* footfe: nonlinear finite-element solver of the human foot. The umbrella header.
+ * Units throughout: mm, N, MPa (N/mm^2), s. */
+#ifndef FOOTFE_H
+#define FOOTFE_H
+
+#include "footfe/core.h"
+#include "footfe/element.h"
+#include "footfe/io.h"
+#include "footfe/material.h"
+#include "footfe/model.h"
+#include "footfe/result.h"
+#include "footfe/solver.h"
+
+#endif
