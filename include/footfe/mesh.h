@@ -1,0 +1,238 @@
+/* Geometry to hexahedra: closed triangle surfaces of the bones (imported with assimp), their
+ * checks, and the voxel hex8 mesher that fills bones, the cartilage of the articulations and the
+ * plantar fat pad, smooths the staircase and reports the mesh quality.
+ *
+ * Plain struct-of-arrays, 0-based indices, mm. Every fallible function returns FF_OK or an
+ * error code recorded in ctx (the last argument). Geometry problems in user input are
+ * FF_ERR_INPUT with a message saying what is wrong and where (surface name, count, first
+ * coordinates). */
+#ifndef FOOTFE_MESH_H
+#define FOOTFE_MESH_H
+
+#include "footfe/core.h"
+#include "footfe/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------------------------ */
+/* Triangle surfaces                                                                          */
+
+/* A triangle surface. Triangles are counter-clockwise seen from outside (outward normal by the
+ * right-hand rule) once ff_surface_validate has accepted it. All arrays are owned. */
+typedef struct ff_surface {
+  char *name;  /* where it came from (file path or a label), used in messages; may be NULL */
+  int nvert;
+  double *x;   /* 3*nvert vertex coordinates (mm) */
+  int ntri;
+  int *tri;    /* 3*ntri vertex indices */
+} ff_surface;
+
+void ff_surface_init(ff_surface *s);
+void ff_surface_free(ff_surface *s);
+/* Deep copy of src into dst (dst need not be initialised; it is overwritten). */
+int ff_surface_copy(const ff_surface *src, ff_surface *dst, ff_ctx *ctx);
+/* Build from arrays (copied). name may be NULL. */
+int ff_surface_set(ff_surface *s, const char *name, int nvert, const double *x, int ntri, const int *tri,
+                   ff_ctx *ctx);
+
+/* Read any format assimp reads (STL ascii/binary, OBJ, PLY, OFF, glTF, ...). All meshes of the
+ * scene are merged with their node transforms, polygons triangulated (points and lines
+ * dropped), vertices welded by position (ff_surface_weld with FF_WELD_REL_TOL), then
+ * x' = A (scale x) + t applied, with transform = {A row-major 3x3 | t} as 12 numbers
+ * {a00 a01 a02 t0, a10 a11 a12 t1, a20 a21 a22 t2}, or NULL for the identity. A transform with
+ * negative determinant mirrors the surface; the triangles are then reversed to stay outward.
+ * Unreadable or empty files: FF_ERR_INPUT naming the file and assimp's message. */
+int ff_surface_import(const char *path, double scale, const double *transform, ff_surface *out, ff_ctx *ctx);
+
+/* Default weld tolerance, relative to the bounding-box diagonal. */
+#define FF_WELD_REL_TOL 1e-6
+/* Merge vertices closer than rel_tol * (bounding-box diagonal). Deterministic: each vertex is
+ * merged into the lowest-numbered earlier kept vertex within the tolerance; unused vertices are
+ * removed, the order of the kept ones is preserved. *nmerged (may be NULL) = vertices removed. */
+int ff_surface_weld(ff_surface *s, double rel_tol, int *nmerged, ff_ctx *ctx);
+/* Apply x' = A (scale x) + t in place (transform as in ff_surface_import, NULL = identity). */
+void ff_surface_transform(ff_surface *s, double scale, const double *transform);
+/* Reverse every triangle (swap its second and third vertex). */
+void ff_surface_flip(ff_surface *s);
+
+/* Closed-form measures. Signed volume by the divergence theorem (sum over triangles of
+ * x0 . (x1 x x2) / 6): positive for an outward surface. */
+double ff_surface_volume(const ff_surface *s);
+double ff_surface_area(const ff_surface *s);
+/* bbox = {xmin, ymin, zmin, xmax, ymax, zmax}; zeros for an empty surface. */
+void ff_surface_bbox(const ff_surface *s, double bbox[6]);
+/* Winding number of the closed surface about p, counted exactly along the ray from p in +x with
+ * a symbolic perturbation of the ray (consistent on shared edges and vertices, so a point is
+ * counted once even when the ray hits an edge): 1 inside an outward surface, 0 outside, -1
+ * inside a reversed one. O(ntri) per call; the voxeliser uses the same rule per grid column. */
+int ff_surface_winding(const ff_surface *s, const double p[3]);
+
+/* What ff_surface_check found. Counts are 0 when the property holds; *_at is the location
+ * (mm) of the first instance found (in a deterministic order). */
+typedef struct ff_surface_report {
+  int nvert, ntri;
+  int nboundary_edges;       /* edges used by one triangle only (holes) */
+  double boundary_at[3];     /* midpoint of the first */
+  int nnonmanifold_edges;    /* edges used by more than two triangles */
+  double nonmanifold_at[3];
+  int nnonmanifold_verts;    /* vertices whose triangle fan is not a single disc/fan */
+  double nonmanifold_vert_at[3];
+  int ninconsistent_edges;   /* two-triangle edges traversed in the same direction by both */
+  double inconsistent_at[3];
+  int ndegenerate;           /* triangles with a repeated vertex or (near) zero area */
+  double degenerate_at[3];   /* centroid of the first */
+  int nself_intersections;   /* pairs of non-adjacent triangles that cross */
+  double self_intersection_at[3];
+  int ncomponents;           /* edge-connected components of triangles */
+  int reversed;              /* 1 if orientation is consistent but signed volume is negative */
+  double volume;             /* signed volume (mm^3) */
+  double area;               /* mm^2 */
+  double bbox[6];
+} ff_surface_report;
+
+/* Inspect s without changing it. Geometry problems are reported in rep, not as errors (only
+ * FF_ERR_MEMORY can be returned). Self-intersection tests use a uniform grid; coplanar
+ * touching triangles are not counted. */
+int ff_surface_check(const ff_surface *s, ff_surface_report *rep, ff_ctx *ctx);
+/* Check s and accept it as a closed solid, or return FF_ERR_INPUT for the first problem (in the
+ * order: empty, boundary edges, non-manifold edges/vertices, degenerate faces, inconsistent
+ * orientation, self-intersections) with a message naming s->name, the count and the first
+ * location. A consistently reversed surface is flipped in place (rep->reversed tells). rep may
+ * be NULL. */
+int ff_surface_validate(ff_surface *s, ff_surface_report *rep, ff_ctx *ctx);
+
+/* Overlap of two closed solids: vertices of a inside b and of b inside a (winding number), and
+ * crossing triangle pairs. */
+typedef struct ff_overlap_report {
+  int nverts_inside;       /* vertices of either surface inside the other */
+  double vert_at[3];
+  int ncrossing;           /* triangle pairs (one of a, one of b) that intersect */
+  double crossing_at[3];
+} ff_overlap_report;
+int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_report *rep, ff_ctx *ctx);
+/* Validate n surfaces (ff_surface_validate each) and check every pair for overlap; the first
+ * problem is FF_ERR_INPUT naming both surfaces. */
+int ff_surfaces_validate(int n, ff_surface *s, ff_ctx *ctx);
+
+/* Test shapes (also handy for users): an icosphere of 20*4^level triangles, and a box. */
+int ff_surface_make_sphere(ff_surface *s, const double centre[3], double radius, int level, ff_ctx *ctx);
+int ff_surface_make_box(ff_surface *s, const double lo[3], const double hi[3], ff_ctx *ctx);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Hex8 mesher                                                                                */
+
+enum { FF_TISSUE_BONE = 0, FF_TISSUE_CARTILAGE = 1, FF_TISSUE_FAT_PAD = 2, FF_NTISSUE = 3 };
+
+/* Node flags (bit mask). */
+enum {
+  FF_NODE_SKIN = 1u,         /* on the outer boundary of the meshed body */
+  FF_NODE_BONE_SURFACE = 2u, /* on the boundary of a bone's elements (skin or interface) */
+  FF_NODE_INTERFACE = 4u,    /* shared by elements of different tissue or owner */
+  FF_NODE_GROUND = 8u,       /* fat-pad node on the ground plane z = z_ground (kept there) */
+  FF_NODE_MOVED = 16u        /* moved by the smoothing */
+};
+
+/* A part of a bone's plantar aspect covered by the fat pad: the bone's voxels whose centre lies
+ * in the fraction [from, to] of the bone's x extent (0 = posterior end, 1 = anterior end), e.g.
+ * {calcaneus, 0, 1} or a metatarsal head {metatarsal_1, 0.75, 1}. */
+typedef struct ff_fatpad_part {
+  int bone;
+  double from, to;
+} ff_fatpad_part;
+
+typedef struct ff_mesh_input {
+  int nbone;
+  const ff_surface *bone;        /* nbone closed, outward, already placed surfaces */
+  const char *const *bone_name;  /* nbone names for messages, or NULL (then surface names) */
+  int nart;
+  const int *art;                /* 2*nart bone indices joined by cartilage */
+  int nfat;
+  const ff_fatpad_part *fat;     /* fat-pad parts (nfat = 0: no fat pad) */
+} ff_mesh_input;
+
+typedef struct ff_mesh_opts {
+  double h;                  /* voxel edge (mm); default FF_MESH_DEFAULT_H */
+  double z_ground;           /* ground plane (mm), default 0; a grid plane of voxel faces */
+  double cartilage_slack;    /* cartilage fills voxels with d_a + d_b <= gap + slack (mm); default h */
+  double cartilage_max_gap;  /* max distance (mm) of a cartilage voxel from either bone; default 8 */
+  double fatpad_margin;      /* sideways dilation of the pad's footprint (mm); default 4 */
+  int smooth_iters;          /* Taubin iterations (each one lambda and one mu step); default 6 */
+  double smooth_lambda;      /* default 0.5 */
+  double smooth_mu;          /* default -0.53 (Taubin 1995: 1/lambda + 1/mu ~ 0.1) */
+  double min_scaled_jacobian; /* a move is undone if it takes an element below this; default 0.3 */
+  int keep_fragments;        /* 0 (default): drop bone voxels not in the bone's largest component */
+  int check_surfaces;        /* 1 (default): ff_surfaces_validate-like closedness check first */
+} ff_mesh_opts;
+
+#define FF_MESH_DEFAULT_H 2.0
+void ff_mesh_opts_default(ff_mesh_opts *o);
+
+/* Statistics of one meshing run (arrays owned by the ff_hexmesh). */
+typedef struct ff_hexmesh_stats {
+  int nhex_tissue[FF_NTISSUE];
+  int *nhex_bone;            /* nbone: bone elements of each bone */
+  int *nhex_art;             /* nart: cartilage elements of each articulation */
+  double *bone_volume_surface; /* nbone: closed-surface volume (mm^3) */
+  double *bone_volume_voxel;   /* nbone: voxel volume nhex*h^3 before separation/cleanup */
+  int *bone_demoted;         /* nbone: voxels removed to keep bones apart (no shared node) */
+  int *bone_fragments;       /* nbone: components of the bone's voxels before cleanup */
+  int *bone_components;      /* nbone: face-connected components in the final mesh (1 = ok) */
+  int *art_gap_vox;          /* nart: narrowest joint space found, in voxels between the bones */
+  int *art_components;       /* nart: cartilage components in the final mesh (1 = ok) */
+  int nbody_components;      /* face-connected components of the whole mesh (1 = one body) */
+  int noverlap_voxels;       /* voxel centres inside more than one bone (given to the first) */
+  double min_scaled_jacobian;  /* over all elements and their 8 corners, after smoothing */
+  double min_scaled_jacobian_tissue[FF_NTISSUE];
+  int sj_hist[10];           /* elements by min corner scaled Jacobian in [i/10, (i+1)/10) */
+  int nsj_negative;          /* elements with a corner scaled Jacobian <= 0 (must be 0) */
+  int smooth_moved;          /* node moves accepted over all iterations */
+  int smooth_rejected;       /* node moves undone because they degraded an element */
+  double time_voxelise, time_cartilage, time_fatpad, time_extract, time_smooth, time_total; /* s */
+  size_t peak_rss;           /* bytes, at the end of the run */
+} ff_hexmesh_stats;
+
+/* The hex mesh. Hex connectivity in Abaqus C3D8 / VTK_HEXAHEDRON order (bottom face
+ * counter-clockwise seen from +z, then the top face), positive Jacobian. */
+typedef struct ff_hexmesh {
+  int nbone, nart;
+  int nnode;
+  double *x;          /* 3*nnode coordinates after smoothing */
+  double *x0;         /* 3*nnode voxel-grid coordinates before smoothing */
+  unsigned *node_flags; /* nnode FF_NODE_* */
+  int *node_bone;     /* nnode: the bone whose bone elements use the node, -1 if none (bones
+                         never share a node, so it is unique) */
+  int nhex;
+  int *hex;           /* 8*nhex node indices */
+  int *tissue;        /* nhex FF_TISSUE_* */
+  int *owner;         /* nhex: bone index (bone), articulation index (cartilage), -1 (fat pad) */
+  int *ijk;           /* 3*nhex voxel indices of each element */
+  double h;           /* voxel edge */
+  double origin[3];   /* coordinates of grid corner (0,0,0) */
+  int dims[3];        /* voxels per axis */
+  ff_hexmesh_stats stats;
+} ff_hexmesh;
+
+void ff_hexmesh_init(ff_hexmesh *m);
+void ff_hexmesh_free(ff_hexmesh *m);
+
+/* Mesh the bones, the cartilage of the articulations and the fat pad (see docs/mesher.md).
+ * Deterministic: the same input gives the same arrays for any number of threads. Input
+ * problems (an open surface, a bone thinner than h, an articulation whose bones are further
+ * apart than cartilage_max_gap, ...) are FF_ERR_INPUT naming the bone or articulation. */
+int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexmesh *out, ff_ctx *ctx);
+
+/* Minimum over the 8 corners of the scaled Jacobian det[e1 e2 e3]/(|e1||e2||e3|) of one hex
+ * (C3D8 order; 1 for a cube, <= 0 inverted). x is the 3*nnode array, hex the 8 node indices. */
+double ff_hex_min_scaled_jacobian(const double *x, const int *hex);
+/* Recompute the quality part of m->stats (scaled Jacobians, histogram, components). */
+int ff_hexmesh_quality(ff_hexmesh *m, ff_ctx *ctx);
+/* Copy nodes and hexes into a model (initialised with ff_model_init): x (smoothed), node_id and
+ * hex_id 1-based, hex_mat -1 (materials are the caller's), hex_form FF_HEX_DEFAULT. */
+int ff_hexmesh_to_model(const ff_hexmesh *m, ff_model *model, ff_ctx *ctx);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,93 @@
+/* Mesh quality: corner scaled Jacobians (Knupp 2000, "Achieving finite element mesh quality
+ * via optimization of the Jacobian matrix norm"), their histogram and minimum per tissue, and
+ * the connectivity checks (each bone one piece, each cartilage layer one piece, one body). */
+#include "footfe/mesh.h"
+#include "mesh/mesh_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+double ff_hex_min_scaled_jacobian(const double *x, const int *hex) {
+  /* corner c and its three edge neighbours ordered so that the reference cube gives +1 */
+  static const int nb[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
+                               {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
+  double smin = 1.0;
+  for (int c = 0; c < 8; c++) {
+    const double *p = x + 3 * hex[c];
+    double e[3][3], len = 1.0;
+    for (int a = 0; a < 3; a++) {
+      const double *q = x + 3 * hex[nb[c][a]];
+      for (int d = 0; d < 3; d++) e[a][d] = q[d] - p[d];
+      len *= sqrt(ffm_dot(e[a], e[a]));
+    }
+    double n[3];
+    ffm_cross(e[0], e[1], n);
+    double det = ffm_dot(n, e[2]);
+    double s = len > 0.0 ? det / len : -1.0;
+    if (s < smin) smin = s;
+  }
+  return smin;
+}
+
+int ff_hexmesh_quality(ff_hexmesh *m, ff_ctx *ctx) {
+  int err = FF_OK;
+  int *vox = NULL, *queue = NULL, *comp = NULL;
+  ff_hexmesh_stats *s = &m->stats;
+  s->min_scaled_jacobian = 1.0;
+  for (int t = 0; t < FF_NTISSUE; t++) s->min_scaled_jacobian_tissue[t] = 1.0, s->nhex_tissue[t] = 0;
+  memset(s->sj_hist, 0, sizeof(s->sj_hist));
+  s->nsj_negative = 0;
+  for (int b = 0; b < m->nbone; b++) s->nhex_bone[b] = 0, s->bone_components[b] = 0;
+  for (int a = 0; a < m->nart; a++) s->nhex_art[a] = 0, s->art_components[a] = 0;
+  for (int e = 0; e < m->nhex; e++) {
+    double q = ff_hex_min_scaled_jacobian(m->x, m->hex + 8 * e);
+    int t = m->tissue[e];
+    if (q < s->min_scaled_jacobian) s->min_scaled_jacobian = q;
+    if (q < s->min_scaled_jacobian_tissue[t]) s->min_scaled_jacobian_tissue[t] = q;
+    if (q <= 0.0) s->nsj_negative++;
+    else s->sj_hist[q >= 1.0 ? 9 : (int)(q * 10.0)]++;
+    s->nhex_tissue[t]++;
+    if (t == FF_TISSUE_BONE) s->nhex_bone[m->owner[e]]++;
+    if (t == FF_TISSUE_CARTILAGE) s->nhex_art[m->owner[e]]++;
+  }
+  /* components over the voxel grid: pass 0 by (tissue, owner), pass 1 the whole body */
+  size_t nvox = (size_t)m->dims[0] * m->dims[1] * m->dims[2];
+  FF_CALLOC(ctx, vox, nvox);
+  FF_CALLOC(ctx, queue, m->nhex);
+  FF_CALLOC(ctx, comp, m->nhex);
+  for (size_t v = 0; v < nvox; v++) vox[v] = -1;
+  for (int e = 0; e < m->nhex; e++)
+    vox[((size_t)m->ijk[3 * e + 2] * m->dims[1] + m->ijk[3 * e + 1]) * m->dims[0] + m->ijk[3 * e]] = e;
+  s->nbody_components = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    for (int e = 0; e < m->nhex; e++) comp[e] = -1;
+    for (int e0 = 0; e0 < m->nhex; e0++) {
+      if (comp[e0] >= 0) continue;
+      int qh = 0, qt = 0;
+      queue[qt++] = e0;
+      comp[e0] = e0;
+      while (qh < qt) {
+        int e = queue[qh++];
+        const int nbh[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+        for (int f = 0; f < 6; f++) {
+          int x = m->ijk[3 * e] + nbh[f][0], y = m->ijk[3 * e + 1] + nbh[f][1], z = m->ijk[3 * e + 2] + nbh[f][2];
+          if (x < 0 || y < 0 || z < 0 || x >= m->dims[0] || y >= m->dims[1] || z >= m->dims[2]) continue;
+          int w = vox[((size_t)z * m->dims[1] + y) * m->dims[0] + x];
+          if (w < 0 || comp[w] >= 0) continue;
+          if (pass == 0 && (m->tissue[w] != m->tissue[e0] || m->owner[w] != m->owner[e0])) continue;
+          comp[w] = e0;
+          queue[qt++] = w;
+        }
+      }
+      if (pass == 1) s->nbody_components++;
+      else if (m->tissue[e0] == FF_TISSUE_BONE) s->bone_components[m->owner[e0]]++;
+      else if (m->tissue[e0] == FF_TISSUE_CARTILAGE) s->art_components[m->owner[e0]]++;
+    }
+  }
+cleanup:
+  free(vox);
+  free(queue);
+  free(comp);
+  return err;
+}

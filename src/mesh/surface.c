@@ -1,0 +1,594 @@
+/* Triangle surfaces: lifetime, weld, measures, the exact-ray winding number, and the checks
+ * that a surface is a closed, manifold, consistently outward, non-degenerate and
+ * non-self-intersecting solid, and that two solids do not overlap (see footfe/mesh.h). */
+#include "footfe/mesh.h"
+#include "mesh/mesh_internal.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+void ff_surface_init(ff_surface *s) { memset(s, 0, sizeof(*s)); }
+
+void ff_surface_free(ff_surface *s) {
+  if (!s) return;
+  free(s->name);
+  free(s->x);
+  free(s->tri);
+  memset(s, 0, sizeof(*s));
+}
+
+int ff_surface_set(ff_surface *s, const char *name, int nvert, const double *x, int ntri, const int *tri,
+                   ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_surface_init(s);
+  for (int t = 0; t < 3 * ntri; t++)
+    FF_CHECK(ctx, tri[t] >= 0 && tri[t] < nvert, FF_ERR_INPUT, "%s: triangle %d refers to vertex %d of %d",
+             name ? name : "surface", t / 3, tri[t], nvert);
+  FF_CALLOC(ctx, s->x, 3 * (size_t)nvert);
+  FF_CALLOC(ctx, s->tri, 3 * (size_t)ntri);
+  if (nvert) memcpy(s->x, x, 3 * (size_t)nvert * sizeof(double));
+  if (ntri) memcpy(s->tri, tri, 3 * (size_t)ntri * sizeof(int));
+  s->nvert = nvert;
+  s->ntri = ntri;
+  if (name) FF_TRY(ff_strdup(name, &s->name, ctx));
+cleanup:
+  if (err) ff_surface_free(s);
+  return err;
+}
+
+int ff_surface_copy(const ff_surface *src, ff_surface *dst, ff_ctx *ctx) {
+  return ff_surface_set(dst, src->name, src->nvert, src->x, src->ntri, src->tri, ctx);
+}
+
+void ff_surface_transform(ff_surface *s, double scale, const double *T) {
+  for (int v = 0; v < s->nvert; v++) {
+    double *p = s->x + 3 * v, q[3] = {scale * p[0], scale * p[1], scale * p[2]};
+    if (!T) {
+      p[0] = q[0], p[1] = q[1], p[2] = q[2];
+      continue;
+    }
+    for (int i = 0; i < 3; i++) p[i] = T[4 * i] * q[0] + T[4 * i + 1] * q[1] + T[4 * i + 2] * q[2] + T[4 * i + 3];
+  }
+  if (T) {
+    double det = T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8]) +
+                 T[2] * (T[4] * T[9] - T[5] * T[8]);
+    if (det < 0.0) ff_surface_flip(s); /* a mirror turns outward normals inward */
+  }
+}
+
+void ff_surface_flip(ff_surface *s) {
+  for (int t = 0; t < s->ntri; t++) {
+    int a = s->tri[3 * t + 1];
+    s->tri[3 * t + 1] = s->tri[3 * t + 2];
+    s->tri[3 * t + 2] = a;
+  }
+}
+
+void ff_surface_bbox(const ff_surface *s, double bb[6]) {
+  for (int i = 0; i < 3; i++) bb[i] = bb[3 + i] = 0.0;
+  for (int v = 0; v < s->nvert; v++)
+    for (int i = 0; i < 3; i++) {
+      double c = s->x[3 * v + i];
+      if (v == 0 || c < bb[i]) bb[i] = c;
+      if (v == 0 || c > bb[3 + i]) bb[3 + i] = c;
+    }
+}
+
+double ff_surface_volume(const ff_surface *s) {
+  /* Divergence theorem: V = sum_t x0 . (x1 x x2) / 6, about the bbox centre to limit round-off. */
+  double bb[6], c[3], v = 0.0;
+  ff_surface_bbox(s, bb);
+  for (int i = 0; i < 3; i++) c[i] = 0.5 * (bb[i] + bb[3 + i]);
+  for (int t = 0; t < s->ntri; t++) {
+    double a[3], b[3], d[3];
+    for (int i = 0; i < 3; i++) {
+      a[i] = s->x[3 * s->tri[3 * t] + i] - c[i];
+      b[i] = s->x[3 * s->tri[3 * t + 1] + i] - c[i];
+      d[i] = s->x[3 * s->tri[3 * t + 2] + i] - c[i];
+    }
+    v += a[0] * (b[1] * d[2] - b[2] * d[1]) + a[1] * (b[2] * d[0] - b[0] * d[2]) + a[2] * (b[0] * d[1] - b[1] * d[0]);
+  }
+  return v / 6.0;
+}
+
+static double tri_area(const double *x, const int *t) {
+  double e1[3], e2[3], n[3];
+  for (int i = 0; i < 3; i++) e1[i] = x[3 * t[1] + i] - x[3 * t[0] + i], e2[i] = x[3 * t[2] + i] - x[3 * t[0] + i];
+  ffm_cross(e1, e2, n);
+  return 0.5 * sqrt(ffm_dot(n, n));
+}
+
+double ff_surface_area(const ff_surface *s) {
+  double a = 0.0;
+  for (int t = 0; t < s->ntri; t++) a += tri_area(s->x, s->tri + 3 * t);
+  return a;
+}
+
+/* ---- exact-ray crossing rule, shared with the voxeliser (mesh_internal.h) ---- */
+
+/* Sign of the orientation of the directed edge (a, b) against p in the (u, v) plane, perturbed
+ * symbolically as p + (eps, eps^2) when p lies on the edge's line, so that it is never zero for
+ * a != b and exactly antisymmetric in (a, b): each point of a shared edge then belongs to
+ * exactly one of two triangles on opposite sides (Edelsbrunner & Muecke 1990, simulation of
+ * simplicity). The products are formed identically for (a, b) and (b, a), so the floating-point
+ * value is exactly negated too. */
+static int edge_sign(double au, double av, double bu, double bv, double pu, double pv, double *val) {
+  double e = (au - pu) * (bv - pv) - (av - pv) * (bu - pu);
+  *val = e;
+  if (e > 0.0) return 1;
+  if (e < 0.0) return -1;
+  if (av != bv) return av > bv ? 1 : -1;
+  if (au != bu) return bu > au ? 1 : -1;
+  return 0;
+}
+
+int ffm_ray_cross(const double *p0, const double *p1, const double *p2, double pu, double pv, double *xc) {
+  /* The ray runs along +x through (y, z) = (pu, pv); u = y, v = z. */
+  double w0, w1, w2;
+  int s0 = edge_sign(p1[1], p1[2], p2[1], p2[2], pu, pv, &w0);
+  int s1 = edge_sign(p2[1], p2[2], p0[1], p0[2], pu, pv, &w1);
+  int s2 = edge_sign(p0[1], p0[2], p1[1], p1[2], pu, pv, &w2);
+  if (s0 == 0 || s0 != s1 || s0 != s2) return 0;
+  double ws = w0 + w1 + w2;
+  *xc = ws != 0.0 ? (w0 * p0[0] + w1 * p1[0] + w2 * p2[0]) / ws : (p0[0] + p1[0] + p2[0]) / 3.0;
+  return s0; /* +1: the triangle faces +x (the ray leaves an outward solid here) */
+}
+
+int ff_surface_winding(const ff_surface *s, const double p[3]) {
+  int w = 0;
+  for (int t = 0; t < s->ntri; t++) {
+    const int *tr = s->tri + 3 * t;
+    double xc;
+    int sg = ffm_ray_cross(s->x + 3 * tr[0], s->x + 3 * tr[1], s->x + 3 * tr[2], p[1], p[2], &xc);
+    if (sg && xc > p[0]) w += sg;
+  }
+  return w;
+}
+
+/* ---- weld ---- */
+
+typedef struct {
+  int64_t key[3];
+  int head;
+} weld_slot;
+
+static uint64_t hash3(const int64_t *k) {
+  uint64_t h = (uint64_t)k[0] * 0x9E3779B97F4A7C15ull;
+  h ^= (uint64_t)k[1] * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+  h ^= (uint64_t)k[2] * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+  return h;
+}
+
+int ff_surface_weld(ff_surface *s, double rel_tol, int *nmerged, ff_ctx *ctx) {
+  int err = FF_OK;
+  int *rep = NULL, *next = NULL, *newid = NULL;
+  weld_slot *tab = NULL;
+  double *xn = NULL;
+  int n = s->nvert;
+  if (nmerged) *nmerged = 0;
+  if (n == 0) return FF_OK;
+  double bb[6];
+  ff_surface_bbox(s, bb);
+  double diag = sqrt((bb[3] - bb[0]) * (bb[3] - bb[0]) + (bb[4] - bb[1]) * (bb[4] - bb[1]) +
+                     (bb[5] - bb[2]) * (bb[5] - bb[2]));
+  double tol = rel_tol * diag, cell = tol > 0.0 ? tol : 1.0;
+  size_t cap = 16;
+  while (cap < 2 * (size_t)n) cap <<= 1;
+  FF_CALLOC(ctx, rep, n);
+  FF_CALLOC(ctx, next, n);
+  FF_CALLOC(ctx, newid, n);
+  FF_CALLOC(ctx, tab, cap);
+  for (size_t i = 0; i < cap; i++) tab[i].head = -1;
+  for (int v = 0; v < n; v++) {
+    const double *p = s->x + 3 * v;
+    int64_t k[3];
+    for (int i = 0; i < 3; i++) k[i] = (int64_t)floor((p[i] - bb[i]) / cell);
+    int best = -1;
+    for (int dz = -1; dz <= 1; dz++)
+      for (int dy = -1; dy <= 1; dy++)
+        for (int dx = -1; dx <= 1; dx++) {
+          int64_t q[3] = {k[0] + dx, k[1] + dy, k[2] + dz};
+          size_t h = hash3(q) & (cap - 1);
+          while (tab[h].head >= 0 && !(tab[h].key[0] == q[0] && tab[h].key[1] == q[1] && tab[h].key[2] == q[2]))
+            h = (h + 1) & (cap - 1);
+          for (int r = tab[h].head; r >= 0; r = next[r]) {
+            const double *pr = s->x + 3 * r;
+            double d2 = (p[0] - pr[0]) * (p[0] - pr[0]) + (p[1] - pr[1]) * (p[1] - pr[1]) + (p[2] - pr[2]) * (p[2] - pr[2]);
+            if (d2 <= tol * tol && (best < 0 || r < best)) best = r;
+          }
+        }
+    if (best >= 0) {
+      rep[v] = best;
+      continue;
+    }
+    rep[v] = v;
+    size_t h = hash3(k) & (cap - 1);
+    while (tab[h].head >= 0 && !(tab[h].key[0] == k[0] && tab[h].key[1] == k[1] && tab[h].key[2] == k[2]))
+      h = (h + 1) & (cap - 1);
+    if (tab[h].head < 0) memcpy(tab[h].key, k, sizeof(k));
+    next[v] = tab[h].head; /* chains are short; order does not matter as the minimum is taken */
+    tab[h].head = v;
+  }
+  /* Keep representatives that some triangle uses, in their original order. */
+  for (int v = 0; v < n; v++) newid[v] = -1;
+  for (int t = 0; t < 3 * s->ntri; t++) newid[rep[s->tri[t]]] = 0;
+  int m = 0;
+  for (int v = 0; v < n; v++)
+    if (newid[v] == 0) newid[v] = m++;
+  FF_CALLOC(ctx, xn, 3 * (size_t)m);
+  for (int v = 0; v < n; v++)
+    if (rep[v] == v && newid[v] >= 0) memcpy(xn + 3 * newid[v], s->x + 3 * v, 3 * sizeof(double));
+  for (int t = 0; t < 3 * s->ntri; t++) s->tri[t] = newid[rep[s->tri[t]]];
+  free(s->x);
+  s->x = xn;
+  xn = NULL;
+  if (nmerged) *nmerged = n - m;
+  s->nvert = m;
+cleanup:
+  free(rep);
+  free(next);
+  free(newid);
+  free(tab);
+  free(xn);
+  return err;
+}
+
+/* ---- triangle pairs through a uniform grid ---- */
+
+typedef struct {
+  const double *p[3];
+  int v[3];
+  int set;
+  double lo[3], hi[3];
+} trirec;
+
+static double orient3d(const double *a, const double *b, const double *c, const double *d) {
+  double ad[3], bd[3], cd[3], n[3];
+  for (int i = 0; i < 3; i++) ad[i] = a[i] - d[i], bd[i] = b[i] - d[i], cd[i] = c[i] - d[i];
+  ffm_cross(bd, cd, n);
+  return ffm_dot(ad, n);
+}
+
+/* Does segment pq cross triangle abc properly (strict signs)? Then *at = the crossing point. */
+static int seg_tri(const double *p, const double *q, const double *a, const double *b, const double *c, double *at) {
+  double o1 = orient3d(a, b, c, p), o2 = orient3d(a, b, c, q);
+  if (!((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0))) return 0;
+  double s1 = orient3d(p, q, a, b), s2 = orient3d(p, q, b, c), s3 = orient3d(p, q, c, a);
+  if (!((s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0))) return 0;
+  double f = o1 / (o1 - o2);
+  for (int i = 0; i < 3; i++) at[i] = p[i] + f * (q[i] - p[i]);
+  return 1;
+}
+
+/* Non-coplanar triangles cross iff an edge of one crosses the other. */
+static int tri_tri(const trirec *A, const trirec *B, double *at) {
+  for (int e = 0; e < 3; e++) {
+    if (seg_tri(A->p[e], A->p[(e + 1) % 3], B->p[0], B->p[1], B->p[2], at)) return 1;
+    if (seg_tri(B->p[e], B->p[(e + 1) % 3], A->p[0], A->p[1], A->p[2], at)) return 1;
+  }
+  return 0;
+}
+
+static int cmp_pair64(const void *a, const void *b) {
+  const int64_t *x = a, *y = b;
+  if (x[0] != y[0]) return x[0] < y[0] ? -1 : 1;
+  return (x[1] > y[1]) - (x[1] < y[1]);
+}
+
+/* Count crossing pairs among recs: within set 0 when self (skipping pairs that share a vertex),
+ * else between set 0 and set 1. Pairs are visited once, in the first grid cell both occupy. */
+static int grid_pairs(trirec *recs, int n, int self, int *count, double *first_at, ff_ctx *ctx) {
+  int err = FF_OK;
+  int64_t *cellrec = NULL;
+  *count = 0;
+  if (n < 2) return FF_OK;
+  double lo[3], hi[3], sumlen = 0.0;
+  for (int i = 0; i < 3; i++) lo[i] = recs[0].lo[i], hi[i] = recs[0].hi[i];
+  for (int r = 0; r < n; r++) {
+    for (int i = 0; i < 3; i++) {
+      if (recs[r].lo[i] < lo[i]) lo[i] = recs[r].lo[i];
+      if (recs[r].hi[i] > hi[i]) hi[i] = recs[r].hi[i];
+    }
+    double d = 0.0;
+    for (int i = 0; i < 3; i++) d = fmax(d, recs[r].hi[i] - recs[r].lo[i]);
+    sumlen += d;
+  }
+  double cell = 2.0 * sumlen / n;
+  int dim[3];
+  for (int i = 0; i < 3; i++) {
+    double ext = hi[i] - lo[i];
+    if (cell <= 0.0) cell = 1.0;
+    dim[i] = (int)(ext / cell) + 1;
+    if (dim[i] > 200) dim[i] = 200;
+  }
+  double inv[3];
+  for (int i = 0; i < 3; i++) inv[i] = (hi[i] > lo[i]) ? dim[i] / (hi[i] - lo[i]) : 0.0;
+#define CELLIDX(r, i, side) \
+  ((int)fmin(dim[i] - 1, fmax(0.0, floor(((side ? recs[r].hi[i] : recs[r].lo[i]) - lo[i]) * inv[i]))))
+  size_t total = 0;
+  for (int r = 0; r < n; r++) {
+    size_t c = 1;
+    for (int i = 0; i < 3; i++) c *= (size_t)(CELLIDX(r, i, 1) - CELLIDX(r, i, 0) + 1);
+    total += c;
+  }
+  FF_CALLOC(ctx, cellrec, 2 * total);
+  size_t k = 0;
+  for (int r = 0; r < n; r++) {
+    int a[3], b[3];
+    for (int i = 0; i < 3; i++) a[i] = CELLIDX(r, i, 0), b[i] = CELLIDX(r, i, 1);
+    for (int z = a[2]; z <= b[2]; z++)
+      for (int y = a[1]; y <= b[1]; y++)
+        for (int x = a[0]; x <= b[0]; x++) {
+          cellrec[2 * k] = ((int64_t)z * dim[1] + y) * dim[0] + x;
+          cellrec[2 * k + 1] = r;
+          k++;
+        }
+  }
+  qsort(cellrec, total, 2 * sizeof(int64_t), cmp_pair64);
+  for (size_t s0 = 0; s0 < total;) {
+    size_t s1 = s0;
+    while (s1 < total && cellrec[2 * s1] == cellrec[2 * s0]) s1++;
+    int64_t cid = cellrec[2 * s0];
+    for (size_t i = s0; i < s1; i++)
+      for (size_t j = i + 1; j < s1; j++) {
+        const trirec *A = &recs[cellrec[2 * i + 1]], *B = &recs[cellrec[2 * j + 1]];
+        int ra = (int)cellrec[2 * i + 1], rb = (int)cellrec[2 * j + 1];
+        if (self ? (A->set != 0 || B->set != 0) : (A->set == B->set)) continue;
+        int overlap = 1;
+        for (int d = 0; d < 3; d++)
+          if (A->lo[d] > B->hi[d] || B->lo[d] > A->hi[d]) overlap = 0;
+        if (!overlap) continue;
+        /* visit in the first common cell only */
+        int c[3];
+        for (int d = 0; d < 3; d++) c[d] = CELLIDX(ra, d, 0) > CELLIDX(rb, d, 0) ? CELLIDX(ra, d, 0) : CELLIDX(rb, d, 0);
+        if (((int64_t)c[2] * dim[1] + c[1]) * dim[0] + c[0] != cid) continue;
+        if (self) {
+          int shared = 0;
+          for (int u = 0; u < 3; u++)
+            for (int w = 0; w < 3; w++) shared |= A->v[u] == B->v[w];
+          if (shared) continue;
+        }
+        double at[3];
+        if (tri_tri(A, B, at)) {
+          if (*count == 0 && first_at) memcpy(first_at, at, sizeof(at));
+          (*count)++;
+        }
+      }
+    s0 = s1;
+  }
+#undef CELLIDX
+cleanup:
+  free(cellrec);
+  return err;
+}
+
+static void fill_rec(trirec *r, const ff_surface *s, int t, int set) {
+  for (int k = 0; k < 3; k++) {
+    r->v[k] = s->tri[3 * t + k];
+    r->p[k] = s->x + 3 * r->v[k];
+  }
+  for (int i = 0; i < 3; i++) {
+    r->lo[i] = fmin(r->p[0][i], fmin(r->p[1][i], r->p[2][i]));
+    r->hi[i] = fmax(r->p[0][i], fmax(r->p[1][i], r->p[2][i]));
+  }
+  r->set = set;
+}
+
+/* ---- topology ---- */
+
+static int uf_find(int *p, int a) {
+  while (p[a] != a) a = p[a] = p[p[a]];
+  return a;
+}
+static void uf_union(int *p, int a, int b) {
+  a = uf_find(p, a), b = uf_find(p, b);
+  if (a != b) p[a < b ? b : a] = a < b ? a : b;
+}
+
+static int cmp_edge(const void *a, const void *b) {
+  const int *x = a, *y = b;
+  for (int i = 0; i < 3; i++)
+    if (x[i] != y[i]) return x[i] < y[i] ? -1 : 1;
+  return 0;
+}
+
+static void centroid(const ff_surface *s, int t, double *c) {
+  for (int i = 0; i < 3; i++)
+    c[i] = (s->x[3 * s->tri[3 * t] + i] + s->x[3 * s->tri[3 * t + 1] + i] + s->x[3 * s->tri[3 * t + 2] + i]) / 3.0;
+}
+
+int ff_surface_check(const ff_surface *s, ff_surface_report *rep, ff_ctx *ctx) {
+  int err = FF_OK;
+  int *edge = NULL, *cpar = NULL, *tpar = NULL, *vroot = NULL;
+  trirec *recs = NULL;
+  memset(rep, 0, sizeof(*rep));
+  rep->nvert = s->nvert;
+  rep->ntri = s->ntri;
+  if (s->ntri == 0) return FF_OK;
+  int nt = s->ntri;
+  /* Directed edges as (min, max, 2*tri + dir) sorted: equal keys are the uses of one edge. */
+  FF_CALLOC(ctx, edge, 9 * (size_t)nt);
+  for (int t = 0; t < nt; t++)
+    for (int k = 0; k < 3; k++) {
+      int a = s->tri[3 * t + k], b = s->tri[3 * t + (k + 1) % 3];
+      int *e = edge + 3 * (3 * t + k);
+      e[0] = a < b ? a : b;
+      e[1] = a < b ? b : a;
+      e[2] = 2 * (3 * t + k) + (a < b ? 0 : 1);
+    }
+  qsort(edge, 3 * (size_t)nt, 3 * sizeof(int), cmp_edge);
+  FF_CALLOC(ctx, cpar, 3 * (size_t)nt); /* corners 3t+k */
+  FF_CALLOC(ctx, tpar, nt);
+  for (int i = 0; i < 3 * nt; i++) cpar[i] = i;
+  for (int t = 0; t < nt; t++) tpar[t] = t;
+  for (int i = 0; i < 3 * nt;) {
+    int j = i;
+    while (j < 3 * nt && edge[3 * j] == edge[3 * i] && edge[3 * j + 1] == edge[3 * i + 1]) j++;
+    int m = j - i;
+    double mid[3];
+    for (int d = 0; d < 3; d++) mid[d] = 0.5 * (s->x[3 * edge[3 * i] + d] + s->x[3 * edge[3 * i + 1] + d]);
+    if (edge[3 * i] == edge[3 * i + 1]) {
+      /* an edge from a vertex to itself: counted as a degenerate face below */
+    } else if (m == 1) {
+      if (rep->nboundary_edges++ == 0) memcpy(rep->boundary_at, mid, sizeof(mid));
+    } else if (m > 2) {
+      if (rep->nnonmanifold_edges++ == 0) memcpy(rep->nonmanifold_at, mid, sizeof(mid));
+    } else {
+      int h0 = edge[3 * i + 2], h1 = edge[3 * (i + 1) + 2];
+      if ((h0 & 1) == (h1 & 1)) {
+        if (rep->ninconsistent_edges++ == 0) memcpy(rep->inconsistent_at, mid, sizeof(mid));
+      }
+      int t0 = (h0 >> 1) / 3, k0 = (h0 >> 1) % 3, t1 = (h1 >> 1) / 3, k1 = (h1 >> 1) % 3;
+      uf_union(tpar, t0, t1);
+      /* join the corners of each end vertex across the edge (fan connectivity) */
+      for (int end = 0; end < 2; end++) {
+        int v = edge[3 * i + end], c0 = -1, c1 = -1;
+        for (int q = 0; q < 3; q++) {
+          if (s->tri[3 * t0 + q] == v) c0 = 3 * t0 + q;
+          if (s->tri[3 * t1 + q] == v) c1 = 3 * t1 + q;
+        }
+        (void)k0, (void)k1;
+        if (c0 >= 0 && c1 >= 0) uf_union(cpar, c0, c1);
+      }
+    }
+    i = j;
+  }
+  /* A vertex whose corners fall into several fans is a pinch point. */
+  FF_CALLOC(ctx, vroot, s->nvert);
+  for (int v = 0; v < s->nvert; v++) vroot[v] = -1;
+  for (int c = 0; c < 3 * nt; c++) {
+    int v = s->tri[c], r = uf_find(cpar, c);
+    if (vroot[v] == -1) vroot[v] = r;
+    else if (vroot[v] != r && vroot[v] >= 0) {
+      if (rep->nnonmanifold_verts++ == 0) memcpy(rep->nonmanifold_vert_at, s->x + 3 * v, 3 * sizeof(double));
+      vroot[v] = -2; /* count each vertex once */
+    }
+  }
+  for (int t = 0; t < nt; t++)
+    if (uf_find(tpar, t) == t) rep->ncomponents++;
+  /* Degenerate faces: repeated vertex, or area below 1e-10 of the squared longest edge. */
+  for (int t = 0; t < nt; t++) {
+    const int *tr = s->tri + 3 * t;
+    int bad = tr[0] == tr[1] || tr[1] == tr[2] || tr[0] == tr[2];
+    if (!bad) {
+      double lmax = 0.0;
+      for (int k = 0; k < 3; k++) {
+        double e[3];
+        for (int d = 0; d < 3; d++) e[d] = s->x[3 * tr[(k + 1) % 3] + d] - s->x[3 * tr[k] + d];
+        lmax = fmax(lmax, ffm_dot(e, e));
+      }
+      bad = tri_area(s->x, tr) <= 1e-10 * lmax;
+    }
+    if (bad && rep->ndegenerate++ == 0) centroid(s, t, rep->degenerate_at);
+  }
+  rep->volume = ff_surface_volume(s);
+  rep->area = ff_surface_area(s);
+  ff_surface_bbox(s, rep->bbox);
+  rep->reversed = rep->ninconsistent_edges == 0 && rep->nboundary_edges == 0 && rep->nnonmanifold_edges == 0 &&
+                  rep->volume < 0.0;
+  FF_CALLOC(ctx, recs, nt);
+  for (int t = 0; t < nt; t++) fill_rec(&recs[t], s, t, 0);
+  FF_TRY(grid_pairs(recs, nt, 1, &rep->nself_intersections, rep->self_intersection_at, ctx));
+cleanup:
+  free(edge);
+  free(cpar);
+  free(tpar);
+  free(vroot);
+  free(recs);
+  return err;
+}
+
+int ff_surface_validate(ff_surface *s, ff_surface_report *rep_out, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_surface_report rep;
+  const char *nm = s->name ? s->name : "surface";
+  FF_TRY(ff_surface_check(s, &rep, ctx));
+  if (rep_out) *rep_out = rep;
+  FF_CHECK(ctx, rep.ntri > 0, FF_ERR_INPUT, "%s: the surface has no triangles", nm);
+  FF_CHECK(ctx, rep.nboundary_edges == 0, FF_ERR_INPUT,
+           "%s: surface is not closed: %d boundary edges (edges of one triangle only), the first at (%.3f, %.3f, %.3f)",
+           nm, rep.nboundary_edges, rep.boundary_at[0], rep.boundary_at[1], rep.boundary_at[2]);
+  FF_CHECK(ctx, rep.nnonmanifold_edges == 0, FF_ERR_INPUT,
+           "%s: surface is not manifold: %d edges shared by more than two triangles, the first at (%.3f, %.3f, %.3f)",
+           nm, rep.nnonmanifold_edges, rep.nonmanifold_at[0], rep.nonmanifold_at[1], rep.nonmanifold_at[2]);
+  FF_CHECK(ctx, rep.nnonmanifold_verts == 0, FF_ERR_INPUT,
+           "%s: surface is not manifold: %d vertices where separate sheets touch, the first at (%.3f, %.3f, %.3f)", nm,
+           rep.nnonmanifold_verts, rep.nonmanifold_vert_at[0], rep.nonmanifold_vert_at[1], rep.nonmanifold_vert_at[2]);
+  FF_CHECK(ctx, rep.ndegenerate == 0, FF_ERR_INPUT,
+           "%s: %d degenerate triangles (repeated vertex or zero area), the first at (%.3f, %.3f, %.3f)", nm,
+           rep.ndegenerate, rep.degenerate_at[0], rep.degenerate_at[1], rep.degenerate_at[2]);
+  FF_CHECK(ctx, rep.ninconsistent_edges == 0, FF_ERR_INPUT,
+           "%s: inconsistently oriented triangles: %d edges are traversed in the same direction by both their "
+           "triangles, the first at (%.3f, %.3f, %.3f)",
+           nm, rep.ninconsistent_edges, rep.inconsistent_at[0], rep.inconsistent_at[1], rep.inconsistent_at[2]);
+  FF_CHECK(ctx, rep.nself_intersections == 0, FF_ERR_INPUT,
+           "%s: surface intersects itself: %d crossing triangle pairs, the first at (%.3f, %.3f, %.3f)", nm,
+           rep.nself_intersections, rep.self_intersection_at[0], rep.self_intersection_at[1],
+           rep.self_intersection_at[2]);
+  if (rep.reversed) {
+    ff_surface_flip(s);
+    if (rep_out) rep_out->volume = -rep.volume;
+    ff_log(ctx, FF_LOG_INFO, "%s: all triangles faced inward; flipped", nm);
+  }
+  FF_CHECK(ctx, fabs(rep.volume) > 0.0, FF_ERR_INPUT, "%s: the surface encloses no volume", nm);
+cleanup:
+  return err;
+}
+
+int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_report *rep, ff_ctx *ctx) {
+  int err = FF_OK;
+  trirec *recs = NULL;
+  memset(rep, 0, sizeof(*rep));
+  double ba[6], bb[6], lo[3], hi[3];
+  ff_surface_bbox(a, ba);
+  ff_surface_bbox(b, bb);
+  for (int i = 0; i < 3; i++) {
+    lo[i] = fmax(ba[i], bb[i]);
+    hi[i] = fmin(ba[3 + i], bb[3 + i]);
+    if (lo[i] > hi[i]) return FF_OK; /* disjoint boxes */
+  }
+  for (int pass = 0; pass < 2; pass++) {
+    const ff_surface *p = pass ? b : a, *q = pass ? a : b;
+    for (int v = 0; v < p->nvert; v++) {
+      const double *x = p->x + 3 * v;
+      if (x[0] < lo[0] || x[1] < lo[1] || x[2] < lo[2] || x[0] > hi[0] || x[1] > hi[1] || x[2] > hi[2]) continue;
+      if (ff_surface_winding(q, x) != 0 && rep->nverts_inside++ == 0) memcpy(rep->vert_at, x, 3 * sizeof(double));
+    }
+  }
+  FF_CALLOC(ctx, recs, (size_t)a->ntri + b->ntri);
+  int n = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    const ff_surface *p = pass ? b : a;
+    for (int t = 0; t < p->ntri; t++) {
+      fill_rec(&recs[n], p, t, pass);
+      int in = 1;
+      for (int i = 0; i < 3; i++)
+        if (recs[n].lo[i] > hi[i] || recs[n].hi[i] < lo[i]) in = 0;
+      n += in;
+    }
+  }
+  FF_TRY(grid_pairs(recs, n, 0, &rep->ncrossing, rep->crossing_at, ctx));
+cleanup:
+  free(recs);
+  return err;
+}
+
+int ff_surfaces_validate(int n, ff_surface *s, ff_ctx *ctx) {
+  int err = FF_OK;
+  for (int i = 0; i < n; i++) FF_TRY(ff_surface_validate(&s[i], NULL, ctx));
+  for (int i = 0; i < n; i++)
+    for (int j = i + 1; j < n; j++) {
+      ff_overlap_report o;
+      FF_TRY(ff_surface_overlap(&s[i], &s[j], &o, ctx));
+      const char *ni = s[i].name ? s[i].name : "surface", *nj = s[j].name ? s[j].name : "surface";
+      FF_CHECK(ctx, o.nverts_inside == 0 && o.ncrossing == 0, FF_ERR_INPUT,
+               "%s and %s overlap: %d vertices of one lie inside the other (the first at (%.3f, %.3f, %.3f)) and %d "
+               "triangle pairs cross (the first at (%.3f, %.3f, %.3f))",
+               ni, nj, o.nverts_inside, o.vert_at[0], o.vert_at[1], o.vert_at[2], o.ncrossing, o.crossing_at[0],
+               o.crossing_at[1], o.crossing_at[2]);
+    }
+cleanup:
+  return err;
+}

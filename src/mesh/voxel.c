@@ -1,0 +1,803 @@
+/* The voxel hex8 mesher: bones by voxel-centre inclusion, bones kept one voxel apart, cartilage
+ * in the joint space of each articulation, the plantar fat pad down to the ground plane, then
+ * one hex8 per voxel (smoothed in smooth.c, graded in quality.c). See docs/mesher.md.
+ *
+ * Every stage is deterministic: parallel loops only write their own voxels or columns, and
+ * every choice (which bone keeps a contested voxel, which component survives) is made by a
+ * fixed rule on counts and indices, never by thread order. */
+#include "footfe/mesh.h"
+#include "mesh/mesh_internal.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+void ff_mesh_opts_default(ff_mesh_opts *o) {
+  memset(o, 0, sizeof(*o));
+  o->h = FF_MESH_DEFAULT_H;
+  o->z_ground = 0.0;
+  o->cartilage_slack = -1.0; /* = h */
+  o->cartilage_max_gap = 8.0;
+  o->fatpad_margin = 4.0;
+  o->smooth_iters = 6;
+  o->smooth_lambda = 0.5;
+  o->smooth_mu = -0.53;
+  o->min_scaled_jacobian = 0.3;
+  o->keep_fragments = 0;
+  o->check_surfaces = 1;
+}
+
+void ff_hexmesh_init(ff_hexmesh *m) { memset(m, 0, sizeof(*m)); }
+
+void ff_hexmesh_free(ff_hexmesh *m) {
+  if (!m) return;
+  free(m->x);
+  free(m->x0);
+  free(m->node_flags);
+  free(m->node_bone);
+  free(m->hex);
+  free(m->tissue);
+  free(m->owner);
+  free(m->ijk);
+  ff_hexmesh_stats *s = &m->stats;
+  free(s->nhex_bone);
+  free(s->nhex_art);
+  free(s->bone_volume_surface);
+  free(s->bone_volume_voxel);
+  free(s->bone_demoted);
+  free(s->bone_fragments);
+  free(s->bone_components);
+  free(s->art_gap_vox);
+  free(s->art_components);
+  memset(m, 0, sizeof(*m));
+}
+
+/* The working grid. */
+typedef struct {
+  int n[3];
+  double o[3], h;
+  size_t nvox;
+  int *lab;
+} grid;
+
+static inline size_t vid(const grid *g, int i, int j, int k) { return ((size_t)k * g->n[1] + j) * g->n[0] + i; }
+
+static const char *bone_name(const ff_mesh_input *in, int b) {
+  if (in->bone_name && in->bone_name[b]) return in->bone_name[b];
+  if (in->bone[b].name) return in->bone[b].name;
+  return "bone";
+}
+
+/* ---- voxelisation: per grid column along x, the signed crossings of the exact ray ---- */
+
+typedef struct {
+  double x;
+  int s;
+} crossing;
+
+static int cmp_crossing(const void *a, const void *b) {
+  const crossing *p = a, *q = b;
+  if (p->x != q->x) return p->x < q->x ? -1 : 1;
+  return (p->s > q->s) - (p->s < q->s);
+}
+
+static int voxelise_bone(grid *g, const ff_surface *s, int b, int *noverlap, ff_ctx *ctx) {
+  int err = FF_OK;
+  int *cnt = NULL;
+  size_t *start = NULL;
+  crossing *cr = NULL;
+  double bb[6];
+  ff_surface_bbox(s, bb);
+  int lo[3], hi[3];
+  for (int d = 0; d < 3; d++) {
+    lo[d] = (int)floor((bb[d] - g->o[d]) / g->h - 0.5);
+    hi[d] = (int)ceil((bb[3 + d] - g->o[d]) / g->h - 0.5);
+    if (lo[d] < 0) lo[d] = 0;
+    if (hi[d] > g->n[d] - 1) hi[d] = g->n[d] - 1;
+    if (lo[d] > hi[d]) return FF_OK;
+  }
+  int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
+  size_t ncol = (size_t)nj * nk;
+  FF_CALLOC(ctx, cnt, ncol);
+  FF_CALLOC(ctx, start, ncol + 1);
+  /* Two passes over the triangles: count, then fill the crossings of each column. */
+  for (int pass = 0; pass < 2; pass++) {
+    if (pass == 1) {
+      for (size_t c = 0; c < ncol; c++) start[c + 1] = start[c] + cnt[c], cnt[c] = 0;
+      FF_CALLOC(ctx, cr, start[ncol]);
+    }
+    for (int t = 0; t < s->ntri; t++) {
+      const double *p0 = s->x + 3 * s->tri[3 * t], *p1 = s->x + 3 * s->tri[3 * t + 1], *p2 = s->x + 3 * s->tri[3 * t + 2];
+      double ylo = fmin(p0[1], fmin(p1[1], p2[1])), yhi = fmax(p0[1], fmax(p1[1], p2[1]));
+      double zlo = fmin(p0[2], fmin(p1[2], p2[2])), zhi = fmax(p0[2], fmax(p1[2], p2[2]));
+      int j0 = (int)floor((ylo - g->o[1]) / g->h - 0.5), j1 = (int)ceil((yhi - g->o[1]) / g->h - 0.5);
+      int k0 = (int)floor((zlo - g->o[2]) / g->h - 0.5), k1 = (int)ceil((zhi - g->o[2]) / g->h - 0.5);
+      if (j0 < lo[1]) j0 = lo[1];
+      if (k0 < lo[2]) k0 = lo[2];
+      if (j1 > hi[1]) j1 = hi[1];
+      if (k1 > hi[2]) k1 = hi[2];
+      for (int k = k0; k <= k1; k++)
+        for (int j = j0; j <= j1; j++) {
+          double u = g->o[1] + (j + 0.5) * g->h, v = g->o[2] + (k + 0.5) * g->h, xc;
+          int sg = ffm_ray_cross(p0, p1, p2, u, v, &xc);
+          if (!sg) continue;
+          size_t c = (size_t)(k - lo[2]) * nj + (j - lo[1]);
+          if (pass == 1) cr[start[c] + cnt[c]] = (crossing){xc, sg};
+          cnt[c]++;
+        }
+    }
+  }
+  int nov = 0;
+#pragma omp parallel for schedule(static) reduction(+ : nov)
+  for (long c = 0; c < (long)ncol; c++) {
+    int j = lo[1] + (int)(c % nj), k = lo[2] + (int)(c / nj);
+    crossing *q = cr + start[c];
+    int m = (int)(start[c + 1] - start[c]);
+    if (m == 0) continue;
+    qsort(q, m, sizeof(*q), cmp_crossing);
+    /* winding(xc) = sum of the signs of crossings beyond xc = total - prefix */
+    int total = 0;
+    for (int r = 0; r < m; r++) total += q[r].s;
+    int r = 0, prefix = 0;
+    for (int i = lo[0]; i <= hi[0]; i++) {
+      double xc = g->o[0] + (i + 0.5) * g->h;
+      while (r < m && q[r].x <= xc) prefix += q[r++].s;
+      if (total - prefix > 0) {
+        size_t v = vid(g, i, j, k);
+        if (g->lab[v] == FFM_EMPTY) g->lab[v] = b;
+        else nov++;
+      }
+    }
+  }
+  *noverlap += nov;
+cleanup:
+  free(cnt);
+  free(start);
+  free(cr);
+  return err;
+}
+
+/* ---- connected components of equal labels (6-connectivity) ---- */
+
+/* comp[v] = component id (-1 for voxels not accepted by want()); size[] of each. Components are
+ * numbered in scan order, so the numbering is deterministic. */
+static int label_components(const grid *g, const int *lab, int want_lo, int want_hi, int *comp, int **size_out,
+                            int *ncomp_out, ff_ctx *ctx) {
+  int err = FF_OK;
+  size_t *queue = NULL;
+  int *size = NULL, cap = 64, nc = 0;
+  FF_CALLOC(ctx, queue, g->nvox);
+  FF_CALLOC(ctx, size, cap);
+  for (size_t v = 0; v < g->nvox; v++) comp[v] = -1;
+  for (size_t v0 = 0; v0 < g->nvox; v0++) {
+    int l = lab[v0];
+    if (l < want_lo || l > want_hi || comp[v0] >= 0) continue;
+    if (nc == cap) {
+      int *ns = realloc(size, 2 * (size_t)cap * sizeof(int));
+      FF_CHECK(ctx, ns != NULL, FF_ERR_MEMORY, "out of memory (components)");
+      size = ns;
+      cap *= 2;
+    }
+    size_t qh = 0, qt = 0;
+    queue[qt++] = v0;
+    comp[v0] = nc;
+    while (qh < qt) {
+      size_t v = queue[qh++];
+      int i = (int)(v % g->n[0]), j = (int)((v / g->n[0]) % g->n[1]), k = (int)(v / ((size_t)g->n[0] * g->n[1]));
+      const int nb[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+      for (int f = 0; f < 6; f++) {
+        int a = i + nb[f][0], b = j + nb[f][1], c = k + nb[f][2];
+        if (a < 0 || b < 0 || c < 0 || a >= g->n[0] || b >= g->n[1] || c >= g->n[2]) continue;
+        size_t w = vid(g, a, b, c);
+        if (comp[w] < 0 && lab[w] == l) {
+          comp[w] = nc;
+          queue[qt++] = w;
+        }
+      }
+    }
+    size[nc++] = (int)qt;
+  }
+  *size_out = size;
+  size = NULL;
+  *ncomp_out = nc;
+cleanup:
+  free(queue);
+  free(size);
+  return err;
+}
+
+/* ---- separation: bones of different index never share a node ---- */
+
+static int separate_bones(grid *g, int nbone, int *demoted, ff_ctx *ctx) {
+  int err = FF_OK;
+  unsigned char *mark = NULL;
+  long *count = NULL;
+  FF_CALLOC(ctx, mark, g->nvox);
+  FF_CALLOC(ctx, count, nbone);
+  for (size_t v = 0; v < g->nvox; v++)
+    if (g->lab[v] >= 0 && g->lab[v] < nbone) count[g->lab[v]]++;
+  /* Of two touching voxels the one of the larger bone (more voxels; ties: higher index) is
+   * emptied: it loses the smaller fraction of its volume, and thin bones stay whole. */
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < g->n[2]; k++)
+    for (int j = 0; j < g->n[1]; j++)
+      for (int i = 0; i < g->n[0]; i++) {
+        size_t v = vid(g, i, j, (int)k);
+        int a = g->lab[v];
+        if (a < 0 || a >= nbone) continue;
+        for (int dk = -1; dk <= 1 && !mark[v]; dk++)
+          for (int dj = -1; dj <= 1 && !mark[v]; dj++)
+            for (int di = -1; di <= 1 && !mark[v]; di++) {
+              int x = i + di, y = j + dj, z = (int)k + dk;
+              if (x < 0 || y < 0 || z < 0 || x >= g->n[0] || y >= g->n[1] || z >= g->n[2]) continue;
+              int b = g->lab[vid(g, x, y, z)];
+              if (b < 0 || b >= nbone || b == a) continue;
+              int donor = (count[a] > count[b] || (count[a] == count[b] && a > b)) ? a : b;
+              if (donor == a) mark[v] = 1;
+            }
+      }
+  for (size_t v = 0; v < g->nvox; v++)
+    if (mark[v]) {
+      demoted[g->lab[v]]++;
+      g->lab[v] = FFM_EMPTY;
+    }
+cleanup:
+  free(mark);
+  free(count);
+  return err;
+}
+
+/* ---- Euclidean distance transform (Felzenszwalb & Huttenlocher 2012), squared, voxel units ---- */
+
+#define EDT_INF 1e20
+
+static void edt_1d(const double *f, int n, double *d, int *v, double *z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -EDT_INF;
+  z[1] = EDT_INF;
+  for (int q = 1; q < n; q++) {
+    double s;
+    for (;;) {
+      int p = v[k];
+      s = ((f[q] + (double)q * q) - (f[p] + (double)p * p)) / (2.0 * q - 2.0 * p);
+      if (s <= z[k] && k > 0) k--;
+      else break;
+    }
+    if (s <= z[k]) { /* k == 0 and the new parabola dominates from -inf */
+      v[0] = q;
+      z[0] = -EDT_INF;
+      z[1] = EDT_INF;
+      continue;
+    }
+    k++;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = EDT_INF;
+  }
+  k = 0;
+  for (int q = 0; q < n; q++) {
+    while (z[k + 1] < q) k++;
+    d[q] = (double)(q - v[k]) * (q - v[k]) + f[v[k]];
+  }
+}
+
+/* In-place squared EDT of f (0 on sources, EDT_INF elsewhere) on an nx*ny*nz box. */
+static int edt_3d(double *f, const int n[3], ff_ctx *ctx) {
+  int err = FF_OK;
+  int nmax = n[0] > n[1] ? n[0] : n[1];
+  if (n[2] > nmax) nmax = n[2];
+  int fail = 0;
+  for (int axis = 0; axis < 3; axis++) {
+    int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    size_t str[3] = {1, (size_t)n[0], (size_t)n[0] * n[1]};
+    long nlines = (long)n[a1] * n[a2];
+#pragma omp parallel reduction(| : fail)
+    {
+      double *buf = malloc((size_t)nmax * 3 * sizeof(double) + sizeof(double));
+      int *v = malloc((size_t)nmax * sizeof(int));
+      if (!buf || !v) fail = 1;
+      else {
+#pragma omp for schedule(static)
+        for (long L = 0; L < nlines; L++) {
+          int p1 = (int)(L % n[a1]), p2 = (int)(L / n[a1]);
+          size_t base = p1 * str[a1] + p2 * str[a2];
+          double *fin = buf, *dout = buf + nmax, *z = buf + 2 * nmax;
+          for (int q = 0; q < n[axis]; q++) fin[q] = f[base + q * str[axis]];
+          edt_1d(fin, n[axis], dout, v, z);
+          for (int q = 0; q < n[axis]; q++) f[base + q * str[axis]] = dout[q];
+        }
+      }
+      free(buf);
+      free(v);
+    }
+  }
+  FF_CHECK(ctx, !fail, FF_ERR_MEMORY, "out of memory (distance transform)");
+cleanup:
+  return err;
+}
+
+/* ---- cartilage ---- */
+
+static void label_box(const grid *g, int l, int lo[3], int hi[3]) {
+  for (int d = 0; d < 3; d++) lo[d] = INT_MAX, hi[d] = -1;
+  for (int k = 0; k < g->n[2]; k++)
+    for (int j = 0; j < g->n[1]; j++)
+      for (int i = 0; i < g->n[0]; i++)
+        if (g->lab[vid(g, i, j, k)] == l) {
+          int c[3] = {i, j, k};
+          for (int d = 0; d < 3; d++) {
+            if (c[d] < lo[d]) lo[d] = c[d];
+            if (c[d] > hi[d]) hi[d] = c[d];
+          }
+        }
+}
+
+static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int a, const int (*blo)[3],
+                     const int (*bhi)[3], int *gap_out, ff_ctx *ctx) {
+  int err = FF_OK;
+  double *da = NULL, *db = NULL;
+  int *cand = NULL, *queue = NULL;
+  int p = in->art[2 * a], q = in->art[2 * a + 1], nb = in->nbone;
+  int R = (int)ceil(o->cartilage_max_gap / g->h) + 1;
+  int lo[3], hi[3], n[3];
+  for (int d = 0; d < 3; d++) {
+    lo[d] = (blo[p][d] < blo[q][d] ? blo[p][d] : blo[q][d]) - R;
+    hi[d] = (bhi[p][d] > bhi[q][d] ? bhi[p][d] : bhi[q][d]) + R;
+    if (lo[d] < 0) lo[d] = 0;
+    if (hi[d] > g->n[d] - 1) hi[d] = g->n[d] - 1;
+    n[d] = hi[d] - lo[d] + 1;
+  }
+  size_t nb_box = (size_t)n[0] * n[1] * n[2];
+  FF_CALLOC(ctx, da, nb_box);
+  FF_CALLOC(ctx, db, nb_box);
+  FF_CALLOC(ctx, cand, nb_box);
+  FF_CALLOC(ctx, queue, nb_box);
+#define BID(i, j, k) (((size_t)(k) * n[1] + (j)) * n[0] + (i))
+  for (int k = 0; k < n[2]; k++)
+    for (int j = 0; j < n[1]; j++)
+      for (int i = 0; i < n[0]; i++) {
+        int l = g->lab[vid(g, lo[0] + i, lo[1] + j, lo[2] + k)];
+        da[BID(i, j, k)] = l == p ? 0.0 : EDT_INF;
+        db[BID(i, j, k)] = l == q ? 0.0 : EDT_INF;
+      }
+  FF_TRY(edt_3d(da, n, ctx));
+  FF_TRY(edt_3d(db, n, ctx));
+  /* Candidates: empty voxels within max_gap of both bones and not touching a third bone. */
+  double maxg = o->cartilage_max_gap / g->h, gmin = EDT_INF;
+  for (int k = 0; k < n[2]; k++)
+    for (int j = 0; j < n[1]; j++)
+      for (int i = 0; i < n[0]; i++) {
+        size_t b = BID(i, j, k);
+        cand[b] = 0;
+        int gi = lo[0] + i, gj = lo[1] + j, gk = lo[2] + k;
+        if (g->lab[vid(g, gi, gj, gk)] != FFM_EMPTY) continue;
+        double sa = sqrt(da[b]), sb = sqrt(db[b]);
+        if (sa > maxg || sb > maxg) continue;
+        int third = 0;
+        for (int dk = -1; dk <= 1 && !third; dk++)
+          for (int dj = -1; dj <= 1 && !third; dj++)
+            for (int di = -1; di <= 1 && !third; di++) {
+              int x = gi + di, y = gj + dj, z = gk + dk;
+              if (x < 0 || y < 0 || z < 0 || x >= g->n[0] || y >= g->n[1] || z >= g->n[2]) continue;
+              int l = g->lab[vid(g, x, y, z)];
+              if (l >= 0 && l < nb && l != p && l != q) third = 1;
+            }
+        if (third) continue;
+        cand[b] = 1;
+        da[b] = sa;
+        db[b] = sb;
+        if (sa + sb < gmin) gmin = sa + sb;
+      }
+  FF_CHECK(ctx, gmin < EDT_INF, FF_ERR_INPUT,
+           "articulation %d (%s - %s): no free voxel lies within cartilage_max_gap = %g mm of both bones at h = %g mm "
+           "(are the bones that far apart?)",
+           a, bone_name(in, p), bone_name(in, q), o->cartilage_max_gap, g->h);
+  *gap_out = (int)lround(gmin) - 1;
+  double slack = (o->cartilage_slack >= 0.0 ? o->cartilage_slack : g->h) / g->h;
+  /* The layer: candidates with d_a + d_b <= narrowest gap + slack, i.e. the lens of the joint
+   * space around its narrowest part. Keep the largest face-connected piece that touches both
+   * bones by a face; widen the slack a voxel at a time if none does. */
+  int best_seed = -1;
+  for (double T = gmin + slack; T <= 2.0 * maxg + 1e-9 && best_seed < 0; T += 1.0) {
+    for (size_t b = 0; b < nb_box; b++)
+      if (cand[b]) cand[b] = (da[b] + db[b] <= T + 1e-9) ? 1 : 2; /* 1 in, 2 candidate but out */
+    int best = 0, id = 3;
+    for (size_t b0 = 0; b0 < nb_box; b0++) {
+      if (cand[b0] != 1) continue;
+      size_t qh = 0, qt = 0;
+      queue[qt++] = (int)b0;
+      cand[b0] = id;
+      int tp = 0, tq = 0;
+      while (qh < qt) {
+        size_t b = (size_t)queue[qh++];
+        int i = (int)(b % n[0]), j = (int)((b / n[0]) % n[1]), k = (int)(b / ((size_t)n[0] * n[1]));
+        const int nbh[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+        for (int f = 0; f < 6; f++) {
+          int x = i + nbh[f][0], y = j + nbh[f][1], z = k + nbh[f][2];
+          int gx = lo[0] + x, gy = lo[1] + y, gz = lo[2] + z;
+          if (gx < 0 || gy < 0 || gz < 0 || gx >= g->n[0] || gy >= g->n[1] || gz >= g->n[2]) continue;
+          int l = g->lab[vid(g, gx, gy, gz)];
+          if (l == p) tp = 1;
+          if (l == q) tq = 1;
+          if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) continue;
+          size_t w = BID(x, y, z);
+          if (cand[w] == 1) {
+            cand[w] = id;
+            queue[qt++] = (int)w;
+          }
+        }
+      }
+      if (tp && tq && (int)qt > best) {
+        best = (int)qt;
+        best_seed = id;
+      }
+      id++;
+    }
+    if (best_seed < 0)
+      for (size_t b = 0; b < nb_box; b++)
+        if (cand[b]) cand[b] = 1;
+  }
+  FF_CHECK(ctx, best_seed >= 0, FF_ERR_INPUT,
+           "articulation %d (%s - %s): no connected cartilage layer touches both bones (narrowest joint space %.1f mm "
+           "at h = %g mm)",
+           a, bone_name(in, p), bone_name(in, q), (gmin - 1.0) * g->h, g->h);
+  for (int k = 0; k < n[2]; k++)
+    for (int j = 0; j < n[1]; j++)
+      for (int i = 0; i < n[0]; i++)
+        if (cand[BID(i, j, k)] == best_seed) g->lab[vid(g, lo[0] + i, lo[1] + j, lo[2] + k)] = nb + a;
+#undef BID
+cleanup:
+  free(da);
+  free(db);
+  free(cand);
+  free(queue);
+  return err;
+}
+
+/* ---- fat pad ---- */
+
+static int fat_pad(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int kground, ff_ctx *ctx) {
+  int err = FF_OK;
+  int nx = g->n[0], ny = g->n[1];
+  int *kmin = NULL, *top = NULL, *padtop = NULL;
+  FF_CALLOC(ctx, kmin, (size_t)nx * ny);
+  FF_CALLOC(ctx, top, (size_t)nx * ny);
+  FF_CALLOC(ctx, padtop, (size_t)nx * ny);
+  for (int c = 0; c < nx * ny; c++) kmin[c] = INT_MAX, top[c] = INT_MAX;
+  for (int j = 0; j < ny; j++)
+    for (int i = 0; i < nx; i++)
+      for (int k = 0; k < g->n[2]; k++)
+        if (g->lab[vid(g, i, j, k)] != FFM_EMPTY) {
+          kmin[j * nx + i] = k;
+          break;
+        }
+  /* Footprint: columns holding a voxel of a listed part; the pad reaches up to the lowest
+   * solid voxel of the column. */
+  for (int f = 0; f < in->nfat; f++) {
+    int b = in->fat[f].bone;
+    double bb[6];
+    ff_surface_bbox(&in->bone[b], bb);
+    double x0 = bb[0] + in->fat[f].from * (bb[3] - bb[0]), x1 = bb[0] + in->fat[f].to * (bb[3] - bb[0]);
+    for (int j = 0; j < ny; j++)
+      for (int i = 0; i < nx; i++) {
+        double xc = g->o[0] + (i + 0.5) * g->h;
+        if (xc < x0 || xc > x1) continue;
+        for (int k = 0; k < g->n[2]; k++)
+          if (g->lab[vid(g, i, j, k)] == b) {
+            top[j * nx + i] = kmin[j * nx + i];
+            break;
+          }
+      }
+  }
+  /* Dilate sideways by the margin: a column near the footprint takes the lowest top within reach. */
+  double R = o->fatpad_margin / g->h;
+  int r = (int)floor(R);
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < ny; j++)
+    for (int i = 0; i < nx; i++) {
+      int t = INT_MAX;
+      for (int dj = -r; dj <= r; dj++)
+        for (int di = -r; di <= r; di++) {
+          int x = i + di, y = j + dj;
+          if (x < 0 || y < 0 || x >= nx || y >= ny || (double)(di * di + dj * dj) > R * R + 1e-9) continue;
+          if (top[y * nx + x] < t) t = top[y * nx + x];
+        }
+      padtop[j * nx + i] = t < kmin[j * nx + i] ? t : kmin[j * nx + i];
+    }
+  int lfat = in->nbone + in->nart;
+  for (int j = 0; j < ny; j++)
+    for (int i = 0; i < nx; i++) {
+      int t = padtop[j * nx + i];
+      if (t == INT_MAX) continue;
+      for (int k = kground; k < t; k++) g->lab[vid(g, i, j, k)] = lfat;
+    }
+cleanup:
+  free(kmin);
+  free(top);
+  free(padtop);
+  return err;
+}
+
+/* ---- the driver ---- */
+
+static int alloc_stats(ff_hexmesh *m, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_hexmesh_stats *s = &m->stats;
+  FF_CALLOC(ctx, s->nhex_bone, m->nbone);
+  FF_CALLOC(ctx, s->nhex_art, m->nart);
+  FF_CALLOC(ctx, s->bone_volume_surface, m->nbone);
+  FF_CALLOC(ctx, s->bone_volume_voxel, m->nbone);
+  FF_CALLOC(ctx, s->bone_demoted, m->nbone);
+  FF_CALLOC(ctx, s->bone_fragments, m->nbone);
+  FF_CALLOC(ctx, s->bone_components, m->nbone);
+  FF_CALLOC(ctx, s->art_gap_vox, m->nart);
+  FF_CALLOC(ctx, s->art_components, m->nart);
+cleanup:
+  return err;
+}
+
+int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexmesh *out, ff_ctx *ctx) {
+  int err = FF_OK;
+  double t_start = ff_wtime(), t;
+  ff_mesh_opts o;
+  grid g;
+  memset(&g, 0, sizeof(g));
+  int *comp = NULL, *csize = NULL, *node_of = NULL, (*blo)[3] = NULL, (*bhi)[3] = NULL;
+  ff_hexmesh m;
+  ff_hexmesh_init(&m);
+  ff_hexmesh_init(out);
+  if (opts) o = *opts;
+  else ff_mesh_opts_default(&o);
+  FF_CHECK(ctx, in && in->nbone > 0 && in->bone, FF_ERR_INPUT, "mesher: no bone surfaces given");
+  FF_CHECK(ctx, o.h > 0.0, FF_ERR_INPUT, "mesher: resolution h must be positive (got %g)", o.h);
+  FF_CHECK(ctx, o.cartilage_max_gap > 0.0 && o.fatpad_margin >= 0.0 && o.smooth_iters >= 0, FF_ERR_INPUT,
+           "mesher: cartilage_max_gap > 0, fatpad_margin >= 0 and smooth_iters >= 0 required");
+  int nb = in->nbone, na = in->nart;
+  for (int a = 0; a < na; a++) {
+    int p = in->art[2 * a], q = in->art[2 * a + 1];
+    FF_CHECK(ctx, p >= 0 && p < nb && q >= 0 && q < nb && p != q, FF_ERR_INPUT,
+             "articulation %d: bone indices (%d, %d) must be two different bones of 0..%d", a, p, q, nb - 1);
+  }
+  for (int f = 0; f < in->nfat; f++)
+    FF_CHECK(ctx, in->fat[f].bone >= 0 && in->fat[f].bone < nb && in->fat[f].from <= in->fat[f].to, FF_ERR_INPUT,
+             "fat-pad part %d: bone %d must be in 0..%d and from <= to", f, in->fat[f].bone, nb - 1);
+  m.nbone = nb;
+  m.nart = na;
+  m.h = o.h;
+  FF_TRY(alloc_stats(&m, ctx));
+  for (int b = 0; b < nb; b++) {
+    const ff_surface *s = &in->bone[b];
+    FF_CHECK(ctx, s->ntri > 0, FF_ERR_INPUT, "bone %d (%s): empty surface", b, bone_name(in, b));
+    if (o.check_surfaces) {
+      ff_surface_report r;
+      FF_TRY(ff_surface_check(s, &r, ctx));
+      FF_CHECK(ctx, r.nboundary_edges == 0 && r.nnonmanifold_edges == 0, FF_ERR_INPUT,
+               "bone %d (%s): surface is not closed (%d boundary and %d non-manifold edges, first at (%.3f, %.3f, "
+               "%.3f)); it cannot be voxelised",
+               b, bone_name(in, b), r.nboundary_edges, r.nnonmanifold_edges,
+               r.nboundary_edges ? r.boundary_at[0] : r.nonmanifold_at[0],
+               r.nboundary_edges ? r.boundary_at[1] : r.nonmanifold_at[1],
+               r.nboundary_edges ? r.boundary_at[2] : r.nonmanifold_at[2]);
+      FF_CHECK(ctx, r.ninconsistent_edges == 0 && r.volume > 0.0, FF_ERR_INPUT,
+               "bone %d (%s): surface is not consistently outward (%d inconsistent edges, signed volume %.6g mm^3); "
+               "run ff_surface_validate first",
+               b, bone_name(in, b), r.ninconsistent_edges, r.volume);
+    }
+    m.stats.bone_volume_surface[b] = ff_surface_volume(s);
+  }
+  /* Grid: the bones' box with room for cartilage and the pad, x and y corners on multiples of
+   * h, a z plane on the ground. */
+  double lo[3], hi[3];
+  for (int b = 0; b < nb; b++) {
+    double bb[6];
+    ff_surface_bbox(&in->bone[b], bb);
+    for (int d = 0; d < 3; d++) {
+      if (b == 0 || bb[d] < lo[d]) lo[d] = bb[d];
+      if (b == 0 || bb[3 + d] > hi[d]) hi[d] = bb[3 + d];
+    }
+  }
+  double pad = o.fatpad_margin + 2.0 * o.h;
+  g.h = o.h;
+  for (int d = 0; d < 2; d++) {
+    g.o[d] = floor((lo[d] - pad) / o.h) * o.h;
+    g.n[d] = (int)ceil((hi[d] + pad - g.o[d]) / o.h);
+  }
+  double zlo = fmin(lo[2] - 2.0 * o.h, o.z_ground);
+  g.o[2] = o.z_ground - ceil((o.z_ground - zlo) / o.h) * o.h;
+  g.n[2] = (int)ceil((hi[2] + 2.0 * o.h - g.o[2]) / o.h);
+  int kground = (int)lround((o.z_ground - g.o[2]) / o.h);
+  g.nvox = (size_t)g.n[0] * g.n[1] * g.n[2];
+  FF_CHECK(ctx, g.nvox < (size_t)INT_MAX / 2, FF_ERR_INPUT,
+           "mesher: h = %g mm gives %d x %d x %d voxels; too fine for this geometry", o.h, g.n[0], g.n[1], g.n[2]);
+  FF_CALLOC(ctx, g.lab, g.nvox);
+  for (size_t v = 0; v < g.nvox; v++) g.lab[v] = FFM_EMPTY;
+  for (int d = 0; d < 3; d++) m.origin[d] = g.o[d], m.dims[d] = g.n[d];
+
+  /* 1. bones */
+  t = ff_wtime();
+  for (int b = 0; b < nb; b++) FF_TRY(voxelise_bone(&g, &in->bone[b], b, &m.stats.noverlap_voxels, ctx));
+  for (size_t v = 0; v < g.nvox; v++)
+    if (g.lab[v] >= 0) m.stats.bone_volume_voxel[g.lab[v]] += o.h * o.h * o.h;
+  FF_TRY(separate_bones(&g, nb, m.stats.bone_demoted, ctx));
+  /* every bone one piece: drop what is not in its largest component */
+  FF_CALLOC(ctx, comp, g.nvox);
+  int ncomp = 0;
+  FF_TRY(label_components(&g, g.lab, 0, nb - 1, comp, &csize, &ncomp, ctx));
+  {
+    int *best = NULL;
+    FF_CALLOC(ctx, best, nb);
+    for (int b = 0; b < nb; b++) best[b] = -1;
+    /* the first voxel of each component tells its bone */
+    int *cbone = NULL;
+    cbone = calloc((size_t)ncomp + 1, sizeof(int));
+    if (!cbone) {
+      free(best);
+      FF_RAISE(ctx, FF_ERR_MEMORY, "out of memory (components)");
+    }
+    for (int c = 0; c < ncomp; c++) cbone[c] = -1;
+    for (size_t v = 0; v < g.nvox; v++)
+      if (comp[v] >= 0 && cbone[comp[v]] < 0) cbone[comp[v]] = g.lab[v];
+    for (int c = 0; c < ncomp; c++) {
+      int b = cbone[c];
+      m.stats.bone_fragments[b]++;
+      if (best[b] < 0 || csize[c] > csize[best[b]]) best[b] = c;
+    }
+    int missing = -1;
+    for (int b = 0; b < nb; b++)
+      if (best[b] < 0 && missing < 0) missing = b;
+    if (!o.keep_fragments)
+      for (size_t v = 0; v < g.nvox; v++)
+        if (comp[v] >= 0 && comp[v] != best[g.lab[v]]) g.lab[v] = FFM_EMPTY;
+    free(best);
+    free(cbone);
+    FF_CHECK(ctx, missing < 0, FF_ERR_INPUT,
+             "bone %d (%s): no voxel centre lies inside it at h = %g mm (thinner than the resolution, or hidden by "
+             "overlapping bones); use a smaller h",
+             missing, bone_name(in, missing), o.h);
+  }
+  m.stats.time_voxelise = ff_wtime() - t;
+
+  /* 2. cartilage */
+  t = ff_wtime();
+  FF_CALLOC(ctx, blo, nb);
+  FF_CALLOC(ctx, bhi, nb);
+  for (int b = 0; b < nb; b++) label_box(&g, b, blo[b], bhi[b]);
+  for (int a = 0; a < na; a++) FF_TRY(cartilage(&g, in, &o, a, (const int(*)[3])blo, (const int(*)[3])bhi,
+                                                &m.stats.art_gap_vox[a], ctx));
+  m.stats.time_cartilage = ff_wtime() - t;
+
+  /* 3. fat pad */
+  t = ff_wtime();
+  if (in->nfat > 0) FF_TRY(fat_pad(&g, in, &o, kground, ctx));
+  m.stats.time_fatpad = ff_wtime() - t;
+
+  /* 4. hexes and nodes */
+  t = ff_wtime();
+  int cx = g.n[0] + 1, cy = g.n[1] + 1, cz = g.n[2] + 1;
+  size_t ncorner = (size_t)cx * cy * cz;
+  FF_CALLOC(ctx, node_of, ncorner);
+  for (size_t c = 0; c < ncorner; c++) node_of[c] = -1;
+  int nhex = 0;
+  for (size_t v = 0; v < g.nvox; v++)
+    if (g.lab[v] != FFM_EMPTY) nhex++;
+  FF_CHECK(ctx, nhex > 0, FF_ERR_INPUT, "mesher: no element at h = %g mm", o.h);
+#define CID(i, j, k) (((size_t)(k) * cy + (j)) * cx + (i))
+  for (int k = 0; k < g.n[2]; k++)
+    for (int j = 0; j < g.n[1]; j++)
+      for (int i = 0; i < g.n[0]; i++)
+        if (g.lab[vid(&g, i, j, k)] != FFM_EMPTY)
+          for (int c = 0; c < 8; c++) node_of[CID(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2))] = 0;
+  int nn = 0;
+  for (size_t c = 0; c < ncorner; c++)
+    if (node_of[c] == 0) node_of[c] = nn++;
+  m.nnode = nn;
+  m.nhex = nhex;
+  FF_CALLOC(ctx, m.x, 3 * (size_t)nn);
+  FF_CALLOC(ctx, m.x0, 3 * (size_t)nn);
+  FF_CALLOC(ctx, m.node_flags, nn);
+  FF_CALLOC(ctx, m.node_bone, nn);
+  FF_CALLOC(ctx, m.hex, 8 * (size_t)nhex);
+  FF_CALLOC(ctx, m.tissue, nhex);
+  FF_CALLOC(ctx, m.owner, nhex);
+  FF_CALLOC(ctx, m.ijk, 3 * (size_t)nhex);
+  for (int k = 0; k < cz; k++)
+    for (int j = 0; j < cy; j++)
+      for (int i = 0; i < cx; i++) {
+        int n = node_of[CID(i, j, k)];
+        if (n < 0) continue;
+        m.x0[3 * n] = g.o[0] + i * o.h;
+        m.x0[3 * n + 1] = g.o[1] + j * o.h;
+        m.x0[3 * n + 2] = g.o[2] + k * o.h;
+        m.node_bone[n] = -1;
+        /* flags from the labels of the 8 voxels around the corner */
+        int labs[8], nl = 0, empty = 0, bone = 0, fat = 0;
+        for (int c = 0; c < 8; c++) {
+          int x = i - 1 + (c & 1), y = j - 1 + ((c >> 1) & 1), z = k - 1 + (c >> 2);
+          int l = (x < 0 || y < 0 || z < 0 || x >= g.n[0] || y >= g.n[1] || z >= g.n[2]) ? FFM_EMPTY
+                                                                                           : g.lab[vid(&g, x, y, z)];
+          if (l == FFM_EMPTY) empty = 1;
+          else if (l < nb) bone = 1;
+          else if (l == nb + na) fat = 1;
+          int seen = 0;
+          for (int q = 0; q < nl; q++) seen |= labs[q] == l;
+          if (!seen) labs[nl++] = l;
+        }
+        unsigned fl = 0;
+        int nsolid = nl - empty;
+        if (empty) fl |= FF_NODE_SKIN;
+        if (nsolid >= 2) fl |= FF_NODE_INTERFACE;
+        if (bone && nl >= 2) fl |= FF_NODE_BONE_SURFACE;
+        if (fat && k == kground) fl |= FF_NODE_GROUND;
+        m.node_flags[n] = fl;
+      }
+  {
+    static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                     {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}; /* C3D8 order */
+    int e = 0;
+    for (int k = 0; k < g.n[2]; k++)
+      for (int j = 0; j < g.n[1]; j++)
+        for (int i = 0; i < g.n[0]; i++) {
+          int l = g.lab[vid(&g, i, j, k)];
+          if (l == FFM_EMPTY) continue;
+          for (int c = 0; c < 8; c++) m.hex[8 * e + c] = node_of[CID(i + corner[c][0], j + corner[c][1], k + corner[c][2])];
+          m.ijk[3 * e] = i, m.ijk[3 * e + 1] = j, m.ijk[3 * e + 2] = k;
+          if (l < nb) {
+            m.tissue[e] = FF_TISSUE_BONE, m.owner[e] = l;
+            for (int c = 0; c < 8; c++) m.node_bone[m.hex[8 * e + c]] = l;
+          } else if (l < nb + na) {
+            m.tissue[e] = FF_TISSUE_CARTILAGE, m.owner[e] = l - nb;
+          } else {
+            m.tissue[e] = FF_TISSUE_FAT_PAD, m.owner[e] = -1;
+          }
+          e++;
+        }
+  }
+#undef CID
+  memcpy(m.x, m.x0, 3 * (size_t)nn * sizeof(double));
+  m.stats.time_extract = ff_wtime() - t;
+
+  /* 5. smoothing */
+  t = ff_wtime();
+  FF_TRY(ffm_smooth(&m, g.lab, node_of, &o, kground, ctx));
+  m.stats.time_smooth = ff_wtime() - t;
+
+  /* 6. quality */
+  FF_TRY(ff_hexmesh_quality(&m, ctx));
+  m.stats.time_total = ff_wtime() - t_start;
+  m.stats.peak_rss = ff_peak_rss();
+  *out = m;
+  ff_hexmesh_init(&m);
+cleanup:
+  ff_hexmesh_free(&m);
+  free(g.lab);
+  free(comp);
+  free(csize);
+  free(node_of);
+  free(blo);
+  free(bhi);
+  return err;
+}
+
+int ff_hexmesh_to_model(const ff_hexmesh *m, ff_model *md, ff_ctx *ctx) {
+  int err = FF_OK;
+  FF_CALLOC(ctx, md->x, 3 * (size_t)m->nnode);
+  FF_CALLOC(ctx, md->node_id, m->nnode);
+  FF_CALLOC(ctx, md->hex, 8 * (size_t)m->nhex);
+  FF_CALLOC(ctx, md->hex_id, m->nhex);
+  FF_CALLOC(ctx, md->hex_mat, m->nhex);
+  FF_CALLOC(ctx, md->hex_form, m->nhex);
+  memcpy(md->x, m->x, 3 * (size_t)m->nnode * sizeof(double));
+  memcpy(md->hex, m->hex, 8 * (size_t)m->nhex * sizeof(int));
+  for (int n = 0; n < m->nnode; n++) md->node_id[n] = n + 1;
+  for (int e = 0; e < m->nhex; e++) md->hex_id[e] = e + 1, md->hex_mat[e] = -1, md->hex_form[e] = FF_HEX_DEFAULT;
+  md->nnode = m->nnode;
+  md->nhex = m->nhex;
+cleanup:
+  return err;
+}
