@@ -1,0 +1,104 @@
+/* Cartilage and fat pad on two spheres (radius 10 mm, 2 mm apart, 5 mm above the ground) at the
+ * default h: the articulation gives one connected cartilage layer that shares a face with each
+ * bone; no two bones share a face or even a node; every bone is one piece and the whole is one
+ * body; the fat pad reaches the ground plane, its ground nodes stay exactly on z = 0 after
+ * smoothing, and it is bonded to the bone by faces; no element is inverted. Also: an
+ * articulation between far-apart bones is FF_ERR_INPUT naming it.
+ * ctest-label: verification */
+#include "footfe/mesh.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define FAIL(...) do { fprintf(stderr, "test_mesh_cartilage: " __VA_ARGS__); fprintf(stderr, "\n"); return 1; } while (0)
+
+static int elem_at(const ff_hexmesh *m, const int *vox, int i, int j, int k) {
+  if (i < 0 || j < 0 || k < 0 || i >= m->dims[0] || j >= m->dims[1] || k >= m->dims[2]) return -1;
+  return vox[((size_t)k * m->dims[1] + j) * m->dims[0] + i];
+}
+
+int main(void) {
+  ff_ctx ctx;
+  ff_ctx_init(&ctx);
+  ff_surface b[2];
+  const double c1[3] = {0, 0, 15}, c2[3] = {22, 0, 15};
+  if (ff_surface_make_sphere(&b[0], c1, 10, 4, &ctx) || ff_surface_make_sphere(&b[1], c2, 10, 4, &ctx))
+    FAIL("%s", ctx.err_msg);
+  const int art[2] = {0, 1};
+  const ff_fatpad_part fp[2] = {{0, 0.0, 1.0}, {1, 0.5, 1.0}};
+  const char *names[2] = {"talus", "navicular"};
+  ff_mesh_input in = {.nbone = 2, .bone = b, .bone_name = names, .nart = 1, .art = art, .nfat = 2, .fat = fp};
+  ff_mesh_opts o;
+  ff_mesh_opts_default(&o);
+  ff_hexmesh m;
+  if (ff_hexmesh_build(&in, &o, &m, &ctx)) FAIL("build: %s", ctx.err_msg);
+  const ff_hexmesh_stats *s = &m.stats;
+  if (s->nhex_art[0] <= 0 || s->art_components[0] != 1)
+    FAIL("cartilage: %d elements in %d components", s->nhex_art[0], s->art_components[0]);
+  if (s->bone_components[0] != 1 || s->bone_components[1] != 1 || s->nbody_components != 1)
+    FAIL("components: bones %d %d, body %d", s->bone_components[0], s->bone_components[1], s->nbody_components);
+  if (s->nsj_negative || s->min_scaled_jacobian <= 0.0) FAIL("inverted elements (min SJ %g)", s->min_scaled_jacobian);
+  if (s->nhex_tissue[FF_TISSUE_FAT_PAD] <= 0) FAIL("no fat pad");
+
+  size_t nvox = (size_t)m.dims[0] * m.dims[1] * m.dims[2];
+  int *vox = malloc(nvox * sizeof(int)), *nbone = malloc((size_t)m.nnode * sizeof(int));
+  for (size_t v = 0; v < nvox; v++) vox[v] = -1;
+  for (int e = 0; e < m.nhex; e++) vox[((size_t)m.ijk[3 * e + 2] * m.dims[1] + m.ijk[3 * e + 1]) * m.dims[0] + m.ijk[3 * e]] = e;
+  /* no node shared by two bones; node_bone agrees */
+  for (int n = 0; n < m.nnode; n++) nbone[n] = -1;
+  for (int e = 0; e < m.nhex; e++) {
+    if (m.tissue[e] != FF_TISSUE_BONE) continue;
+    for (int c = 0; c < 8; c++) {
+      int n = m.hex[8 * e + c];
+      if (nbone[n] >= 0 && nbone[n] != m.owner[e]) FAIL("node %d is shared by bones %d and %d", n, nbone[n], m.owner[e]);
+      nbone[n] = m.owner[e];
+    }
+  }
+  for (int n = 0; n < m.nnode; n++)
+    if (nbone[n] != m.node_bone[n]) FAIL("node_bone[%d] = %d, expected %d", n, m.node_bone[n], nbone[n]);
+  /* faces: cartilage against both bones, fat pad against bone, never bone against bone */
+  int cart_touch[2] = {0, 0}, fat_bone = 0;
+  for (int e = 0; e < m.nhex; e++) {
+    const int f6[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+    for (int f = 0; f < 6; f++) {
+      int w = elem_at(&m, vox, m.ijk[3 * e] + f6[f][0], m.ijk[3 * e + 1] + f6[f][1], m.ijk[3 * e + 2] + f6[f][2]);
+      if (w < 0) continue;
+      if (m.tissue[e] == FF_TISSUE_BONE && m.tissue[w] == FF_TISSUE_BONE && m.owner[e] != m.owner[w])
+        FAIL("bones %d and %d share a face", m.owner[e], m.owner[w]);
+      if (m.tissue[e] == FF_TISSUE_CARTILAGE && m.tissue[w] == FF_TISSUE_BONE) cart_touch[m.owner[w]] = 1;
+      if (m.tissue[e] == FF_TISSUE_FAT_PAD && m.tissue[w] == FF_TISSUE_BONE) fat_bone = 1;
+    }
+  }
+  if (!cart_touch[0] || !cart_touch[1]) FAIL("cartilage does not share a face with both bones (%d %d)", cart_touch[0], cart_touch[1]);
+  if (!fat_bone) FAIL("fat pad not bonded to a bone");
+  /* ground */
+  int nground = 0;
+  double zmin = 1e30;
+  for (int n = 0; n < m.nnode; n++) {
+    if (m.x[3 * n + 2] < zmin) zmin = m.x[3 * n + 2];
+    if (m.node_flags[n] & FF_NODE_GROUND) {
+      nground++;
+      if (m.x[3 * n + 2] != 0.0) FAIL("ground node %d moved to z = %g", n, m.x[3 * n + 2]);
+    }
+  }
+  if (nground == 0 || zmin != 0.0) FAIL("%d ground nodes, lowest z %g", nground, zmin);
+  for (int e = 0; e < m.nhex; e++)
+    if (m.tissue[e] == FF_TISSUE_FAT_PAD && m.owner[e] != -1) FAIL("fat-pad owner %d", m.owner[e]);
+  free(vox);
+  free(nbone);
+  ff_hexmesh_free(&m);
+
+  /* far apart: an error naming the articulation */
+  ff_surface_free(&b[1]);
+  const double c3[3] = {40, 0, 15};
+  ff_surface_make_sphere(&b[1], c3, 10, 3, &ctx);
+  in.nfat = 0;
+  ff_error_clear(&ctx);
+  int rc = ff_hexmesh_build(&in, &o, &m, &ctx);
+  if (rc != FF_ERR_INPUT || !strstr(ctx.err_msg, "articulation 0 (talus - navicular)"))
+    FAIL("far-apart articulation: rc %d, %s", rc, ctx.err_msg);
+  ff_surface_free(&b[0]);
+  ff_surface_free(&b[1]);
+  return 0;
+}

@@ -1,0 +1,81 @@
+/* Voxel volume: a sphere of radius 15 mm (a foot-sized bone) at the default h = 2 mm and at
+ * h = 1.25 mm is within 3 % and 1.5 % of the exact volume of the (level-5) icosphere; an
+ * off-grid box gets exactly the number of voxel centres inside it on each axis (so its volume
+ * error is bounded by sum_i h/L_i). The mesh has no inverted element after smoothing, reports
+ * a positive minimum scaled Jacobian, and is one bone in one piece.
+ * ctest-label: verification */
+#include "footfe/mesh.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define FAIL(...) do { fprintf(stderr, "test_mesh_voxel_volume: " __VA_ARGS__); fprintf(stderr, "\n"); return 1; } while (0)
+
+static int check_mesh(const ff_hexmesh *m, const char *what) {
+  if (m->stats.nsj_negative != 0) FAIL("%s: %d inverted elements", what, m->stats.nsj_negative);
+  if (!(m->stats.min_scaled_jacobian > 0.0 && m->stats.min_scaled_jacobian <= 1.0))
+    FAIL("%s: min scaled Jacobian %g", what, m->stats.min_scaled_jacobian);
+  for (int e = 0; e < m->nhex; e++)
+    if (ff_hex_min_scaled_jacobian(m->x, m->hex + 8 * e) < m->stats.min_scaled_jacobian - 1e-12)
+      FAIL("%s: element %d below the reported minimum", what, e);
+  for (int b = 0; b < m->nbone; b++)
+    if (m->stats.bone_components[b] != 1) FAIL("%s: bone %d in %d pieces", what, b, m->stats.bone_components[b]);
+  if (m->stats.nbody_components != 1) FAIL("%s: %d bodies", what, m->stats.nbody_components);
+  if (m->stats.smooth_moved <= 0) FAIL("%s: smoothing moved nothing", what);
+  return 0;
+}
+
+int main(void) {
+  ff_ctx ctx;
+  ff_ctx_init(&ctx);
+  const double c[3] = {40.3, -7.1, 25.6};
+  ff_surface s;
+  if (ff_surface_make_sphere(&s, c, 15.0, 5, &ctx)) FAIL("%s", ctx.err_msg);
+  double vex = ff_surface_volume(&s);
+  const double hs[2] = {FF_MESH_DEFAULT_H, 1.25}, tol[2] = {0.03, 0.015};
+  for (int i = 0; i < 2; i++) {
+    ff_mesh_input in = {.nbone = 1, .bone = &s};
+    ff_mesh_opts o;
+    ff_mesh_opts_default(&o);
+    o.h = hs[i];
+    ff_hexmesh m;
+    if (ff_hexmesh_build(&in, &o, &m, &ctx)) FAIL("sphere h=%g: %s", hs[i], ctx.err_msg);
+    double v = m.nhex * o.h * o.h * o.h;
+    if (fabs(v - vex) > tol[i] * vex) FAIL("sphere h=%g: voxel volume %g, exact %g (tolerance %g %%)", o.h, v, vex, 100 * tol[i]);
+    if (fabs(m.stats.bone_volume_voxel[0] - v) > 1e-9 * v) FAIL("sphere: reported voxel volume %g", m.stats.bone_volume_voxel[0]);
+    if (check_mesh(&m, "sphere")) return 1;
+    ff_hexmesh_free(&m);
+  }
+  ff_surface_free(&s);
+  /* off-grid box */
+  {
+    const double lo[3] = {1.3, -4.7, 7.9}, hi[3] = {31.1, 18.2, 27.4};
+    if (ff_surface_make_box(&s, lo, hi, &ctx)) FAIL("%s", ctx.err_msg);
+    ff_mesh_input in = {.nbone = 1, .bone = &s};
+    ff_mesh_opts o;
+    ff_mesh_opts_default(&o);
+    ff_hexmesh m;
+    if (ff_hexmesh_build(&in, &o, &m, &ctx)) FAIL("box: %s", ctx.err_msg);
+    long expect = 1;
+    double bound = 0.0;
+    for (int d = 0; d < 3; d++) {
+      /* centres o + (i + 1/2) h strictly inside (lo, hi) */
+      long n = 0;
+      for (int i = 0; i < m.dims[d]; i++) {
+        double xc = m.origin[d] + (i + 0.5) * o.h;
+        n += xc > lo[d] && xc < hi[d];
+      }
+      expect *= n;
+      bound += o.h / (hi[d] - lo[d]);
+    }
+    if (m.nhex != expect) FAIL("box: %d voxels, expected %ld", m.nhex, expect);
+    double vex_box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    if (fabs(m.nhex * o.h * o.h * o.h - vex_box) > bound * vex_box) FAIL("box: volume beyond sum h/L");
+    /* a box's only staircase is none: smoothing keeps every element a cube up to its corners */
+    if (m.stats.nsj_negative) FAIL("box: inverted elements");
+    ff_hexmesh_free(&m);
+    ff_surface_free(&s);
+  }
+  return 0;
+}
