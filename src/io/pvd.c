@@ -34,7 +34,8 @@ int ff_pvd_write(const char *path, int n, const char *const *files, const double
   FF_TRY(ff_outfile_open(&of, path, ctx));
   FILE *fp = of.fp;
   fputs("<?xml version=\"1.0\"?>\n"
-        "<!-- Written by footfe " FF_VERSION ". timestep: total analysis time (s). Units: mm, N, MPa, s. -->\n"
+        "<!-- Written by footfe " FF_VERSION ". timestep: the time the writer was given for each data\n"
+        "     set (see docs/output.md). Units: mm, N, MPa, s. -->\n"
         "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n", fp);
   for (int i = 0; i < n; i++) {
     char t[40];

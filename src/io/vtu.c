@@ -18,7 +18,10 @@
 #include <zlib.h>
 
 enum { VTK_LINE = 3, VTK_HEXAHEDRON = 12 };
-enum { VTU_BLOCK = 32768, VTU_ZLEVEL = 6 };
+/* 32 KiB blocks as VTK's writer uses. zlib level 1: binary doubles barely compress at any level
+ * (level 6 saved 0.4 % on a 216k-hex result and took ~1.5x the time); zeros and integer arrays,
+ * which do compress, compress nearly as well at level 1. */
+enum { VTU_BLOCK = 32768, VTU_ZLEVEL = 1 };
 
 /* Scratch buffers for one writer call, reused across arrays. */
 typedef struct vtu_writer {
