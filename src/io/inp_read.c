@@ -670,7 +670,7 @@ static int card_element(reader *r) {
       int c = r->cap_hex, e = m->nhex;
       FF_TRY(grow(&m->hex_id, &r->cap_hex, e + 1, sizeof(int), r->ctx));
       if (r->cap_hex != c) {
-        int c2 = c;
+        int c2 = 8 * c; /* capacity in ints, not elements */
         FF_TRY(grow(&m->hex, &c2, 8 * r->cap_hex, sizeof(int), r->ctx));
         c2 = c;
         FF_TRY(grow(&m->hex_mat, &c2, r->cap_hex, sizeof(int), r->ctx));
@@ -692,7 +692,7 @@ static int card_element(reader *r) {
       if (conn[0] == conn[1]) RD_FAIL(r, r->fld[0].line, "*ELEMENT: T3D2 element %d has the same node at both ends", id);
       FF_TRY(grow(&m->rod_id, &r->cap_rod, e + 1, sizeof(int), r->ctx));
       if (r->cap_rod != c) {
-        int c2 = c;
+        int c2 = 2 * c; /* capacity in ints, not elements */
         FF_TRY(grow(&m->rod, &c2, 2 * r->cap_rod, sizeof(int), r->ctx));
         c2 = c;
         FF_TRY(grow(&m->rod_mat, &c2, r->cap_rod, sizeof(int), r->ctx));
@@ -1327,6 +1327,18 @@ cleanup:
   return err;
 }
 
+/* *FOOTFE STEP CONTROLS, ITERATIONS=n: Newton iterations per increment (default 25). */
+static int card_step_controls(reader *r) {
+  int err = FF_OK;
+  FF_TRY(require_step(r));
+  int n = -1;
+  FF_TRY(kw_int(r, "ITERATIONS", &n, 1));
+  if (n < 0) RD_FAIL(r, r->kw.line, "*FOOTFE STEP CONTROLS: expected parameter ITERATIONS=");
+  cur_step(r)->max_iter = n;
+cleanup:
+  return err;
+}
+
 /* ccx's .frd requests: footfe writes its own VTU, so the data lines are skipped, with a note. */
 static int card_skip(reader *r) {
   int err = FF_OK;
@@ -1445,6 +1457,8 @@ static int dispatch(reader *r) {
     FF_TRY(card_step(r));
   else if (strcmp(k, "STATIC") == 0)
     FF_TRY(card_static(r));
+  else if (strcmp(k, "FOOTFE STEP CONTROLS") == 0)
+    FF_TRY(card_step_controls(r));
   else if (strcmp(k, "NODE PRINT") == 0)
     FF_TRY(card_print(r, 0));
   else if (strcmp(k, "EL PRINT") == 0 || strcmp(k, "FOOTFE EL PRINT") == 0)
