@@ -1,6 +1,8 @@
 /* ff_vtu_write: a small model (2 hexes + 1 rod, result and extra fields) is written, read back
  * by VTK's own XML reader (tests/vtk_check.py under /usr/bin/python3) and compared value by value
- * against a JSON file of what was passed; the output must be byte-identical when written twice,
+ * against a JSON file of what was passed (binary round trip: values must be equal); also a
+ * model without result and one whose Points array is exactly 3 zlib blocks, and a 2-block
+ * (partial last block) extra field; the output must be byte-identical when written twice,
  * and a failed write must return FF_ERR_IO and leave no file.
  * ctest-label: unit */
 #define _POSIX_C_SOURCE 200809L
@@ -145,14 +147,36 @@ int main(void) {
              "\"values\": [0, 0, 1]}],\n \"exact_point_arrays\": true, \"exact_cell_arrays\": true}\n");
   if (fclose(f) != 0) TFAIL("cannot write %s", json0);
 
+  /* A model whose Points array is exactly 3 zlib blocks (4096 * 3 * 8 = 3 * 32768 bytes): the
+   * header's last-block size is then 0, meaning "full". One rod, no hexes. */
+  ff_model mb;
+  ff_model_init(&mb);
+  mb.nnode = 4096;
+  mb.x = calloc(3 * 4096, sizeof(double));
+  mb.node_id = calloc(4096, sizeof(int));
+  for (int i = 0; i < 3 * 4096; i++) mb.x[i] = 0.5 * i + 1.0 / (i + 1);
+  mb.nrod = 1;
+  mb.rod = calloc(2, sizeof(int));
+  mb.rod_mat = calloc(1, sizeof(int));
+  mb.rod[1] = 4095;
+  const char *vtub = "test_io_vtu_blocks.vtu", *jsonb = "test_io_vtu_blocks.json";
+  if (ff_vtu_write(vtub, &mb, NULL, NULL, 0, &ctx) != FF_OK) TFAIL("ff_vtu_write (blocks): %s", ctx.err_msg);
+  f = fopen(jsonb, "w");
+  if (!f) TFAIL("cannot write %s", jsonb);
+  fprintf(f, "{\"npoints\": 4096, \"ncells\": 1, \"types\": [3], \"connectivity\": [0, 4095],\n \"points\": ");
+  json_doubles(f, 3 * 4096, get_x, mb.x);
+  fprintf(f, ",\n \"point_arrays\": [], \"cell_arrays\": [{\"name\": \"material\", \"ncomp\": 1, \"int\": 1, \"values\": [0]}]}\n");
+  if (fclose(f) != 0) TFAIL("cannot write %s", jsonb);
+  ff_model_free(&mb);
+
   int rc = 0;
   const char *py = "/usr/bin/python3";
   if (access(py, X_OK) != 0) {
     fprintf(stderr, "skipped: %s not found, cannot read the VTU back with VTK\n", py);
     rc = 77;
   } else {
-    const char *pairs[2][2] = {{vtu, json}, {vtu0, json0}};
-    for (int i = 0; i < 2 && rc == 0; i++) {
+    const char *pairs[3][2] = {{vtu, json}, {vtu0, json0}, {vtub, jsonb}};
+    for (int i = 0; i < 3 && rc == 0; i++) {
       char cmd[1024];
       snprintf(cmd, sizeof(cmd), "%s %s/tests/vtk_check.py vtu %s %s", py, FF_SOURCE_DIR, pairs[i][0], pairs[i][1]);
       int st = system(cmd);
