@@ -2,9 +2,10 @@
  * and that CalculiX (ccx) runs for the laws it has (docs/deck.md).
  *
  * - Numbers: the shortest text that reads back to the same double, which fits CalculiX's
- *   20-character fields for almost every value; the rare value that needs more (17 digits and
- *   an exponent) is rounded to the most precise 20-character text (relative change < 1e-14) and
- *   the count of such values is logged as a warning.
+ *   20-character fields for almost every value; a value that needs more (17 digits, a sign and
+ *   an exponent) is rounded to the most precise 20-character text (15 or 16 significant digits,
+ *   relative change below 5e-15 for exponents of two digits) and the count of such values is
+ *   logged as a warning.
  * - Sections, hex formulations and rod shares are per element in the model but per element set
  *   in a deck: the writer covers each group of equal values with existing element sets that
  *   hold only that value, and adds a set FF_<WHAT>_<n> for the elements no set covers.
@@ -54,7 +55,7 @@ static int reads_back(const char *s, double x) {
  * exactly. Candidates: %g, %e and plain decimal notation, each with a compact exponent; the
  * forms without the leading zero of "0.x" only when nothing else fits a field. */
 static int best_at(double x, int p, char *out) {
-  char c[6][48];
+  char c[8][64];
   int nc = 0;
   /* Plain decimals first: on a tie in length "200" reads better than "2e2". */
   double ax = fabs(x);
@@ -65,11 +66,23 @@ static int best_at(double x, int p, char *out) {
   }
   snprintf(c[nc++], sizeof(c[0]), "%.*g", p, x);
   snprintf(c[nc++], sizeof(c[0]), "%.*e", p - 1, x);
-  for (int i = 0; i < 3 && i < nc; i++) compact_exponent(c[i]);
+  for (int i = 0; i < nc; i++) compact_exponent(c[i]);
   int nplain = nc;
   for (int i = 0; i < nplain; i++) {
     strcpy(c[nc], c[i]);
     strip_leading_zero(c[nc++]);
+  }
+  /* Integer mantissa, "-1.25e-7" -> "-125e-9": one character less than any form with a point. */
+  {
+    char m[40];
+    snprintf(m, sizeof(m), "%.*e", p - 1, x);
+    char *e = strchr(m, 'e'), *dot = strchr(m, '.');
+    if (e && dot) {
+      int ex = atoi(e + 1) - (int)(e - dot - 1);
+      *e = '\0';
+      memmove(dot, dot + 1, strlen(dot));
+      snprintf(c[nc++], sizeof(c[0]), "%se%d", m, ex);
+    }
   }
   int best = -1, exact = 0;
   size_t blen = 0;
@@ -94,7 +107,7 @@ static int best_at(double x, int p, char *out) {
 }
 
 int ff_inp_format_double(double x, char *buf) {
-  char s[40];
+  char s[64];
   for (int p = 1; p <= 17; p++)
     if (best_at(x, p, s)) {
       if (strlen(s) <= FF_INP_FIELD_WIDTH) {
@@ -105,7 +118,8 @@ int ff_inp_format_double(double x, char *buf) {
     }
   for (int p = 17; p >= 1; p--) {
     best_at(x, p, s);
-    if (strlen(s) <= FF_INP_FIELD_WIDTH) {
+    /* Rounding up may leave the range of double (DBL_MAX): take fewer digits then. */
+    if (strlen(s) <= FF_INP_FIELD_WIDTH && isfinite(strtod(s, NULL))) {
       strcpy(buf, s);
       return reads_back(s, x);
     }
