@@ -7,7 +7,8 @@
 
 Hexahedra are drawn as their outer surface, rods as lines, both coloured by the field (a cell
 or point array; multi-component arrays by magnitude unless --component is given) with one colour
-bar that names the field and its unit. --warp moves points by the given point vector times
+bar that names the field and its unit; cells where a standard field does not apply (stress on
+rods, axial force on hexes) are grey and outside the colour range. --warp moves points by the given point vector times
 --scale (default 1). Views use footfe's axes (x heel->toes, y medial, z up, right foot):
 medial looks from +y, lateral from -y, plantar from below, dorsal from above, iso from
 anterior-lateral-above. Exit code 0 on success, 1 on a bad file or field, 2 on usage errors.
@@ -39,6 +40,10 @@ UNITS = {
     "principal_stress": "MPa", "max_principal_strain": "-", "axial_force": "N",
     "material": "index", "rod_flags": "bits",
 }
+
+# Fields defined on one element kind only.
+HEX_ONLY = {"cauchy_stress", "von_mises", "principal_stress", "max_principal_strain"}
+ROD_ONLY = {"axial_force", "rod_flags"}
 
 # Camera direction (from the focal point towards the camera) and view-up per view.
 VIEWS = {
@@ -85,10 +90,26 @@ def main():
     if args.component >= ncomp:
         print(f"render_vtu.py: {args.field} has {ncomp} components", file=sys.stderr)
         return 1
-    comp = args.component if ncomp > 1 else 0
-    lo, hi = args.range if args.range else arr.GetRange(comp if ncomp == 1 or comp >= 0 else -1)
-    if hi <= lo:
-        hi = lo + (abs(lo) * 1e-6 if lo else 1.0)
+    comp = args.component if ncomp > 1 else 0  # -1: magnitude
+    # footfe writes 0 for "does not apply" (hex-only fields on rods, rod-only fields on hexes,
+    # docs/output.md); such cells are drawn grey and left out of the colour range.
+    applies = {VTK_HEXAHEDRON: args.field not in ROD_ONLY, VTK_LINE: args.field not in HEX_ONLY}
+    if not on_cells:
+        applies = {VTK_HEXAHEDRON: True, VTK_LINE: True}
+    if args.range:
+        lo, hi = args.range
+    elif on_cells:
+        vals = []
+        for c in range(grid.GetNumberOfCells()):
+            if applies.get(grid.GetCellType(c), True):
+                t = arr.GetTuple(c)
+                vals.append(t[comp] if comp >= 0 else sum(v * v for v in t) ** 0.5)
+        lo, hi = (min(vals), max(vals)) if vals else (0.0, 1.0)
+    else:
+        lo, hi = arr.GetRange(comp if comp >= 0 else -1)
+    if hi <= lo:  # a constant field: widen by 5 % so the colour bar stays readable
+        d = 0.05 * abs(lo) if lo else 1.0
+        lo, hi = lo - d, hi + d
 
     src = reader.GetOutputPort()
     if args.warp:
@@ -135,7 +156,7 @@ def main():
         mapper.SetInputConnection(port)
         mapper.SetLookupTable(lut)
         mapper.UseLookupTableScalarRangeOn()
-        mapper.ScalarVisibilityOn()
+        mapper.SetScalarVisibility(applies[cell_type])
         if on_cells:
             mapper.SetScalarModeToUseCellFieldData()
         else:
@@ -143,6 +164,9 @@ def main():
         mapper.SelectColorArray(args.field)
         actor = vtkActor()
         actor.SetMapper(mapper)
+        actor.GetProperty().SetColor(0.6, 0.6, 0.6)  # used where the field does not apply
+        actor.GetProperty().SetAmbient(0.25)
+        actor.GetProperty().SetDiffuse(0.8)
         if is_line:
             actor.GetProperty().SetLineWidth(3.0)
         else:
@@ -155,7 +179,9 @@ def main():
     # Two short lines so that long field names are not clipped by the bar's width.
     label = args.field
     if ncomp > 1:
-        label += f"[{comp}]" if comp >= 0 else " |.|"
+        # component names (s11.., x y z) are stored in footfe's files
+        cname = arr.GetComponentName(comp) if comp >= 0 else None
+        label += (f" {cname}" if cname else f" [{comp}]") if comp >= 0 else " |.|"
     if unit:
         label += f"\n({unit})"
     bar = vtkScalarBarActor()
