@@ -564,8 +564,7 @@ cleanup:
 
 static int require_model_data(reader *r) {
   int err = FF_OK;
-  if (r->in_step) RD_FAIL(r, r->kw.line, "*%s is model data; expected it before the first *STEP (or after *END STEP is not allowed either)", r->kw.name);
-  if (r->nsteps_seen) RD_FAIL(r, r->kw.line, "*%s is model data; expected it before the first *STEP", r->kw.name);
+  if (r->in_step || r->nsteps_seen) RD_FAIL(r, r->kw.line, "*%s is model data; expected it before the first *STEP", r->kw.name);
 cleanup:
   return err;
 }
@@ -999,6 +998,11 @@ static int card_footfe_law(reader *r, int rod) {
     }
   }
   int kwline = r->kw.line;
+  char list[512];
+  if (rod ? !ff_rod_find(name) : !ff_solid_find(name)) {
+    law_names(rod, list, sizeof(list));
+    RD_FAIL(r, kwline, "*%s: unknown %s law '%s'; expected one of: %s", r->kw.name, rod ? "rod" : "solid", name, list);
+  }
   ff_params p = {0};
   int line;
   FF_TRY(pairs(r, &p, &line));
