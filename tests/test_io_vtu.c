@@ -106,7 +106,8 @@ int main(void) {
   if (!f) TFAIL("cannot write %s", json);
   fprintf(f, "{\n  \"npoints\": %d, \"ncells\": %d,\n  \"types\": [12, 12, 3],\n  \"connectivity\": [", m.nnode, nc);
   for (int i = 0; i < 16; i++) fprintf(f, "%d,", m.hex[i]);
-  fprintf(f, "%d,%d],\n  \"points\": ", m.rod[0], m.rod[1]);
+  /* Both bricks are 10 x 8 x 6 mm, sheared: VTK must find +480 mm^3 each in the C3D8 order. */
+  fprintf(f, "%d,%d],\n  \"hex_volumes\": [480, 480],\n  \"points\": ", m.rod[0], m.rod[1]);
   json_doubles(f, 3 * (size_t)m.nnode, get_x, m.x);
   fprintf(f, ",\n  \"time\": %.17g,\n  \"field_strings\": {\"units\": [\"units: mm, N, MPa, s\"], "
              "\"material_names\": [\"bone\", \"ligament, plantar\"]},\n", r.time);

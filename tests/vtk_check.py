@@ -5,8 +5,8 @@
   vtk_check.py pvd FILE.pvd EXPECTED.json
 
 vtu: FILE.vtu is read with vtkXMLUnstructuredGridReader and compared with EXPECTED.json:
-  npoints, ncells, types (VTK cell types), connectivity (flat point ids, optional), points
-  (flat x y z), time (field data TimeValue, optional), field_strings {name: [strings]},
+  npoints, ncells, types (VTK cell types), connectivity (flat point ids, optional),
+  hex_volumes (VTK's volume of each hexahedron, optional, 1e-12 relative), points (flat x y z), time (field data TimeValue, optional), field_strings {name: [strings]},
   point_arrays / cell_arrays [{name, ncomp, int, values (flat)}]. The listed arrays must be the
   only ones present, in that order; values must match exactly (binary round trip) unless
   "rtol" is given.
@@ -24,6 +24,7 @@ import xml.etree.ElementTree as ET
 
 try:
     from vtkmodules.vtkCommonCore import vtkCommand
+    from vtkmodules.vtkFiltersVerdict import vtkMeshQuality
     from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader, vtkXMLGenericDataObjectReader
 except Exception as exc:  # any import failure means: cannot check here
     print(f"vtk_check.py: cannot import vtk ({exc}); skipped", file=sys.stderr)
@@ -113,6 +114,16 @@ def check_vtu(path, exp):
             ids = grid.GetCell(c).GetPointIds()
             conn += [ids.GetId(k) for k in range(ids.GetNumberOfIds())]
         compare_values("connectivity", conn, exp["connectivity"], 0.0)
+    if "hex_volumes" in exp:
+        # VTK's own volume of each hexahedron: positive only if the node order (Abaqus C3D8,
+        # written unchanged) is also a valid VTK_HEXAHEDRON order.
+        q = vtkMeshQuality()
+        q.SetInputData(grid)
+        q.SetHexQualityMeasureToVolume()
+        q.Update()
+        qa = q.GetOutput().GetCellData().GetArray("Quality")
+        vols = [qa.GetValue(c) for c in range(grid.GetNumberOfCells()) if grid.GetCellType(c) == 12]
+        compare_values("hex volumes", vols, exp["hex_volumes"], 1e-12)
     pts = grid.GetPoints()
     got = [] if pts is None else [pts.GetPoint(i)[k] for i in range(pts.GetNumberOfPoints()) for k in range(3)]
     compare_values("points", got, exp["points"], rtol)
