@@ -43,6 +43,7 @@ typedef struct ff_solver_options {
   double atol_force;    /* absolute residual in N (default 1e-9) */
   double tol_energy;    /* relative energy: |du . R| <= tol_energy * |du_0 . R_0| (default 1e-12) */
   int line_search;      /* 1: line search on (default); 0: full Newton steps */
+  double ls_tol;        /* line search when |du . R(u + du)| > ls_tol |du . R(u)| (default 0.9) */
   double grow;          /* increment growth after an easy increment (default 1.5) */
   int easy_iter;        /* an increment needing at most this many iterations is easy (default 5) */
   double cutback;       /* increment factor on failure (default 0.25) */

@@ -38,6 +38,7 @@ void ff_solver_options_default(ff_solver_options *o) {
   o->atol_force = 1e-9;
   o->tol_energy = 1e-10;
   o->line_search = 1;
+  o->ls_tol = 0.9;
   o->grow = 1.5;
   o->easy_iter = 5;
   o->cutback = 0.25;
@@ -186,39 +187,43 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       if (s->fixed[d]) s->du[d] = 0;
     if (!finite_vec(s->du, n)) return ATT_NAN;
 
-    /* Line search on s(eta) = du . R(u + eta du). */
-    double s0 = dot_free(s, s->du, s->R), eta = 1.0, eta_prev = 0.0, s_prev = s0;
-    int ok = 0, tries = 0;
+    /* Line search on s(eta) = du . R(u + eta du), the derivative of the potential along du, as
+     * a safeguard: from the second iteration on, a full step that increases the residual norm
+     * with |s(1)| > ls_tol |s(0)| moves eta to the zero of the linear interpolant of s (at most
+     * three times, eta in [0.1, 1]). The first iteration keeps the full step: it carries the
+     * load increment, and shortening it (a bending-dominated body has its energy minimum along
+     * the first direction at a small eta) only costs iterations. A trial state that inverts an
+     * element halves eta. Only the full step is assembled with the tangent; a shortened one
+     * gets its tangent afterwards. */
+    double s0 = dot_free(s, s->du, s->R), eta = 1.0, rprev = rnorm;
+    int ok = 0, tries = 0, have_K = 0;
     for (;;) {
       for (int d = 0; d < n; d++) s->utrial[d] = s->u[d] + eta * s->du[d];
-      rc = assemble(s, s->utrial, nlgeom, 1, NULL, NULL, &energy);
+      have_K = tries == 0;
+      rc = assemble(s, s->utrial, nlgeom, have_K, NULL, NULL, &energy);
       if (rc != FF_OK) {
-        /* The trial state inverts an element: back off along the direction. */
-        if (++tries > 8 || !o->line_search) break;
+        if (++tries > 8) break;
         eta *= 0.5;
         continue;
       }
       rnorm = residual(s, &fref);
       if (!isfinite(rnorm)) break;
       double s1 = dot_free(s, s->du, s->R);
-      if (!o->line_search || fabs(s1) <= 0.5 * fabs(s0) || tries >= 4 || s0 >= 0) {
+      int accept = !o->line_search || it == 1 || rnorm <= rprev || s0 >= 0 || fabs(s1) <= o->ls_tol * fabs(s0) || tries >= 3 ||
+                   (s1 * s0 > 0 && fabs(s1) > fabs(s0)); /* still descending faster: no extrapolation past 1 */
+      if (accept) {
         ok = 1;
         break;
       }
-      /* Secant (regula falsi) estimate of the zero of s(eta), kept within [0.1, 1]. */
-      double denom = s_prev - s1;
-      double next = denom != 0 ? eta - s1 * (eta - eta_prev) / (s1 - s_prev) : eta;
-      (void)denom;
-      eta_prev = eta;
-      s_prev = s1;
+      double next = eta * s0 / (s0 - s1);
       if (!(next >= 0.1)) next = 0.1;
       if (next > 1.0) next = 1.0;
-      if (fabs(next - eta) < 1e-3) {
-        ok = 1;
-        break;
-      }
       eta = next;
       tries++;
+    }
+    if (ok && !have_K) {
+      rc = assemble(s, s->utrial, nlgeom, 1, NULL, NULL, &energy);
+      if (rc != FF_OK) ok = 0;
     }
     if (!ok) {
       if (rc != FF_OK) {
@@ -254,7 +259,10 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
 }
 
 static int uf_find(int *parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]]; /* path halving */
+    x = parent[x];
+  }
   return x;
 }
 
