@@ -23,7 +23,7 @@ typedef struct {
   double lo[3], hi[3];
 } geo_mesh;
 
-static void geo_free(geo_mesh *m)
+static inline void geo_free(geo_mesh *m)
 {
   free(m->v);
   free(m->t);
@@ -32,7 +32,7 @@ static void geo_free(geo_mesh *m)
 
 /* Read an OBJ's vertices and triangular faces (f a b c, also a/b/c forms). Returns 0 on success;
  * on failure prints file and line. */
-static int geo_read_obj(const char *path, geo_mesh *m)
+static inline int geo_read_obj(const char *path, geo_mesh *m)
 {
   memset(m, 0, sizeof(*m));
   FILE *fp = fopen(path, "r");
@@ -98,9 +98,9 @@ static int geo_read_obj(const char *path, geo_mesh *m)
   return 0;
 }
 
-static void geo_sub(const double *a, const double *b, double *r) { r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2]; }
-static double geo_dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void geo_cross(const double *a, const double *b, double *r)
+static inline void geo_sub(const double *a, const double *b, double *r) { r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2]; }
+static inline double geo_dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline void geo_cross(const double *a, const double *b, double *r)
 {
   r[0] = a[1] * b[2] - a[2] * b[1];
   r[1] = a[2] * b[0] - a[0] * b[2];
@@ -108,7 +108,7 @@ static void geo_cross(const double *a, const double *b, double *r)
 }
 
 /* Enclosed volume by the divergence theorem (positive for outward orientation). */
-static double geo_volume(const geo_mesh *m)
+static inline double geo_volume(const geo_mesh *m)
 {
   double vol = 0;
   for (int t = 0; t < m->nt; t++) {
@@ -122,7 +122,7 @@ static double geo_volume(const geo_mesh *m)
 
 /* Principal axis of the surface (area-weighted covariance of triangle centroids), its extent
  * along that axis (the bone's length) and the centroid. Power iteration on the 3x3 matrix. */
-static double geo_principal(const geo_mesh *m, double axis[3], double cen[3])
+static inline double geo_principal(const geo_mesh *m, double axis[3], double cen[3])
 {
   double A = 0, c[3] = {0, 0, 0}, C[9] = {0};
   for (int t = 0; t < m->nt; t++) {
@@ -170,7 +170,7 @@ static double geo_principal(const geo_mesh *m, double axis[3], double cen[3])
 
 /* Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5);
  * returns the squared distance. */
-static double geo_pt_tri(const double *p, const double *a, const double *b, const double *c)
+static inline double geo_pt_tri(const double *p, const double *a, const double *b, const double *c)
 {
   double ab[3], ac[3], ap[3], bp[3], cp[3], q[3];
   geo_sub(b, a, ab);
@@ -215,7 +215,7 @@ typedef struct {
   int *start, *list;
 } geo_grid;
 
-static void geo_grid_build(const geo_mesh *m, double s, geo_grid *g)
+static inline void geo_grid_build(const geo_mesh *m, double s, geo_grid *g)
 {
   g->m = m;
   g->s = s;
@@ -258,14 +258,14 @@ static void geo_grid_build(const geo_mesh *m, double s, geo_grid *g)
   }
 }
 
-static void geo_grid_free(geo_grid *g)
+static inline void geo_grid_free(geo_grid *g)
 {
   free(g->start);
   free(g->list);
 }
 
 /* Distance from p to the mesh of g, searching only within rmax (returns rmax if farther). */
-static double geo_grid_dist(const geo_grid *g, const double *p, double rmax)
+static inline double geo_grid_dist(const geo_grid *g, const double *p, double rmax)
 {
   const geo_mesh *m = g->m;
   int lo[3], hi[3];
@@ -292,7 +292,7 @@ static double geo_grid_dist(const geo_grid *g, const double *p, double rmax)
 
 /* Smallest distance between two surfaces (vertex-to-triangle both ways), up to rmax; the
  * closest pair is returned in where (midpoint) when not NULL. */
-static double geo_mesh_dist(const geo_mesh *a, const geo_grid *ga, const geo_mesh *b, const geo_grid *gb,
+static inline double geo_mesh_dist(const geo_mesh *a, const geo_grid *ga, const geo_mesh *b, const geo_grid *gb,
                             double rmax, double where[3])
 {
   double best = rmax;
@@ -317,7 +317,7 @@ static double geo_mesh_dist(const geo_mesh *a, const geo_grid *ga, const geo_mes
 
 /* Winding number of mesh m around point p (solid angles, Van Oosterom & Strackee 1983):
  * ~1 inside a closed outward surface, ~0 outside. */
-static double geo_winding(const geo_mesh *m, const double *p)
+static inline double geo_winding(const geo_mesh *m, const double *p)
 {
   double w = 0;
   for (int t = 0; t < m->nt; t++) {
@@ -335,7 +335,7 @@ static double geo_winding(const geo_mesh *m, const double *p)
 }
 
 /* Directory of the meshes: argv[1] if given, else FF_SOURCE_DIR/meshes. */
-static const char *geo_mesh_dir(int argc, char **argv, char *buf, size_t n)
+static inline const char *geo_mesh_dir(int argc, char **argv, char *buf, size_t n)
 {
   if (argc > 1) return argv[1];
   const char *src = getenv("FF_SOURCE_DIR");
@@ -346,7 +346,7 @@ static const char *geo_mesh_dir(int argc, char **argv, char *buf, size_t n)
   return buf;
 }
 
-static int geo_read_all(const char *dir, geo_mesh *meshes)
+static inline int geo_read_all(const char *dir, geo_mesh *meshes)
 {
   char path[4200];
   for (int i = 0; i < GEO_NBONE; i++) {
