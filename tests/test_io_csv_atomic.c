@@ -1,11 +1,15 @@
 /* ff_outfile_* (the atomic writing every writer uses): a commit makes the file appear complete
  * under its name; an abort, a file that cannot be opened (missing directory), a full disk
  * (/dev/full swapped in as the stream) and a failed rename all return FF_ERR_IO (or nothing, for
- * abort), leave no temporary file and leave an existing target untouched.
+ * abort), leave no temporary file and leave an existing target untouched. Then every writer
+ * (VTU, nodes.csv, PVD) runs into a file-size limit (RLIMIT_FSIZE, a full disk as the process
+ * sees it) and must fail the same way.
  * ctest-label: unit */
 #define _POSIX_C_SOURCE 200809L
 #include "test_io_vtu_common.h"
 
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -113,6 +117,46 @@ int main(void) {
   if (ff_csv_write_elements(bad, &m, NULL, &ctx) != FF_ERR_IO) TFAIL("ff_csv_write_elements into a missing directory");
   ff_error_clear(&ctx);
   if (exists(bad)) TFAIL("%s exists", bad);
+
+  /* Every writer on a "full disk": RLIMIT_FSIZE makes writes past 1 KiB fail (EFBIG; SIGXFSZ
+   * ignored), partway through the data as on a disk that fills up. Each must report FF_ERR_IO
+   * and leave neither the target nor its temporary file. */
+  ff_result r;
+  fixture_result(&m, &r, &ctx);
+  static double wide[13 * 400];
+  ff_field big = {"big", 0, 400, 0, wide}; /* makes the VTU well over the limit */
+  struct rlimit old_lim, lim;
+  signal(SIGXFSZ, SIG_IGN);
+  if (getrlimit(RLIMIT_FSIZE, &old_lim) == 0) {
+    lim = old_lim;
+    lim.rlim_cur = 1024;
+    if (setrlimit(RLIMIT_FSIZE, &lim) == 0) {
+      const char *names[4] = {"test_io_csv_atomic_full.vtu", "test_io_csv_atomic_full_nodes.csv",
+                              "test_io_csv_atomic_full_el.csv", "test_io_csv_atomic_full.pvd"};
+      const char *files[64];
+      double times[64];
+      for (int i = 0; i < 64; i++) files[i] = "a_rather_long_file_name_for_a_series_member_0000.vtu", times[i] = i;
+      int rc[4];
+      for (int i = 0; i < 4; i++) remove(names[i]); /* from an earlier run: a failure keeps them */
+      rc[0] = ff_vtu_write(names[0], &m, &r, &big, 1, &ctx);
+      ff_error_clear(&ctx);
+      rc[1] = ff_csv_write_nodes(names[1], &m, &r, &ctx);
+      ff_error_clear(&ctx);
+      rc[2] = ff_csv_write_elements(names[2], &m, &r, &ctx);
+      ff_error_clear(&ctx);
+      rc[3] = ff_pvd_write(names[3], 64, files, times, &ctx);
+      ff_error_clear(&ctx);
+      setrlimit(RLIMIT_FSIZE, &old_lim);
+      for (int i = 0; i < 4; i++) {
+        if (i == 2) continue; /* elements.csv of the fixture is below 1 KiB and may succeed */
+        if (rc[i] != FF_ERR_IO) TFAIL("%s on a full disk: %d, expected FF_ERR_IO", names[i], rc[i]);
+        snprintf(tmp, sizeof(tmp), "%s.tmp-%ld", names[i], (long)getpid());
+        if (exists(names[i]) || exists(tmp)) TFAIL("%s (or its temporary) exists after a failed write", names[i]);
+      }
+    }
+  }
+  signal(SIGXFSZ, SIG_DFL);
+  ff_result_free(&r);
   ff_model_free(&m);
   return 0;
 }
