@@ -25,4 +25,10 @@ int ffm_ray_cross(const double *p0, const double *p1, const double *p2, double u
 int ffm_smooth(ff_hexmesh *m, const int *lab, const int *node_of_corner, const ff_mesh_opts *o, int kground,
                ff_ctx *ctx);
 
+/* Move the boundary nodes of each bone onto its surface (closest point), with the same
+ * Jacobian guard (smooth.c). */
+int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, ff_ctx *ctx);
+/* Set FF_NODE_MOVED on nodes whose x differs from x0. */
+void ffm_mark_moved(ff_hexmesh *m);
+
 #endif

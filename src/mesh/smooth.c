@@ -8,13 +8,62 @@
  * three or more = a junction (where surfaces meet): smoothed along the junction curve if exactly
  * two of its edges lie on junctions, fixed otherwise (corners). Ground nodes keep z = z_ground.
  * Displacements of one half-step are computed from the same positions (Jacobi) and then applied
- * node by node in index order, so the result does not depend on threads. */
+ * node by node in index order, so the result does not depend on threads.
+ *
+ * Then (ffm_project) every node on a bone's boundary is moved onto that bone's triangle
+ * surface, at its closest point, so that bone volume and the articular gaps come from the
+ * geometry rather than from the voxel staircase; again a move that would degrade an element
+ * below the threshold is halved, twice, and then undone. */
 #include "footfe/mesh.h"
 #include "mesh/mesh_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* node -> elements in CSR form (estart[nnode+1], elist[8 nhex]) */
+static int node_elements(const ff_hexmesh *m, int **estart_out, int **elist_out, ff_ctx *ctx) {
+  int err = FF_OK;
+  int *estart = NULL, *elist = NULL, *fill = NULL;
+  FF_CALLOC(ctx, estart, (size_t)m->nnode + 1);
+  FF_CALLOC(ctx, elist, 8 * (size_t)m->nhex);
+  FF_CALLOC(ctx, fill, m->nnode);
+  for (int e = 0; e < m->nhex; e++)
+    for (int c = 0; c < 8; c++) estart[m->hex[8 * e + c] + 1]++;
+  for (int n = 0; n < m->nnode; n++) estart[n + 1] += estart[n];
+  for (int e = 0; e < m->nhex; e++)
+    for (int c = 0; c < 8; c++) {
+      int n = m->hex[8 * e + c];
+      elist[estart[n] + fill[n]++] = e;
+    }
+  *estart_out = estart;
+  *elist_out = elist;
+  estart = elist = NULL;
+cleanup:
+  free(estart);
+  free(elist);
+  free(fill);
+  return err;
+}
+
+/* Move node n by d (scaled by f), keep it if no element around it drops below the threshold
+ * (or below where it was); sj holds the current element qualities. Returns 1 if kept. */
+static int try_move(ff_hexmesh *m, int n, const double *d, double f, const int *estart, const int *elist, double *sj,
+                    double thr) {
+  double old[3] = {m->x[3 * n], m->x[3 * n + 1], m->x[3 * n + 2]}, nsj[8];
+  for (int k = 0; k < 3; k++) m->x[3 * n + k] = old[k] + f * d[k];
+  for (int q = estart[n]; q < estart[n + 1]; q++) {
+    int e = elist[q];
+    double s = ff_hex_min_scaled_jacobian(m->x, m->hex + 8 * e);
+    nsj[q - estart[n]] = s;
+    if (s <= 0.0 || (s < thr && s < sj[e])) {
+      memcpy(m->x + 3 * n, old, sizeof(old));
+      return 0;
+    }
+  }
+  for (int q = estart[n]; q < estart[n + 1]; q++) sj[elist[q]] = nsj[q - estart[n]];
+  return 1;
+}
 
 static int grid_label(const ff_hexmesh *m, const int *lab, int x, int y, int z) {
   if (x < 0 || y < 0 || z < 0 || x >= m->dims[0] || y >= m->dims[1] || z >= m->dims[2]) return FFM_EMPTY;
@@ -43,21 +92,7 @@ int ffm_smooth(ff_hexmesh *m, const int *lab, const int *node_of, const ff_mesh_
   FF_CALLOC(ctx, nnbr, nn);
   FF_CALLOC(ctx, disp, 3 * (size_t)nn);
   FF_CALLOC(ctx, sj, ne);
-  FF_CALLOC(ctx, estart, (size_t)nn + 1);
-  FF_CALLOC(ctx, elist, 8 * (size_t)ne);
-  /* node -> elements */
-  for (int e = 0; e < ne; e++)
-    for (int c = 0; c < 8; c++) estart[m->hex[8 * e + c] + 1]++;
-  for (int n = 0; n < nn; n++) estart[n + 1] += estart[n];
-  {
-    int *fill = nnbr; /* borrowed as a counter, reset below */
-    for (int e = 0; e < ne; e++)
-      for (int c = 0; c < 8; c++) {
-        int n = m->hex[8 * e + c];
-        elist[estart[n] + fill[n]++] = e;
-      }
-    memset(nnbr, 0, (size_t)nn * sizeof(int));
-  }
+  FF_TRY(node_elements(m, &estart, &elist, ctx));
   /* classification and smoothing neighbours */
   for (int n = 0; n < nn; n++) {
     int i = (int)lround((m->x0[3 * n] - m->origin[0]) / m->h);
@@ -110,29 +145,11 @@ int ffm_smooth(ff_hexmesh *m, const int *lab, const int *node_of, const ff_mesh_
       }
       for (int n = 0; n < nn; n++) {
         if (!nnbr[n]) continue;
-        double old[3] = {m->x[3 * n], m->x[3 * n + 1], m->x[3 * n + 2]};
-        for (int d = 0; d < 3; d++) m->x[3 * n + d] += disp[3 * n + d];
-        if (m->node_flags[n] & FF_NODE_GROUND) m->x[3 * n + 2] = zg;
-        int ok = 1;
-        double nsj[8];
-        for (int q = estart[n]; q < estart[n + 1] && ok; q++) {
-          int e = elist[q];
-          double s = ff_hex_min_scaled_jacobian(m->x, m->hex + 8 * e);
-          nsj[q - estart[n]] = s;
-          if (s <= 0.0 || (s < thr && s < sj[e])) ok = 0;
-        }
-        if (ok) {
-          for (int q = estart[n]; q < estart[n + 1]; q++) sj[elist[q]] = nsj[q - estart[n]];
-          m->stats.smooth_moved++;
-        } else {
-          memcpy(m->x + 3 * n, old, sizeof(old));
-          m->stats.smooth_rejected++;
-        }
+        if (m->node_flags[n] & FF_NODE_GROUND) m->x[3 * n + 2] = zg; /* exactly, whatever round-off did */
+        if (try_move(m, n, disp + 3 * n, 1.0, estart, elist, sj, thr)) m->stats.smooth_moved++;
+        else m->stats.smooth_rejected++;
       }
     }
-  for (int n = 0; n < nn; n++)
-    if (m->x[3 * n] != m->x0[3 * n] || m->x[3 * n + 1] != m->x0[3 * n + 1] || m->x[3 * n + 2] != m->x0[3 * n + 2])
-      m->node_flags[n] |= FF_NODE_MOVED;
 cleanup:
   free(nbr);
   free(nnbr);
@@ -141,4 +158,150 @@ cleanup:
   free(estart);
   free(elist);
   return err;
+}
+
+/* Closest point to p on triangle abc (Ericson 2005, Real-Time Collision Detection, 5.1.5). */
+static void closest_on_tri(const double *p, const double *a, const double *b, const double *c, double *q) {
+  double ab[3], ac[3], ap[3], bp[3], cp[3];
+  for (int i = 0; i < 3; i++) ab[i] = b[i] - a[i], ac[i] = c[i] - a[i], ap[i] = p[i] - a[i];
+  double d1 = ffm_dot(ab, ap), d2 = ffm_dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) { memcpy(q, a, 3 * sizeof(double)); return; }
+  for (int i = 0; i < 3; i++) bp[i] = p[i] - b[i];
+  double d3 = ffm_dot(ab, bp), d4 = ffm_dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) { memcpy(q, b, 3 * sizeof(double)); return; }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    for (int i = 0; i < 3; i++) q[i] = a[i] + v * ab[i];
+    return;
+  }
+  for (int i = 0; i < 3; i++) cp[i] = p[i] - c[i];
+  double d5 = ffm_dot(ab, cp), d6 = ffm_dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) { memcpy(q, c, 3 * sizeof(double)); return; }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double w = d2 / (d2 - d6);
+    for (int i = 0; i < 3; i++) q[i] = a[i] + w * ac[i];
+    return;
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    for (int i = 0; i < 3; i++) q[i] = b[i] + w * (c[i] - b[i]);
+    return;
+  }
+  double den = 1.0 / (va + vb + vc), v = vb * den, w = vc * den;
+  for (int i = 0; i < 3; i++) q[i] = a[i] + ab[i] * v + ac[i] * w;
+}
+
+int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, ff_ctx *ctx) {
+  int err = FF_OK;
+  int *estart = NULL, *elist = NULL, *cstart = NULL, *clist = NULL, *nodes = NULL;
+  double *sj = NULL, *disp = NULL;
+  FF_TRY(node_elements(m, &estart, &elist, ctx));
+  FF_CALLOC(ctx, sj, m->nhex);
+  FF_CALLOC(ctx, disp, 3 * (size_t)m->nnode);
+  FF_CALLOC(ctx, nodes, m->nnode);
+  for (int e = 0; e < m->nhex; e++) sj[e] = ff_hex_min_scaled_jacobian(m->x, m->hex + 8 * e);
+  /* Nodes are searched within r of the surface: a boundary node of the voxel bone is within
+   * sqrt(3) h of it, smoothing moves it by less than h. */
+  double r = 3.0 * m->h;
+  for (int b = 0; b < in->nbone; b++) {
+    const ff_surface *s = &in->bone[b];
+    int nnod = 0;
+    for (int n = 0; n < m->nnode; n++)
+      if (m->node_bone[n] == b && (m->node_flags[n] & FF_NODE_BONE_SURFACE)) nodes[nnod++] = n;
+    if (nnod == 0) continue;
+    /* uniform grid of cell r over the bone's box grown by r; each triangle in the cells its
+     * grown box touches, so a query looks at its own cell only */
+    double bb[6];
+    ff_surface_bbox(s, bb);
+    int dim[3];
+    double lo[3];
+    for (int d = 0; d < 3; d++) {
+      lo[d] = bb[d] - r;
+      dim[d] = (int)((bb[3 + d] - bb[d] + 2 * r) / r) + 1;
+    }
+    size_t ncell = (size_t)dim[0] * dim[1] * dim[2];
+    free(cstart);
+    cstart = NULL;
+    FF_CALLOC(ctx, cstart, ncell + 1);
+    for (int pass = 0; pass < 2; pass++) {
+      if (pass == 1) {
+        for (size_t c = 0; c < ncell; c++) cstart[c + 1] += cstart[c];
+        free(clist);
+        clist = NULL;
+        FF_CALLOC(ctx, clist, cstart[ncell]);
+      }
+      for (int t = 0; t < s->ntri; t++) {
+        int a[3], z[3];
+        for (int d = 0; d < 3; d++) {
+          double tlo = 1e300, thi = -1e300;
+          for (int k = 0; k < 3; k++) {
+            double v = s->x[3 * s->tri[3 * t + k] + d];
+            tlo = fmin(tlo, v), thi = fmax(thi, v);
+          }
+          a[d] = (int)floor((tlo - r - lo[d]) / r), z[d] = (int)floor((thi + r - lo[d]) / r);
+          if (a[d] < 0) a[d] = 0;
+          if (z[d] > dim[d] - 1) z[d] = dim[d] - 1;
+        }
+        for (int k = a[2]; k <= z[2]; k++)
+          for (int j = a[1]; j <= z[1]; j++)
+            for (int i = a[0]; i <= z[0]; i++) {
+              size_t c = ((size_t)k * dim[1] + j) * dim[0] + i;
+              if (pass == 0) cstart[c + 1]++;
+              else clist[cstart[c]++] = t;
+            }
+      }
+      if (pass == 1)
+        for (size_t c = ncell; c > 0; c--) cstart[c] = cstart[c - 1]; /* undo the fill shift */
+      if (pass == 1) cstart[0] = 0;
+    }
+#pragma omp parallel for schedule(static)
+    for (int q = 0; q < nnod; q++) {
+      int n = nodes[q];
+      const double *p = m->x + 3 * n;
+      double best = r * r, bq[3] = {p[0], p[1], p[2]};
+      int ci[3], inside = 1;
+      for (int d = 0; d < 3; d++) {
+        ci[d] = (int)floor((p[d] - lo[d]) / r);
+        if (ci[d] < 0 || ci[d] >= dim[d]) inside = 0;
+      }
+      disp[3 * n] = disp[3 * n + 1] = disp[3 * n + 2] = 0.0;
+      if (!inside) continue;
+      size_t c = ((size_t)ci[2] * dim[1] + ci[1]) * dim[0] + ci[0];
+      for (int k = cstart[c]; k < cstart[c + 1]; k++) {
+        int t = clist[k];
+        double cq[3];
+        closest_on_tri(p, s->x + 3 * s->tri[3 * t], s->x + 3 * s->tri[3 * t + 1], s->x + 3 * s->tri[3 * t + 2], cq);
+        double d2 = (cq[0] - p[0]) * (cq[0] - p[0]) + (cq[1] - p[1]) * (cq[1] - p[1]) + (cq[2] - p[2]) * (cq[2] - p[2]);
+        if (d2 < best) best = d2, bq[0] = cq[0], bq[1] = cq[1], bq[2] = cq[2];
+      }
+      for (int d = 0; d < 3; d++) disp[3 * n + d] = bq[d] - p[d];
+    }
+    for (int q = 0; q < nnod; q++) {
+      int n = nodes[q];
+      if (m->node_flags[n] & FF_NODE_GROUND) disp[3 * n + 2] = 0.0;
+      int ok = 0, tries = 0;
+      for (; tries < 3 && !ok; tries++) ok = try_move(m, n, disp + 3 * n, ldexp(1.0, -tries), estart, elist, sj, o->min_scaled_jacobian);
+      if (ok && tries > 1) m->stats.project_partial++;
+      if (ok) m->stats.project_moved++;
+      else m->stats.project_rejected++;
+    }
+  }
+cleanup:
+  free(estart);
+  free(elist);
+  free(cstart);
+  free(clist);
+  free(nodes);
+  free(sj);
+  free(disp);
+  return err;
+}
+
+void ffm_mark_moved(ff_hexmesh *m) {
+  for (int n = 0; n < m->nnode; n++)
+    if (m->x[3 * n] != m->x0[3 * n] || m->x[3 * n + 1] != m->x0[3 * n + 1] || m->x[3 * n + 2] != m->x0[3 * n + 2])
+      m->node_flags[n] |= FF_NODE_MOVED;
 }

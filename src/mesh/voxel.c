@@ -28,6 +28,7 @@ void ff_mesh_opts_default(ff_mesh_opts *o) {
   o->smooth_lambda = 0.5;
   o->smooth_mu = -0.53;
   o->min_scaled_jacobian = 0.3;
+  o->project_bones = 1;
   o->keep_fragments = 0;
   o->check_surfaces = 1;
 }
@@ -765,6 +766,8 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   /* 5. smoothing */
   t = ff_wtime();
   FF_TRY(ffm_smooth(&m, g.lab, node_of, &o, kground, ctx));
+  if (o.project_bones) FF_TRY(ffm_project(&m, in, &o, ctx));
+  ffm_mark_moved(&m);
   m.stats.time_smooth = ff_wtime() - t;
 
   /* 6. quality */
