@@ -1,0 +1,86 @@
+/* ctest-label: unit */
+/* Material registry and parameter parsing: lookups are case-insensitive, lists are complete and
+ * NULL-terminated, ops tables are consistent (split laws have volumetric), and missing, unknown
+ * or out-of-range parameters are FF_ERR_INPUT with a message naming p->where. */
+#include "test_material_util.h"
+
+static int failures = 0;
+#define FAIL(...)                 \
+  do {                            \
+    fprintf(stderr, __VA_ARGS__); \
+    fputc('\n', stderr);          \
+    failures++;                   \
+  } while (0)
+
+static int try_create(const char *law, int n, const char *const *names, const double *values, ff_ctx *ctx) {
+  ff_params p;
+  memset(&p, 0, sizeof(p));
+  p.where = "deck.inp:42";
+  ff_ctx_init(ctx);
+  const ff_solid_ops *o = ff_solid_find(law);
+  if (!o) return -1;
+  double params[512];
+  memset(params, 0, sizeof(params));
+  for (int i = 0; i < n; i++) ff_params_set(&p, names[i], values[i], ctx);
+  return o->create(&p, params, ctx);
+}
+
+int main(void) {
+  const char *const solids[] = {"linear_elastic", "svk", "neo_hookean", "fat_pad"};
+  int n = 0;
+  for (const ff_solid_ops *const *l = ff_solid_list(); *l; l++, n++) {
+    const ff_solid_ops *o = *l;
+    if (!o->name || !o->create || !o->stress || !o->moduli || o->param_size == 0 || o->param_size > 512 * sizeof(double))
+      FAIL("solid law %d: incomplete ops table", n);
+    if ((o->split != 0) != (o->volumetric != NULL)) FAIL("%s: split = %d but volumetric %s", o->name, o->split, o->volumetric ? "set" : "NULL");
+    if (ff_solid_find(o->name) != o) FAIL("%s: not found by its own name", o->name);
+  }
+  if (n != 4) FAIL("ff_solid_list has %d laws, expected 4", n);
+  for (int i = 0; i < 4; i++)
+    if (!ff_solid_find(solids[i])) FAIL("%s not registered", solids[i]);
+  if (ff_solid_find("NEO_HOOKEAN") != ff_solid_find("neo_hookean") || ff_solid_find("mooney") || ff_solid_find(NULL))
+    FAIL("ff_solid_find: case-insensitivity or unknown names");
+  if (!ff_solid_find("linear_elastic")->split || ff_solid_find("svk")->split || !ff_solid_find("neo_hookean")->split ||
+      !ff_solid_find("fat_pad")->split)
+    FAIL("split flags: linear_elastic, neo_hookean, fat_pad split; svk not");
+
+  ff_ctx ctx;
+  /* Valid sets. */
+  if (try_create("linear_elastic", 2, (const char *const[]){"E", "nu"}, (const double[]){7300, 0.3}, &ctx))
+    FAIL("linear_elastic valid: %s", ctx.err_msg);
+  if (try_create("neo_hookean", 2, (const char *const[]){"c10", "d1"}, (const double[]){0.5, 0.1}, &ctx))
+    FAIL("neo_hookean C10/D1 valid: %s", ctx.err_msg);
+  if (try_create("fat_pad", 0, NULL, NULL, &ctx)) FAIL("fat_pad defaults: %s", ctx.err_msg);
+  if (try_create("fat_pad", 2, (const char *const[]){"A", "B"}, (const double[]){0.01, 8.0}, &ctx))
+    FAIL("fat_pad a = 0.01, b = 8: %s", ctx.err_msg);
+
+  /* Invalid sets. */
+  struct {
+    const char *law;
+    int n;
+    const char *names[3];
+    double values[3];
+  } bad[] = {
+      {"linear_elastic", 1, {"E"}, {7300}},                      /* nu missing */
+      {"linear_elastic", 2, {"E", "nu"}, {0.0, 0.3}},            /* E <= 0 */
+      {"linear_elastic", 2, {"E", "nu"}, {1.0, 0.5}},            /* nu = 0.5 */
+      {"svk", 2, {"E", "nu"}, {1.0, -1.0}},                      /* nu = -1 */
+      {"svk", 3, {"E", "nu", "G"}, {1.0, 0.3, 1.0}},             /* unknown */
+      {"neo_hookean", 3, {"E", "nu", "C10"}, {1.0, 0.3, 1.0}},   /* mixed */
+      {"neo_hookean", 1, {"C10"}, {1.0}},                        /* D1 missing */
+      {"neo_hookean", 2, {"C10", "D1"}, {1.0, 0.0}},             /* D1 <= 0 */
+      {"neo_hookean", 2, {"C10", "D1"}, {-1.0, 0.1}},            /* C10 <= 0 */
+      {"neo_hookean", 2, {"E", "nu"}, {1.0, 0.6}},               /* nu out of range */
+      {"fat_pad", 1, {"b"}, {0.0}},                              /* b <= 0 */
+      {"fat_pad", 1, {"a"}, {-0.006}},                           /* a <= 0 */
+      {"fat_pad", 1, {"nu"}, {0.5}},                             /* nu = 0.5 */
+      {"fat_pad", 1, {"E"}, {1.0}},                              /* unknown */
+  };
+  for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+    int err = try_create(bad[i].law, bad[i].n, bad[i].names, bad[i].values, &ctx);
+    if (err != FF_ERR_INPUT || !strstr(ctx.err_msg, "deck.inp:42"))
+      FAIL("%s: bad set %zu gave %d, message '%s'", bad[i].law, i, err, ctx.err_msg);
+  }
+  if (failures) fprintf(stderr, "%d failure(s)\n", failures);
+  return failures ? 1 : 0;
+}
