@@ -10,7 +10,6 @@
  * the same input (no time stamps, fixed zlib level and block size). */
 #include "footfe/io.h"
 
-#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -153,7 +152,7 @@ static int write_array(vtu_writer *w, const char *type, const char *name, int nc
   return write_body(w, name, n);
 }
 
-/* Pack ntuple*ncomp values into w->raw as Float64 or Int32; src_d or src_i gives the value of
+/* Pack ntuple*ncomp values into w->raw as little-endian Float64 or integers; f gives the value of
  * (tuple, comp). The callbacks keep one packing loop for every array kind. */
 typedef double (*get_d)(const void *data, size_t t, int c);
 typedef int64_t (*get_i)(const void *data, size_t t, int c);
