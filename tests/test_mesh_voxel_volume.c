@@ -2,7 +2,9 @@
  * h = 1.25 mm is within 3 % and 1.5 % of the exact volume of the (level-5) icosphere; an
  * off-grid box gets exactly the number of voxel centres inside it on each axis (so its volume
  * error is bounded by sum_i h/L_i). The mesh has no inverted element after smoothing, reports
- * a positive minimum scaled Jacobian, and is one bone in one piece.
+ * a positive minimum scaled Jacobian, and is one bone in one piece; smoothing and projection
+ * cut the RMS distance of the skin nodes from the sphere to under 0.4 of the voxel staircase's
+ * and keep the volume of the smoothed elements within the same tolerance.
  * ctest-label: verification */
 #include "footfe/mesh.h"
 
@@ -45,6 +47,22 @@ int main(void) {
     if (fabs(v - vex) > tol[i] * vex) FAIL("sphere h=%g: voxel volume %g, exact %g (tolerance %g %%)", o.h, v, vex, 100 * tol[i]);
     if (fabs(m.stats.bone_volume_voxel[0] - v) > 1e-9 * v) FAIL("sphere: reported voxel volume %g", m.stats.bone_volume_voxel[0]);
     if (check_mesh(&m, "sphere")) return 1;
+    double vm = m.stats.bone_volume_mesh[0], e0 = 0.0, e1 = 0.0;
+    if (fabs(vm - vex) > tol[i] * vex) FAIL("sphere h=%g: smoothed volume %g, exact %g", o.h, vm, vex);
+    int ns = 0;
+    for (int n = 0; n < m.nnode; n++) {
+      if (!(m.node_flags[n] & FF_NODE_SKIN)) continue;
+      double r0 = 0.0, r1 = 0.0;
+      for (int d = 0; d < 3; d++) {
+        r0 += (m.x0[3 * n + d] - c[d]) * (m.x0[3 * n + d] - c[d]);
+        r1 += (m.x[3 * n + d] - c[d]) * (m.x[3 * n + d] - c[d]);
+      }
+      e0 += (sqrt(r0) - 15.0) * (sqrt(r0) - 15.0);
+      e1 += (sqrt(r1) - 15.0) * (sqrt(r1) - 15.0);
+      ns++;
+    }
+    e0 = sqrt(e0 / ns), e1 = sqrt(e1 / ns);
+    if (!(e1 < 0.4 * e0)) FAIL("sphere h=%g: RMS distance of skin nodes %g before, %g after smoothing", o.h, e0, e1);
     ff_hexmesh_free(&m);
   }
   ff_surface_free(&s);

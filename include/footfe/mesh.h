@@ -177,6 +177,7 @@ typedef struct ff_hexmesh_stats {
   int *nhex_art;             /* nart: cartilage elements of each articulation */
   double *bone_volume_surface; /* nbone: closed-surface volume (mm^3) */
   double *bone_volume_voxel;   /* nbone: voxel volume nhex*h^3 before separation/cleanup */
+  double *bone_volume_mesh;    /* nbone: volume of the bone's final (smoothed) elements */
   int *bone_demoted;         /* nbone: voxels removed to keep bones apart (no shared node) */
   int *bone_fragments;       /* nbone: components of the bone's voxels before cleanup */
   int *bone_components;      /* nbone: face-connected components in the final mesh (1 = ok) */
@@ -230,7 +231,10 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
 /* Minimum over the 8 corners of the scaled Jacobian det[e1 e2 e3]/(|e1||e2||e3|) of one hex
  * (C3D8 order; 1 for a cube, <= 0 inverted). x is the 3*nnode array, hex the 8 node indices. */
 double ff_hex_min_scaled_jacobian(const double *x, const int *hex);
-/* Recompute the quality part of m->stats (scaled Jacobians, histogram, components). */
+/* Volume of one trilinear hex (2x2x2 Gauss quadrature of det J, exact for trilinear maps). */
+double ff_hex_volume(const double *x, const int *hex);
+/* Recompute the quality part of m->stats (scaled Jacobians, histogram, element counts and
+ * bone_volume_mesh, components). */
 int ff_hexmesh_quality(ff_hexmesh *m, ff_ctx *ctx);
 /* Copy nodes and hexes into a model (initialised with ff_model_init): x (smoothed), node_id and
  * hex_id 1-based, hex_mat -1 (materials are the caller's), hex_form FF_HEX_DEFAULT. */

@@ -30,6 +30,31 @@ double ff_hex_min_scaled_jacobian(const double *x, const int *hex) {
   return smin;
 }
 
+double ff_hex_volume(const double *x, const int *hex) {
+  /* reference corners of the C3D8 node order */
+  static const double xi[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                                  {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+  const double g = 1.0 / sqrt(3.0);
+  double v = 0.0;
+  for (int q = 0; q < 8; q++) {
+    double p[3] = {xi[q][0] * g, xi[q][1] * g, xi[q][2] * g}, J[3][3] = {{0}};
+    for (int a = 0; a < 8; a++) {
+      double dn[3];
+      for (int d = 0; d < 3; d++) {
+        double f = 0.125 * xi[a][d];
+        for (int e = 0; e < 3; e++)
+          if (e != d) f *= 1.0 + xi[a][e] * p[e];
+        dn[d] = f;
+      }
+      for (int i = 0; i < 3; i++)
+        for (int d = 0; d < 3; d++) J[i][d] += x[3 * hex[a] + i] * dn[d];
+    }
+    v += J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+         J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+  }
+  return v; /* unit Gauss weights */
+}
+
 int ff_hexmesh_quality(ff_hexmesh *m, ff_ctx *ctx) {
   int err = FF_OK;
   int *vox = NULL, *queue = NULL, *comp = NULL;
@@ -38,7 +63,7 @@ int ff_hexmesh_quality(ff_hexmesh *m, ff_ctx *ctx) {
   for (int t = 0; t < FF_NTISSUE; t++) s->min_scaled_jacobian_tissue[t] = 1.0, s->nhex_tissue[t] = 0;
   memset(s->sj_hist, 0, sizeof(s->sj_hist));
   s->nsj_negative = 0;
-  for (int b = 0; b < m->nbone; b++) s->nhex_bone[b] = 0, s->bone_components[b] = 0;
+  for (int b = 0; b < m->nbone; b++) s->nhex_bone[b] = 0, s->bone_components[b] = 0, s->bone_volume_mesh[b] = 0.0;
   for (int a = 0; a < m->nart; a++) s->nhex_art[a] = 0, s->art_components[a] = 0;
   for (int e = 0; e < m->nhex; e++) {
     double q = ff_hex_min_scaled_jacobian(m->x, m->hex + 8 * e);
@@ -48,7 +73,10 @@ int ff_hexmesh_quality(ff_hexmesh *m, ff_ctx *ctx) {
     if (q <= 0.0) s->nsj_negative++;
     else s->sj_hist[q >= 1.0 ? 9 : (int)(q * 10.0)]++;
     s->nhex_tissue[t]++;
-    if (t == FF_TISSUE_BONE) s->nhex_bone[m->owner[e]]++;
+    if (t == FF_TISSUE_BONE) {
+      s->nhex_bone[m->owner[e]]++;
+      s->bone_volume_mesh[m->owner[e]] += ff_hex_volume(m->x, m->hex + 8 * e);
+    }
     if (t == FF_TISSUE_CARTILAGE) s->nhex_art[m->owner[e]]++;
   }
   /* components over the voxel grid: pass 0 by (tissue, owner), pass 1 the whole body */

@@ -50,6 +50,7 @@ void ff_hexmesh_free(ff_hexmesh *m) {
   free(s->nhex_art);
   free(s->bone_volume_surface);
   free(s->bone_volume_voxel);
+  free(s->bone_volume_mesh);
   free(s->bone_demoted);
   free(s->bone_fragments);
   free(s->bone_components);
@@ -534,6 +535,7 @@ static int alloc_stats(ff_hexmesh *m, ff_ctx *ctx) {
   FF_CALLOC(ctx, s->nhex_art, m->nart);
   FF_CALLOC(ctx, s->bone_volume_surface, m->nbone);
   FF_CALLOC(ctx, s->bone_volume_voxel, m->nbone);
+  FF_CALLOC(ctx, s->bone_volume_mesh, m->nbone);
   FF_CALLOC(ctx, s->bone_demoted, m->nbone);
   FF_CALLOC(ctx, s->bone_fragments, m->nbone);
   FF_CALLOC(ctx, s->bone_components, m->nbone);
