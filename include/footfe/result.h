@@ -21,7 +21,7 @@ typedef struct ff_result {
   unsigned *rod_flags;  /* nrod FF_ROD_* bits */
   int step;             /* 0-based step index */
   int increment;        /* increment count within the step */
-  double time;          /* total time at this state (s); load factor = time within the step / period */
+  double time;          /* time within the step (s); load factor = time / step period */
 } ff_result;
 
 int ff_result_alloc(ff_result *r, const ff_model *m, ff_ctx *ctx);
