@@ -7,8 +7,9 @@ enum { FF_INP_FIELD_WIDTH = 20 };
 
 /* Write x into buf (at least 32 bytes) as the shortest decimal text that reads back to exactly x
  * (at most 17 significant digits, compact exponent). If that text is longer than
- * FF_INP_FIELD_WIDTH, write instead the most precise text that fits (15 or 16 significant
- * digits for decimal exponents of two digits, 14 for three). Returns 1 if the text reads back exactly, 0 if it was rounded. */
+ * FF_INP_FIELD_WIDTH, write instead the most precise text that fits (relative change below 5e-15
+ * for magnitudes above 1e-85, below 5e-14 under it). Returns 1 if the text reads back exactly,
+ * 0 if it was rounded. */
 int ff_inp_format_double(double x, char *buf);
 
 #endif

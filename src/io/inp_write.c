@@ -2,10 +2,10 @@
  * and that CalculiX (ccx) runs for the laws it has (docs/deck.md).
  *
  * - Numbers: the shortest text that reads back to the same double, which fits CalculiX's
- *   20-character fields for almost every value; a value that needs more (17 digits, a sign and
- *   an exponent) is rounded to the most precise 20-character text (15 or 16 significant digits,
- *   relative change below 5e-15 for exponents of two digits) and the count of such values is
- *   logged as a warning.
+ *   20-character fields for almost every value (all 17-digit values from 1e-2 to 1e80); a value
+ *   that needs more (17 digits, a sign and an exponent) is rounded to the most precise text that
+ *   fits (relative change below 5e-15 down to 1e-85, 5e-14 below; docs/deck.md) and the count of
+ *   such values is logged as a warning.
  * - Sections, hex formulations and rod shares are per element in the model but per element set
  *   in a deck: the writer covers each group of equal values with existing element sets that
  *   hold only that value, and adds a set FF_<WHAT>_<n> for the elements no set covers.
