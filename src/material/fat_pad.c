@@ -10,13 +10,13 @@
  * Law: W = W_iso(I1bar) + U(J), an invariant-based exponential in s = sqrt(I1bar - 3)
  * (I1bar = J^{-2/3} tr C; s is sqrt(3) times the engineering strain in small uniaxial strain and
  * the shear strain in small simple shear):
- *   dW_iso/dI1bar = h(s)/2,  h(s) = sum_k c_k exp(beta_k s),  c_k >= 0, beta_k >= 0,
- *   W_iso = sum_k c_k psi_k(s),  psi_k(s) = int_0^s u exp(beta_k u) du,
+ *   dW_iso/dI1bar = h(s)/2,  h(s) = sum_k c_k exp(beta_k s) + sum_n d_n s^n,  c, d, beta >= 0,
+ *   W_iso = int_0^s u h(u) du   (closed form per term),
  *   U = kappa/2 (ln J)^2,  kappa = E0 / (3 (1 - 2 nu)),  E0 = a b  (the curve's initial slope).
- * Small-strain shear modulus mu = h(0) = E0/(2(1+nu)). W1 = h/2 > 0 and
+ * Small-strain shear modulus mu = h(0) = sum c_k = E0/(2(1+nu)). W1 = h/2 > 0 and
  * W11 = h'(s)/(4 s) >= 0 (W convex and increasing in I1bar: stable). Why s and not I1bar - 3:
  * the target's initial curvature (sigma''/sigma' = b = 10.1) is out of reach of any smooth
- * function of I1bar, I2bar (their uniaxial curve's curvature ratio is 1 to 2, from geometry
+ * function of I1bar, I2bar with W1, W2 >= 0 (their uniaxial curvature ratio is 1 to 2, from geometry
  * alone, against the target's b/2 = 5 per unit strain); exp(beta s) has a term linear in |strain|,
  * and the required h(s)/mu is close to exp(2.5 s) over the whole range. The price is a tangent that is
  * continuous but not differentiable at F = I (W ~ s^3 there), which Newton does not mind.
@@ -31,8 +31,10 @@
  * J U'(J) = P lambda / 3, i.e. J = exp(P lambda / (3 kappa)), and P_inc is the incompressible
  * uniaxial nominal stress of W_iso, P_inc(l) = h(s(l)) (l - l^-2), s(l)^2 = l^2 + 2/l - 3. So each
  * target point maps in closed form to a target for P_inc, including the compressibility of
- * nu < 0.5, and the c_k solve a non-negative linear least-squares problem in the relative error
- * (strains 0.005..0.52), subject to sum c_k = mu (so A at F = I is Hooke's tensor of E0, nu).
+ * nu < 0.5, and c, d solve a non-negative linear least-squares problem in the relative error
+ * (strains 0.005..0.52), subject to h(0) = mu (so A at F = I is Hooke's tensor of E0, nu).
+ * Creation fails (FF_ERR_INPUT) if the fit's deviation exceeds 4 %, e.g. when b or 1 - 2 nu
+ * makes the curve demand more volume loss than kappa allows.
  * The measured deviation is in docs/materials.md and checked by a test. In tension the law is
  * the fit's extension (it stiffens as in compression, s being even in the strain), not the
  * exponential's eps < 0 branch, which saturates at -a and would be unstable. */
