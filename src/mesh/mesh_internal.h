@@ -3,6 +3,20 @@
 #define FOOTFE_MESH_INTERNAL_H
 
 #include "footfe/mesh.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* Threads for the parallel loops: ctx->nthreads if set, else the OpenMP default. The loops only
+ * write their own items, so results do not depend on it. */
+static inline int ffm_threads(const ff_ctx *ctx) {
+#ifdef _OPENMP
+  return ctx && ctx->nthreads > 0 ? ctx->nthreads : omp_get_max_threads();
+#else
+  (void)ctx;
+  return 1;
+#endif
+}
 
 static inline double ffm_dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 static inline void ffm_cross(const double *a, const double *b, double *c) {

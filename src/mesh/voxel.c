@@ -13,9 +13,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 void ff_mesh_opts_default(ff_mesh_opts *o) {
   memset(o, 0, sizeof(*o));
@@ -135,7 +132,7 @@ static int voxelise_bone(grid *g, const ff_surface *s, int b, int *noverlap, ff_
     }
   }
   int nov = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nov)
+#pragma omp parallel for schedule(static) reduction(+ : nov) num_threads(ffm_threads(ctx))
   for (long c = 0; c < (long)ncol; c++) {
     int j = lo[1] + (int)(c % nj), k = lo[2] + (int)(c / nj);
     crossing *q = cr + start[c];
@@ -225,7 +222,7 @@ static int separate_bones(grid *g, int nbone, int *demoted, ff_ctx *ctx) {
     if (g->lab[v] >= 0 && g->lab[v] < nbone) count[g->lab[v]]++;
   /* Of two touching voxels the one of the larger bone (more voxels; ties: higher index) is
    * emptied: it loses the smaller fraction of its volume, and thin bones stay whole. */
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx))
   for (long k = 0; k < g->n[2]; k++)
     for (int j = 0; j < g->n[1]; j++)
       for (int i = 0; i < g->n[0]; i++) {
@@ -299,7 +296,7 @@ static int edt_3d(double *f, const int n[3], ff_ctx *ctx) {
     int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     size_t str[3] = {1, (size_t)n[0], (size_t)n[0] * n[1]};
     long nlines = (long)n[a1] * n[a2];
-#pragma omp parallel reduction(| : fail)
+#pragma omp parallel reduction(| : fail) num_threads(ffm_threads(ctx))
     {
       double *buf = malloc((size_t)nmax * 3 * sizeof(double) + sizeof(double));
       int *v = malloc((size_t)nmax * sizeof(int));
@@ -500,7 +497,7 @@ static int fat_pad(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int 
   /* Dilate sideways by the margin: a column near the footprint takes the lowest top within reach. */
   double R = o->fatpad_margin / g->h;
   int r = (int)floor(R);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx))
   for (int j = 0; j < ny; j++)
     for (int i = 0; i < nx; i++) {
       int t = INT_MAX;
@@ -510,7 +507,8 @@ static int fat_pad(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int 
           if (x < 0 || y < 0 || x >= nx || y >= ny || (double)(di * di + dj * dj) > R * R + 1e-9) continue;
           if (top[y * nx + x] < t) t = top[y * nx + x];
         }
-      padtop[j * nx + i] = t < kmin[j * nx + i] ? t : kmin[j * nx + i];
+      /* no footprint within reach: no pad; else up to the lower of that top and this column's solid */
+      padtop[j * nx + i] = t == INT_MAX ? INT_MAX : (t < kmin[j * nx + i] ? t : kmin[j * nx + i]);
     }
   int lfat = in->nbone + in->nart;
   for (int j = 0; j < ny; j++)
