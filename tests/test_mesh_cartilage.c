@@ -26,7 +26,7 @@ int main(void) {
   if (ff_surface_make_sphere(&b[0], c1, 10, 4, &ctx) || ff_surface_make_sphere(&b[1], c2, 10, 4, &ctx))
     FAIL("%s", ctx.err_msg);
   const int art[2] = {0, 1};
-  const ff_fatpad_part fp[2] = {{0, 0.0, 1.0}, {1, 0.5, 1.0}};
+  const ff_fatpad_part fp[2] = {{0, 0.0, 1.0}, {1, 0.8, 1.0}}; /* all of bone 0, x >= 28 of bone 1 */
   const char *names[2] = {"talus", "navicular"};
   ff_mesh_input in = {.nbone = 2, .bone = b, .bone_name = names, .nart = 1, .art = art, .nfat = 2, .fat = fp};
   ff_mesh_opts o;
@@ -83,8 +83,17 @@ int main(void) {
     }
   }
   if (nground == 0 || zmin != 0.0) FAIL("%d ground nodes, lowest z %g", nground, zmin);
-  for (int e = 0; e < m.nhex; e++)
-    if (m.tissue[e] == FF_TISSUE_FAT_PAD && m.owner[e] != -1) FAIL("fat-pad owner %d", m.owner[e]);
+  /* the pad stays within its footprint dilated by fatpad_margin: none under 10 + 4 + h < x < 28 - 4 - h */
+  int nfat_far = 0;
+  for (int e = 0; e < m.nhex; e++) {
+    if (m.tissue[e] != FF_TISSUE_FAT_PAD) continue;
+    if (m.owner[e] != -1) FAIL("fat-pad owner %d", m.owner[e]);
+    double xc = m.origin[0] + (m.ijk[3 * e] + 0.5) * m.h;
+    if (xc > 10.0 + o.fatpad_margin + o.h && xc < 28.0 - o.fatpad_margin - o.h)
+      FAIL("fat-pad element at x = %g, outside the footprint", xc);
+    nfat_far += xc > 28.0;
+  }
+  if (nfat_far == 0) FAIL("no fat pad under the anterior part of bone 1");
   free(vox);
   free(nbone);
   ff_hexmesh_free(&m);
