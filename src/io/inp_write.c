@@ -2,7 +2,7 @@
  * and that CalculiX (ccx) runs for the laws it has (docs/deck.md).
  *
  * - Numbers: the shortest text that reads back to the same double, which fits CalculiX's
- *   20-character fields for almost every value (all 17-digit values from 1e-2 to 1e80); a value
+ *   20-character fields for almost every value (all 17-digit values from 1e-2 to 1e26); a value
  *   that needs more (17 digits, a sign and an exponent) is rounded to the most precise text that
  *   fits (relative change below 5e-15 down to 1e-85, 5e-14 below; docs/deck.md) and the count of
  *   such values is logged as a warning.
@@ -106,16 +106,29 @@ static int best_at(double x, int p, char *out) {
   return exact;
 }
 
+/* 1 if x printed with p significant digits reads back exactly. */
+static int exact_at(double x, int p) {
+  char s[40];
+  snprintf(s, sizeof(s), "%.*e", p - 1, x);
+  return reads_back(s, x);
+}
+
 int ff_inp_format_double(double x, char *buf) {
   char s[64];
-  for (int p = 1; p <= 17; p++)
-    if (best_at(x, p, s)) {
-      if (strlen(s) <= FF_INP_FIELD_WIDTH) {
-        strcpy(buf, s);
-        return 1;
-      }
-      break;
-    }
+  /* The fewest digits that read back: exactness is monotone in the digit count (correctly
+   * rounded printing and reading), so bisect over 1..17 (17 always suffice for a double). */
+  int lo = 1, hi = 17;
+  while (lo < hi) {
+    int mid = (lo + hi) / 2;
+    if (exact_at(x, mid))
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  if (best_at(x, lo, s) && strlen(s) <= FF_INP_FIELD_WIDTH) {
+    strcpy(buf, s);
+    return 1;
+  }
   for (int p = 17; p >= 1; p--) {
     best_at(x, p, s);
     /* Rounding up may leave the range of double (DBL_MAX): take fewer digits then. */
