@@ -63,233 +63,233 @@ fat_pad:
     - {bone: metatarsal_4, aspect: plantar_head}
     - {bone: metatarsal_5, aspect: plantar_head}
   ground_z: 0.0
-  x_range: [-10.12, 193.15]   # posterior skin to just past the metatarsal heads
+  x_range: [-10.12, 193.14]   # posterior skin to just past the metatarsal heads
   side_margin: 10.0        # soft tissue beyond the bony outline medially, laterally, posteriorly
   thickness_heel: 17.00     # lowest calcaneus point above the ground
-  thickness_metatarsal_heads: [9.72, 9.58, 9.52, 9.43, 9.37]
+  thickness_metatarsal_heads: [9.70, 9.56, 9.47, 9.45, 9.36]
 
 # tension-only rod bundles; rods join surface nodes within 'radius' of 'at' on each bone
 ligaments:
   - name: dorsal_talonavicular
-    from: {bone: talus, at: [82.60, 8.90, 65.27], radius: 3.0}
-    to: {bone: navicular, at: [93.88, 11.73, 63.64], radius: 3.0}
+    from: {bone: talus, at: [84.44, 6.79, 63.57], radius: 3.0}
+    to: {bone: navicular, at: [92.24, 10.11, 63.19], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_calcaneocuboid
-    from: {bone: calcaneus, at: [73.52, -14.63, 54.98], radius: 3.0}
-    to: {bone: cuboid, at: [91.69, -14.20, 51.93], radius: 3.0}
+    from: {bone: calcaneus, at: [76.08, -8.59, 54.22], radius: 3.0}
+    to: {bone: cuboid, at: [87.73, -15.59, 51.97], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_naviculocuneiform_1
-    from: {bone: navicular, at: [97.24, 17.86, 61.47], radius: 3.0}
-    to: {bone: cuneiform_medial, at: [104.47, 23.03, 60.92], radius: 3.0}
+    from: {bone: navicular, at: [97.14, 22.87, 59.40], radius: 3.0}
+    to: {bone: cuneiform_medial, at: [101.91, 25.62, 59.60], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_naviculocuneiform_2
-    from: {bone: navicular, at: [98.87, 8.70, 57.42], radius: 3.0}
-    to: {bone: cuneiform_intermediate, at: [101.47, 10.81, 58.14], radius: 3.0}
+    from: {bone: navicular, at: [97.93, 11.54, 61.61], radius: 3.0}
+    to: {bone: cuneiform_intermediate, at: [102.44, 15.26, 61.26], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_naviculocuneiform_3
-    from: {bone: navicular, at: [97.56, 3.48, 58.69], radius: 3.0}
-    to: {bone: cuneiform_lateral, at: [102.19, 3.11, 58.52], radius: 3.0}
+    from: {bone: navicular, at: [95.39, 3.16, 61.00], radius: 3.0}
+    to: {bone: cuneiform_lateral, at: [99.89, -1.12, 59.43], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_1
-    from: {bone: cuneiform_medial, at: [126.01, 19.18, 44.72], radius: 3.0}
-    to: {bone: metatarsal_1, at: [129.20, 22.09, 45.20], radius: 3.0}
+    from: {bone: cuneiform_medial, at: [126.35, 23.54, 49.69], radius: 3.0}
+    to: {bone: metatarsal_1, at: [130.00, 22.17, 48.45], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_2
-    from: {bone: cuneiform_intermediate, at: [115.50, 8.43, 54.06], radius: 3.0}
-    to: {bone: metatarsal_2, at: [124.52, 6.95, 51.31], radius: 3.0}
+    from: {bone: cuneiform_intermediate, at: [117.52, 8.04, 53.48], radius: 3.0}
+    to: {bone: metatarsal_2, at: [124.48, 9.16, 51.46], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_3
-    from: {bone: cuneiform_lateral, at: [120.04, -2.72, 48.74], radius: 3.0}
-    to: {bone: metatarsal_3, at: [125.55, -4.32, 47.01], radius: 3.0}
+    from: {bone: cuneiform_lateral, at: [116.01, 0.58, 49.23], radius: 3.0}
+    to: {bone: metatarsal_3, at: [122.55, -5.54, 47.49], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_4
-    from: {bone: cuboid, at: [110.10, -11.33, 43.75], radius: 3.0}
-    to: {bone: metatarsal_4, at: [116.32, -16.27, 41.92], radius: 3.0}
+    from: {bone: cuboid, at: [104.44, -14.82, 47.84], radius: 3.0}
+    to: {bone: metatarsal_4, at: [109.33, -16.16, 42.64], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_5
-    from: {bone: cuboid, at: [107.84, -26.63, 42.74], radius: 3.0}
-    to: {bone: metatarsal_5, at: [113.78, -30.82, 36.02], radius: 3.0}
+    from: {bone: cuboid, at: [103.16, -25.05, 43.48], radius: 3.0}
+    to: {bone: metatarsal_5, at: [105.93, -28.99, 36.10], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_1
-    from: {bone: metatarsal_1, at: [183.49, 22.03, 29.75], radius: 3.0}
-    to: {bone: toe_1, at: [190.83, 24.45, 28.13], radius: 3.0}
+    from: {bone: metatarsal_1, at: [185.08, 24.03, 30.53], radius: 3.0}
+    to: {bone: toe_1, at: [194.61, 23.69, 28.26], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_2
-    from: {bone: metatarsal_2, at: [188.15, 5.40, 21.52], radius: 3.0}
-    to: {bone: toe_2, at: [191.76, 2.89, 22.04], radius: 3.0}
+    from: {bone: metatarsal_2, at: [187.73, 3.61, 23.38], radius: 3.0}
+    to: {bone: toe_2, at: [191.78, 3.33, 22.27], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_3
-    from: {bone: metatarsal_3, at: [182.64, -10.71, 22.76], radius: 3.0}
-    to: {bone: toe_3, at: [188.22, -11.16, 22.15], radius: 3.0}
+    from: {bone: metatarsal_3, at: [179.85, -8.37, 22.20], radius: 3.0}
+    to: {bone: toe_3, at: [183.51, -11.19, 21.37], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_4
-    from: {bone: metatarsal_4, at: [168.31, -25.20, 22.06], radius: 3.0}
-    to: {bone: toe_4, at: [173.84, -25.87, 21.34], radius: 3.0}
+    from: {bone: metatarsal_4, at: [163.24, -23.32, 22.60], radius: 3.0}
+    to: {bone: toe_4, at: [169.63, -24.55, 21.45], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_5
-    from: {bone: metatarsal_5, at: [159.02, -38.55, 21.60], radius: 3.0}
-    to: {bone: toe_5, at: [166.53, -39.04, 20.75], radius: 3.0}
+    from: {bone: metatarsal_5, at: [153.73, -36.72, 21.56], radius: 3.0}
+    to: {bone: toe_5, at: [161.15, -37.85, 20.72], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_talonavicular
-    from: {bone: talus, at: [82.38, 6.39, 46.05], radius: 3.0}
-    to: {bone: navicular, at: [91.73, 6.10, 45.22], radius: 3.0}
+    from: {bone: talus, at: [79.31, 10.59, 44.24], radius: 3.0}
+    to: {bone: navicular, at: [91.85, 11.68, 42.24], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_calcaneocuboid
-    from: {bone: calcaneus, at: [73.71, -12.65, 37.63], radius: 3.0}
-    to: {bone: cuboid, at: [82.78, -18.39, 36.35], radius: 3.0}
+    from: {bone: calcaneus, at: [70.94, -10.36, 36.42], radius: 3.0}
+    to: {bone: cuboid, at: [82.80, -13.42, 32.44], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_naviculocuneiform_1
-    from: {bone: navicular, at: [98.51, 24.26, 44.62], radius: 3.0}
-    to: {bone: cuneiform_medial, at: [100.94, 21.35, 43.46], radius: 3.0}
+    from: {bone: navicular, at: [97.05, 23.00, 41.89], radius: 3.0}
+    to: {bone: cuneiform_medial, at: [100.79, 23.30, 41.50], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_naviculocuneiform_2
-    from: {bone: navicular, at: [98.31, 11.89, 44.09], radius: 3.0}
-    to: {bone: cuneiform_intermediate, at: [101.92, 10.63, 43.64], radius: 3.0}
+    from: {bone: navicular, at: [99.28, 10.83, 46.92], radius: 3.0}
+    to: {bone: cuneiform_intermediate, at: [102.81, 16.05, 48.13], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_naviculocuneiform_3
-    from: {bone: navicular, at: [93.61, 7.03, 43.88], radius: 3.0}
-    to: {bone: cuneiform_lateral, at: [101.28, 4.66, 41.58], radius: 3.0}
+    from: {bone: navicular, at: [94.28, 4.73, 45.77], radius: 3.0}
+    to: {bone: cuneiform_lateral, at: [96.46, 3.08, 43.70], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_1
-    from: {bone: cuneiform_medial, at: [118.49, 20.42, 31.23], radius: 3.0}
-    to: {bone: metatarsal_1, at: [128.68, 24.05, 26.50], radius: 3.0}
+    from: {bone: cuneiform_medial, at: [120.88, 24.53, 31.65], radius: 3.0}
+    to: {bone: metatarsal_1, at: [125.63, 24.65, 31.12], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_2
-    from: {bone: cuneiform_intermediate, at: [110.35, 9.96, 43.04], radius: 3.0}
-    to: {bone: metatarsal_2, at: [118.39, 8.31, 37.59], radius: 3.0}
+    from: {bone: cuneiform_intermediate, at: [110.08, 10.94, 43.02], radius: 3.0}
+    to: {bone: metatarsal_2, at: [118.85, 9.65, 36.49], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_3
-    from: {bone: cuneiform_lateral, at: [112.06, -0.27, 38.62], radius: 3.0}
-    to: {bone: metatarsal_3, at: [122.08, -2.28, 31.68], radius: 3.0}
+    from: {bone: cuneiform_lateral, at: [110.42, 2.14, 38.75], radius: 3.0}
+    to: {bone: metatarsal_3, at: [117.26, -2.65, 33.64], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_4
-    from: {bone: cuboid, at: [105.76, -17.26, 33.76], radius: 3.0}
-    to: {bone: metatarsal_4, at: [112.11, -16.84, 27.80], radius: 3.0}
+    from: {bone: cuboid, at: [99.08, -18.84, 35.05], radius: 3.0}
+    to: {bone: metatarsal_4, at: [105.80, -9.97, 31.44], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_5
-    from: {bone: cuboid, at: [103.85, -23.52, 33.72], radius: 3.0}
-    to: {bone: metatarsal_5, at: [108.17, -25.51, 26.92], radius: 3.0}
+    from: {bone: cuboid, at: [94.73, -22.69, 32.95], radius: 3.0}
+    to: {bone: metatarsal_5, at: [102.33, -24.25, 26.00], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_1
-    from: {bone: metatarsal_1, at: [183.63, 27.46, 13.36], radius: 3.0}
-    to: {bone: toe_1, at: [186.97, 27.59, 13.39], radius: 3.0}
+    from: {bone: metatarsal_1, at: [185.98, 19.94, 14.52], radius: 3.0}
+    to: {bone: toe_1, at: [189.10, 21.71, 13.75], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_2
-    from: {bone: metatarsal_2, at: [186.38, 5.51, 10.39], radius: 3.0}
-    to: {bone: toe_2, at: [192.23, 5.08, 11.05], radius: 3.0}
+    from: {bone: metatarsal_2, at: [186.82, 3.37, 10.89], radius: 3.0}
+    to: {bone: toe_2, at: [192.43, 4.38, 11.03], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_3
-    from: {bone: metatarsal_3, at: [181.57, -11.94, 10.82], radius: 3.0}
-    to: {bone: toe_3, at: [186.39, -10.79, 11.21], radius: 3.0}
+    from: {bone: metatarsal_3, at: [177.47, -11.76, 10.43], radius: 3.0}
+    to: {bone: toe_3, at: [185.53, -11.09, 10.71], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_4
-    from: {bone: metatarsal_4, at: [167.84, -24.42, 10.06], radius: 3.0}
-    to: {bone: toe_4, at: [174.30, -25.65, 10.42], radius: 3.0}
+    from: {bone: metatarsal_4, at: [164.72, -23.93, 11.93], radius: 3.0}
+    to: {bone: toe_4, at: [168.31, -24.51, 10.89], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_5
-    from: {bone: metatarsal_5, at: [159.82, -39.22, 10.57], radius: 3.0}
-    to: {bone: toe_5, at: [163.60, -38.63, 11.02], radius: 3.0}
+    from: {bone: metatarsal_5, at: [154.00, -38.76, 10.10], radius: 3.0}
+    to: {bone: toe_5, at: [160.54, -39.02, 10.08], radius: 3.0}
     rods: 5
     law: ligament
   - name: transverse_metatarsal_1_2
-    from: {bone: metatarsal_1, at: [182.71, 15.63, 16.83], radius: 3.0}
-    to: {bone: metatarsal_2, at: [181.96, 10.94, 12.90], radius: 3.0}
+    from: {bone: metatarsal_1, at: [185.73, 15.89, 16.48], radius: 3.0}
+    to: {bone: metatarsal_2, at: [181.48, 10.68, 12.56], radius: 3.0}
     rods: 5
     law: ligament
   - name: transverse_metatarsal_2_3
-    from: {bone: metatarsal_2, at: [181.64, -0.13, 12.02], radius: 3.0}
-    to: {bone: metatarsal_3, at: [178.18, -3.71, 12.42], radius: 3.0}
+    from: {bone: metatarsal_2, at: [182.89, -0.52, 12.57], radius: 3.0}
+    to: {bone: metatarsal_3, at: [173.23, -3.61, 12.73], radius: 3.0}
     rods: 5
     law: ligament
   - name: transverse_metatarsal_3_4
-    from: {bone: metatarsal_3, at: [178.75, -15.08, 12.58], radius: 3.0}
-    to: {bone: metatarsal_4, at: [165.32, -17.59, 12.39], radius: 3.0}
+    from: {bone: metatarsal_3, at: [174.38, -15.28, 12.72], radius: 3.0}
+    to: {bone: metatarsal_4, at: [160.85, -17.96, 11.85], radius: 3.0}
     rods: 5
     law: ligament
   - name: transverse_metatarsal_4_5
-    from: {bone: metatarsal_4, at: [164.55, -29.28, 12.51], radius: 3.0}
-    to: {bone: metatarsal_5, at: [156.41, -30.83, 13.34], radius: 3.0}
+    from: {bone: metatarsal_4, at: [159.37, -29.37, 12.69], radius: 3.0}
+    to: {bone: metatarsal_5, at: [151.15, -31.00, 12.96], radius: 3.0}
     rods: 5
     law: ligament
   - name: talocalcaneal_interosseous
-    from: {bone: talus, at: [51.97, 6.87, 51.61], radius: 4.0}
-    to: {bone: calcaneus, at: [61.70, -2.65, 53.47], radius: 4.0}
+    from: {bone: talus, at: [52.07, 11.76, 51.52], radius: 4.0}
+    to: {bone: calcaneus, at: [61.70, 0.39, 53.67], radius: 4.0}
     rods: 8
     law: ligament
   - name: talocalcaneal_cervical
-    from: {bone: talus, at: [66.00, -9.00, 50.00], radius: 3.5}
-    to: {bone: calcaneus, at: [68.78, -8.80, 56.21], radius: 3.5}
+    from: {bone: talus, at: [66.00, -5.00, 50.00], radius: 3.5}
+    to: {bone: calcaneus, at: [66.19, -10.41, 55.84], radius: 3.5}
     rods: 8
     law: ligament
   - name: long_plantar_deep
-    from: {bone: calcaneus, at: [59.54, -5.12, 32.25], radius: 5.0}
-    to: {bone: cuboid, at: [91.03, -18.19, 29.47], radius: 5.0}
+    from: {bone: calcaneus, at: [59.69, -0.78, 32.27], radius: 5.0}
+    to: {bone: cuboid, at: [88.01, -19.77, 29.49], radius: 5.0}
     rods: 12
     law: ligament
   - name: long_plantar_superficial
-    from: {bone: calcaneus, at: [27.62, -1.30, 22.24], radius: 6.0}
+    from: {bone: calcaneus, at: [27.62, 2.70, 22.24], radius: 6.0}
     to:   # rods are spread evenly over the listed regions
-      - {bone: metatarsal_2, at: [127.13, 4.45, 34.33], radius: 3.5}
-      - {bone: metatarsal_3, at: [127.72, -3.25, 29.17], radius: 3.5}
-      - {bone: metatarsal_4, at: [117.78, -18.74, 25.18], radius: 3.5}
+      - {bone: metatarsal_2, at: [127.20, 11.79, 33.54], radius: 3.5}
+      - {bone: metatarsal_3, at: [123.70, -4.84, 29.04], radius: 3.5}
+      - {bone: metatarsal_4, at: [108.22, -15.14, 25.32], radius: 3.5}
     rods: 12
     law: ligament
   - name: plantar_aponeurosis_1
-    from: {bone: calcaneus, at: [17.24, 7.74, 17.00], radius: 4.0}
-    to: {bone: toe_1, at: [199.69, 24.25, 10.37], radius: 3.0}
+    from: {bone: calcaneus, at: [17.24, 11.74, 17.00], radius: 4.0}
+    to: {bone: toe_1, at: [200.99, 23.92, 10.42], radius: 3.0}
     rods: 6
     law: plantar_fascia
     fascia: true
   - name: plantar_aponeurosis_2
-    from: {bone: calcaneus, at: [17.24, 7.74, 17.00], radius: 4.0}
-    to: {bone: toe_2, at: [194.01, 5.78, 11.04], radius: 3.0}
+    from: {bone: calcaneus, at: [17.24, 11.74, 17.00], radius: 4.0}
+    to: {bone: toe_2, at: [192.43, 4.38, 11.03], radius: 3.0}
     rods: 6
     law: plantar_fascia
     fascia: true
   - name: plantar_aponeurosis_3
-    from: {bone: calcaneus, at: [17.24, 7.74, 17.00], radius: 4.0}
-    to: {bone: toe_3, at: [187.85, -9.28, 10.70], radius: 3.0}
+    from: {bone: calcaneus, at: [17.24, 11.74, 17.00], radius: 4.0}
+    to: {bone: toe_3, at: [185.53, -11.09, 10.71], radius: 3.0}
     rods: 6
     law: plantar_fascia
     fascia: true
   - name: plantar_aponeurosis_4
-    from: {bone: calcaneus, at: [17.24, 7.74, 17.00], radius: 4.0}
-    to: {bone: toe_4, at: [174.30, -25.65, 10.42], radius: 3.0}
+    from: {bone: calcaneus, at: [17.24, 11.74, 17.00], radius: 4.0}
+    to: {bone: toe_4, at: [170.56, -24.81, 10.33], radius: 3.0}
     rods: 6
     law: plantar_fascia
     fascia: true
   - name: plantar_aponeurosis_5
-    from: {bone: calcaneus, at: [17.02, 4.31, 17.37], radius: 4.0}
-    to: {bone: toe_5, at: [165.40, -37.62, 10.12], radius: 3.0}
+    from: {bone: calcaneus, at: [17.02, 8.31, 17.37], radius: 4.0}
+    to: {bone: toe_5, at: [160.54, -39.02, 10.08], radius: 3.0}
     rods: 6
     law: plantar_fascia
     fascia: true
@@ -298,75 +298,75 @@ ligaments:
 # region sum to 1 and split its force over the parts
 regions:
   TA:
-      - {bone: cuneiform_medial, at: [110.80, 34.41, 33.32], radius: 5.0, weight: 0.600}
-      - {bone: metatarsal_1, at: [131.70, 31.22, 31.76], radius: 4.0, weight: 0.400}
+      - {bone: cuneiform_medial, at: [112.05, 33.69, 33.87], radius: 5.0, weight: 0.600}
+      - {bone: metatarsal_1, at: [133.55, 31.59, 32.99], radius: 4.0, weight: 0.400}
   EHL:
-      - {bone: toe_1, at: [244.14, 26.42, 18.09], radius: 4.0, weight: 1.000}
+      - {bone: toe_1, at: [245.42, 19.66, 18.29], radius: 4.0, weight: 1.000}
   EDL:
-      - {bone: toe_2, at: [234.89, 2.87, 13.84], radius: 2.5, weight: 0.250}
-      - {bone: toe_3, at: [227.35, -12.50, 13.27], radius: 2.5, weight: 0.250}
-      - {bone: toe_4, at: [208.54, -27.94, 13.22], radius: 2.5, weight: 0.250}
-      - {bone: toe_5, at: [194.64, -42.43, 13.41], radius: 2.5, weight: 0.250}
+      - {bone: toe_2, at: [239.70, -3.10, 13.61], radius: 2.5, weight: 0.250}
+      - {bone: toe_3, at: [229.58, -19.72, 12.89], radius: 2.5, weight: 0.250}
+      - {bone: toe_4, at: [209.60, -33.88, 12.60], radius: 2.5, weight: 0.250}
+      - {bone: toe_5, at: [194.46, -47.49, 12.76], radius: 2.5, weight: 0.250}
   PT:
-      - {bone: metatarsal_5, at: [113.78, -30.82, 36.02], radius: 4.0, weight: 1.000}
+      - {bone: metatarsal_5, at: [105.93, -28.99, 36.10], radius: 4.0, weight: 1.000}
   TS:
-      - {bone: calcaneus, at: [-0.12, 1.06, 39.67], radius: 9.0, weight: 1.000}
+      - {bone: calcaneus, at: [-0.12, 5.05, 39.61], radius: 9.0, weight: 1.000}
   TP:
-      - {bone: navicular, at: [94.18, 35.89, 42.20], radius: 5.0, weight: 0.550}
-      - {bone: cuneiform_medial, at: [107.26, 21.78, 30.55], radius: 3.5, weight: 0.100}
-      - {bone: cuneiform_intermediate, at: [104.11, 11.38, 42.70], radius: 3.0, weight: 0.050}
-      - {bone: cuneiform_lateral, at: [104.04, 2.95, 37.93], radius: 3.0, weight: 0.050}
-      - {bone: metatarsal_2, at: [124.56, 3.80, 35.18], radius: 3.0, weight: 0.083}
-      - {bone: metatarsal_3, at: [124.89, -0.95, 30.63], radius: 3.0, weight: 0.083}
-      - {bone: metatarsal_4, at: [117.78, -18.74, 25.18], radius: 3.0, weight: 0.083}
+      - {bone: navicular, at: [94.27, 35.82, 42.11], radius: 5.0, weight: 0.550}
+      - {bone: cuneiform_medial, at: [106.67, 23.14, 30.75], radius: 3.5, weight: 0.100}
+      - {bone: cuneiform_intermediate, at: [104.59, 11.12, 42.75], radius: 3.0, weight: 0.050}
+      - {bone: cuneiform_lateral, at: [100.36, 2.13, 38.04], radius: 3.0, weight: 0.050}
+      - {bone: metatarsal_2, at: [124.74, 3.68, 35.34], radius: 3.0, weight: 0.083}
+      - {bone: metatarsal_3, at: [117.97, -5.43, 31.09], radius: 3.0, weight: 0.083}
+      - {bone: metatarsal_4, at: [108.22, -15.14, 25.32], radius: 3.0, weight: 0.083}
   FHL:
-      - {bone: toe_1, at: [243.35, 25.90, 6.24], radius: 4.0, weight: 1.000}
+      - {bone: toe_1, at: [246.38, 19.23, 6.26], radius: 4.0, weight: 1.000}
   FDL:
-      - {bone: toe_2, at: [235.85, 3.95, 5.78], radius: 2.5, weight: 0.250}
-      - {bone: toe_3, at: [227.38, -13.56, 5.69], radius: 2.5, weight: 0.250}
-      - {bone: toe_4, at: [211.34, -27.27, 5.53], radius: 2.5, weight: 0.250}
-      - {bone: toe_5, at: [197.14, -43.94, 5.79], radius: 2.5, weight: 0.250}
+      - {bone: toe_2, at: [241.28, -4.30, 5.43], radius: 2.5, weight: 0.250}
+      - {bone: toe_3, at: [230.24, -18.88, 5.30], radius: 2.5, weight: 0.250}
+      - {bone: toe_4, at: [211.75, -34.64, 5.06], radius: 2.5, weight: 0.250}
+      - {bone: toe_5, at: [196.69, -49.27, 5.40], radius: 2.5, weight: 0.250}
   PL:
-      - {bone: cuneiform_medial, at: [111.18, 20.26, 30.90], radius: 4.0, weight: 0.500}
-      - {bone: metatarsal_1, at: [134.08, 16.47, 32.16], radius: 4.0, weight: 0.500}
+      - {bone: cuneiform_medial, at: [112.89, 20.08, 32.01], radius: 4.0, weight: 0.500}
+      - {bone: metatarsal_1, at: [130.42, 16.52, 33.47], radius: 4.0, weight: 0.500}
   PB:
-      - {bone: metatarsal_5, at: [107.77, -40.63, 25.56], radius: 4.0, weight: 1.000}
+      - {bone: metatarsal_5, at: [101.05, -40.62, 25.63], radius: 4.0, weight: 1.000}
   AH_origin:
-      - {bone: calcaneus, at: [17.57, 16.06, 21.23], radius: 5.0, weight: 1.000}
+      - {bone: calcaneus, at: [17.57, 20.06, 21.23], radius: 5.0, weight: 1.000}
   AH_insertion:
-      - {bone: toe_1, at: [192.42, 32.88, 16.96], radius: 4.0, weight: 1.000}
+      - {bone: toe_1, at: [193.45, 33.14, 18.42], radius: 4.0, weight: 1.000}
   AJL:
-      - {bone: talus, at: [50.54, 1.60, 81.25], radius: 14.0, weight: 1.000}
+      - {bone: talus, at: [50.60, 5.13, 81.23], radius: 14.0, weight: 1.000}
   medial_pulley:
-      - {bone: calcaneus, at: [50.38, 23.85, 47.11], radius: 6.0, weight: 1.000}
+      - {bone: calcaneus, at: [50.40, 27.84, 47.12], radius: 6.0, weight: 1.000}
   lateral_pulley:
-      - {bone: calcaneus, at: [52.22, -20.47, 33.56], radius: 4.0, weight: 1.000}
+      - {bone: calcaneus, at: [49.97, -16.16, 34.81], radius: 4.0, weight: 1.000}
 
 # footprint boxes (ground plane) for plantar pressure output: x and y ranges in mm
 plantar_regions:
-  - {name: heel, x: [-10.12, 40.22], y: [-31.92, 33.85]}
-  - {name: midfoot, x: [40.22, 145.00], y: [-53.50, 44.00]}
-  - {name: metatarsal_head_1, x: [167.00, 187.39], y: [14.50, 44.00]}
-  - {name: metatarsal_head_2, x: [171.50, 190.15], y: [-2.25, 14.50]}
-  - {name: metatarsal_head_3, x: [167.00, 185.21], y: [-16.50, -2.25]}
-  - {name: metatarsal_head_4, x: [153.50, 171.47], y: [-30.50, -16.50]}
-  - {name: metatarsal_head_5, x: [145.00, 162.94], y: [-53.50, -30.50]}
-  - {name: toe_1, x: [187.39, 262.39], y: [14.50, 44.00]}
-  - {name: toe_2, x: [190.15, 248.43], y: [-2.25, 14.50]}
-  - {name: toe_3, x: [185.21, 239.86], y: [-16.50, -2.25]}
-  - {name: toe_4, x: [171.47, 222.28], y: [-30.50, -16.50]}
-  - {name: toe_5, x: [162.94, 208.70], y: [-53.50, -30.50]}
+  - {name: heel, x: [-10.12, 39.63], y: [-32.00, 37.84]}
+  - {name: midfoot, x: [39.63, 139.50], y: [-53.50, 44.00]}
+  - {name: metatarsal_head_1, x: [170.00, 189.79], y: [14.50, 44.00]}
+  - {name: metatarsal_head_2, x: [171.50, 190.14], y: [-2.25, 14.50]}
+  - {name: metatarsal_head_3, x: [163.50, 182.18], y: [-16.50, -2.25]}
+  - {name: metatarsal_head_4, x: [149.00, 167.21], y: [-30.50, -16.50]}
+  - {name: metatarsal_head_5, x: [139.50, 157.93], y: [-53.50, -30.50]}
+  - {name: toe_1, x: [189.79, 263.85], y: [14.50, 44.00]}
+  - {name: toe_2, x: [190.14, 253.77], y: [-2.25, 14.50]}
+  - {name: toe_3, x: [182.18, 242.29], y: [-16.50, -2.25]}
+  - {name: toe_4, x: [167.21, 222.75], y: [-30.50, -16.50]}
+  - {name: toe_5, x: [157.93, 208.06], y: [-53.50, -30.50]}
 
 # pivots for the stance subphases: rotate a toe about its MTP axis (right-hand rule; a
 # positive angle about a medially pointing axis lowers the toe tip) and the whole foot about
 # the heel or forefoot pivot for the sagittal inclination of spec/stance_kinematics.csv
 positioning:
   mtp:
-    - {toe: toe_1, point: [179.00, 24.00, 20.50], axis: [0.0000, 1.0000, 0.0000]}
+    - {toe: toe_1, point: [182.00, 24.00, 20.50], axis: [0.0000, 1.0000, 0.0000]}
     - {toe: toe_2, point: [183.50, 5.00, 17.50], axis: [0.0619, 0.9981, -0.0000]}
-    - {toe: toe_3, point: [179.00, -9.50, 17.00], axis: [0.0944, 0.9955, -0.0000]}
-    - {toe: toe_4, point: [165.50, -23.50, 16.50], axis: [0.1184, 0.9930, -0.0000]}
-    - {toe: toe_5, point: [157.00, -37.50, 16.00], axis: [0.1772, 0.9842, -0.0000]}
-  ankle: {point: [51.00, 4.00, 67.00], axis: [0.0000, 1.0000, 0.0000]}   # trochlear centre
-  heel_pivot: {point: [17.24, 7.74, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heel
-  forefoot_pivot: {point: [172.80, -8.30, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heads
+    - {toe: toe_3, point: [175.50, -9.50, 17.00], axis: [0.0767, 0.9971, -0.0000]}
+    - {toe: toe_4, point: [161.00, -23.50, 16.50], axis: [0.1426, 0.9898, -0.0000]}
+    - {toe: toe_5, point: [151.50, -37.50, 16.00], axis: [0.1705, 0.9854, -0.0000]}
+  ankle: {point: [52.00, 8.00, 67.00], axis: [0.0000, 1.0000, 0.0000]}   # trochlear centre
+  heel_pivot: {point: [17.24, 11.74, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heel
+  forefoot_pivot: {point: [170.70, -8.30, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heads

@@ -244,15 +244,15 @@ typedef struct {
 
 static const mt_design mt_des[5] = {
   /* 1: short and stout, declination ~21 deg, large head on the sesamoid level */
-  {{127.0, 24.0, 41.0}, {179.0, 24.0, 20.5}, {9.0, 10.0, 10.5}, {8.0, 8.5, 13.0}, 6.6, 6.0},
+  {{126.0, 24.0, 41.5}, {182.0, 24.0, 20.5}, {9.0, 10.0, 10.5}, {8.0, 8.5, 13.0}, 6.6, 6.0},
   /* 2: the longest, its base recessed between the medial and lateral cuneiforms */
   {{119.0, 9.0, 45.0}, {183.5, 5.0, 17.5}, {7.5, 6.0, 7.5}, {8.0, 7.0, 10.0}, 4.6, 4.2},
   /* 3 */
-  {{121.0, -4.0, 41.0}, {179.0, -9.5, 17.0}, {7.0, 6.0, 7.0}, {7.5, 6.8, 9.5}, 4.4, 4.0},
+  {{117.0, -5.0, 41.0}, {175.5, -9.5, 17.0}, {7.0, 6.0, 7.0}, {7.5, 7.2, 9.5}, 4.4, 4.0},
   /* 4: articulates with the cuboid */
-  {{111.0, -17.0, 36.0}, {165.5, -23.5, 16.5}, {6.8, 6.0, 6.5}, {7.5, 6.8, 8.5}, 4.3, 3.9},
+  {{102.0, -15.0, 36.0}, {161.0, -23.5, 16.5}, {6.8, 6.0, 6.5}, {7.5, 6.8, 8.5}, 4.3, 3.9},
   /* 5: lowest, with the styloid tuberosity at its lateral base */
-  {{107.0, -28.5, 30.0}, {157.0, -37.5, 16.0}, {6.5, 6.0, 6.0}, {7.5, 7.0, 7.5}, 4.3, 4.0},
+  {{99.5, -28.5, 30.0}, {151.5, -37.5, 16.0}, {6.5, 6.0, 6.0}, {7.5, 7.0, 7.5}, 4.3, 4.0},
 };
 
 /* Toe design: chain of 4 points (proximal phalanx base, PIP/IP, DIP, tip centre) with radii. */
@@ -262,11 +262,11 @@ typedef struct {
 } toe_design;
 
 static const toe_design toe_des[5] = {
-  {{{191.0, 24.0, 19.5}, {219.0, 24.5, 14.5}, {238.0, 25.0, 12.5}, {248.5, 25.0, 12.0}}, {8.3, 7.0, 6.6, 5.6}},
-  {{{192.5, 5.0, 17.0}, {217.0, 4.5, 15.5}, {229.0, 4.0, 11.5}, {236.5, 3.5, 9.5}}, {5.4, 4.6, 4.2, 3.7}},
-  {{{187.5, -10.0, 16.5}, {210.0, -11.5, 15.0}, {221.0, -12.5, 11.0}, {228.0, -13.0, 9.3}}, {5.2, 4.4, 4.0, 3.6}},
-  {{{173.5, -24.5, 16.0}, {194.0, -26.5, 14.0}, {204.0, -27.5, 10.5}, {210.5, -28.0, 9.0}}, {5.0, 4.3, 3.9, 3.5}},
-  {{{165.0, -38.5, 15.5}, {183.0, -41.5, 13.5}, {191.0, -42.5, 10.5}, {197.0, -43.0, 9.2}}, {4.8, 4.1, 3.8, 3.4}},
+  {{{192.5, 24.0, 19.5}, {220.5, 21.7, 14.5}, {239.5, 20.3, 12.5}, {250.0, 19.2, 12.0}}, {8.3, 7.0, 6.6, 5.6}},
+  {{{192.5, 5.0, 17.0}, {219.9, 0.7, 15.4}, {233.4, -1.7, 11.2}, {241.8, -3.4, 9.1}}, {5.4, 4.6, 4.2, 3.7}},
+  {{{185.0, -10.0, 16.5}, {210.2, -15.3, 14.9}, {222.5, -18.1, 10.7}, {230.4, -19.8, 8.9}}, {5.2, 4.4, 4.0, 3.6}},
+  {{{169.5, -24.5, 16.0}, {192.5, -30.2, 13.9}, {203.7, -33.0, 10.2}, {210.9, -34.6, 8.6}}, {5.0, 4.3, 3.9, 3.5}},
+  {{{160.5, -38.5, 15.5}, {180.7, -44.9, 13.4}, {189.6, -47.4, 10.2}, {196.3, -49.1, 8.9}}, {4.8, 4.1, 3.8, 3.4}},
 };
 
 static void build_metatarsal(bone *b, int k)
@@ -310,6 +310,23 @@ static void build_toe(bone *b, int k)
   ell_dir(b, OP_UNION, 1.5, d->q[3], v3(1.0 * d->r[3], 1.15 * d->r[3], 0.8 * d->r[3]), w);
 }
 
+/* The hindfoot (calcaneus, talus) is designed about y = 0 and then moved medially by HF_DY so
+ * that the forefoot rays line up with the heel as in the OpenSim gait2392 foot; the talar head
+ * and the anterior process of the calcaneus are written in final coordinates (they are
+ * pre-shifted by -HF_DY) because they must meet the navicular and the cuboid. */
+#define HF_DY 4.0
+#define HF(x, y, z) v3((x), (y) + HF_DY, (z))
+
+static void translate_bone(bone *b, vec3 d)
+{
+  for (int i = 0; i < b->nprim; i++) {
+    prim *p = &b->p[i];
+    p->c = vadd(p->c, d);
+    p->a = vadd(p->a, d);
+    p->b = vadd(p->b, d);
+  }
+}
+
 static void build_foot(bone *bones)
 {
   memset(bones, 0, sizeof(bone) * NBONE);
@@ -331,7 +348,7 @@ static void build_foot(bone *bones)
   ell(b, OP_UNION, 4.0, v3(16.0, 8.0, 24.5), v3(12.0, 9.0, 7.5), 0, 0, 0);       /* medial process */
   ell(b, OP_UNION, 4.0, v3(17.0, -8.5, 25.8), v3(10.0, 7.5, 7.0), 0, 0, 0);      /* lateral process */
   ell(b, OP_UNION, 6.0, v3(45.0, -2.0, 40.0), v3(29.0, 14.5, 13.5), -5, 20, 0);  /* body */
-  ell(b, OP_UNION, 5.0, v3(68.0, -10.5, 46.0), v3(13.0, 11.5, 10.0), -12, 12, 0); /* anterior process */
+  ell(b, OP_UNION, 5.0, v3(68.0, -10.5 - HF_DY, 46.0), v3(13.0, 11.5, 10.0), -12, 12, 0); /* anterior process */
   ell(b, OP_UNION, 3.0, v3(50.0, 13.0, 46.0), v3(12.5, 11.0, 5.0), 10, 5, 0);    /* sustentaculum tali */
   ell(b, OP_UNION, 2.0, v3(52.0, -16.5, 34.0), v3(6.5, 4.0, 4.0), 0, 10, 0);     /* peroneal tubercle */
   ell(b, OP_UNION, 4.0, v3(30.0, 0.0, 53.0), v3(14.0, 12.0, 6.0), 0, -15, 0);    /* posterior-superior body */
@@ -341,14 +358,17 @@ static void build_foot(bone *bones)
    * navicular, lateral and posterior processes. */
   b = &bones[TALUS];
   b->edge = 2.2;
-  ell(b, OP_UNION, 0, v3(51.0, 4.0, 67.0), v3(16.5, 12.5, 15.0), 0, 0, 0);         /* trochlea, posterior */
+  ell(b, OP_UNION, 0, v3(52.0, 4.0, 67.0), v3(15.5, 12.5, 15.0), 0, 0, 0);         /* trochlea, posterior */
   ell(b, OP_UNION, 4.0, v3(58.0, 4.5, 66.0), v3(11.0, 15.0, 13.5), 0, 0, 0);       /* trochlea, anterior (wider) */
   cap(b, OP_SUB, 3.0, v3(30.0, 4.0, 85.5), 3.5, v3(75.0, 4.5, 84.5), 3.5);         /* trochlear groove */
   ell(b, OP_UNION, 4.0, v3(49.0, 3.0, 57.0), v3(15.0, 14.0, 8.5), 0, 0, 0);        /* body */
-  cap(b, OP_UNION, 4.0, v3(62.0, 7.0, 63.0), 9.0, v3(75.0, 11.5, 57.5), 9.5);      /* neck */
-  ell(b, OP_UNION, 3.0, v3(79.5, 13.0, 55.0), v3(8.0, 13.0, 11.0), 20, -10, 0);    /* head */
+  cap(b, OP_UNION, 4.0, v3(62.0, 7.0, 63.0), 9.0, v3(75.0, 11.5 - HF_DY, 57.5), 9.5); /* neck */
+  ell(b, OP_UNION, 3.0, v3(79.5, 13.0 - HF_DY, 55.0), v3(8.0, 13.0, 11.0), 20, -10, 0); /* head */
   ell(b, OP_UNION, 3.0, v3(49.0, -9.5, 56.0), v3(7.0, 5.0, 6.5), 0, 0, 0);         /* lateral process */
-  ell(b, OP_UNION, 3.0, v3(35.0, 3.0, 59.0), v3(5.0, 6.0, 5.0), 0, 0, 0);          /* posterior process */
+  ell(b, OP_UNION, 3.0, v3(38.0, 3.0, 59.0), v3(4.5, 6.0, 5.0), 0, 0, 0);          /* posterior process */
+
+  translate_bone(&bones[CALCANEUS], v3(0, HF_DY, 0));
+  translate_bone(&bones[TALUS], v3(0, HF_DY, 0));
 
   /* Navicular: boat-shaped, concave posteriorly (talar head), convex anteriorly (three
    * cuneiform facets), medial-plantar tuberosity (tibialis posterior insertion). */
@@ -359,18 +379,18 @@ static void build_foot(bone *bones)
   /* Cuboid: lateral column between the calcaneus and metatarsals 4-5; plantar tuberosity
    * (ridge) with the peroneal groove anterior to it for the peroneus longus tendon. */
   b = &bones[CUBOID];
-  box(b, OP_UNION, 0, v3(96.0, -17.0, 42.5), v3(13.5, 10.0, 10.0), 4.0, 0.0, -10, 8, 0);
-  ell(b, OP_UNION, 3.0, v3(91.0, -19.0, 34.0), v3(5.5, 10.0, 4.5), -30, 0, 0);     /* tuberosity */
-  cap(b, OP_SUB, 1.5, v3(99.5, -31.0, 30.5), 3.0, v3(103.0, -7.0, 33.5), 3.0);     /* peroneal groove */
+  box(b, OP_UNION, 0, v3(92.0, -17.0, 42.5), v3(12.5, 10.0, 10.0), 5.0, 0.0, -10, 8, 0);
+  ell(b, OP_UNION, 3.0, v3(88.5, -19.0, 34.0), v3(5.5, 10.0, 4.5), -30, 0, 0);     /* tuberosity */
+  cap(b, OP_SUB, 1.5, v3(97.0, -31.0, 30.5), 3.0, v3(100.5, -7.0, 33.5), 3.0);     /* peroneal groove */
 
   /* Cuneiforms: medial (tall, wide plantarly), intermediate (short, wedge with the wide side
    * dorsal) and lateral (wedge) — the keystones of the transverse arch. */
   b = &bones[CUN_MED];
-  box(b, OP_UNION, 0, v3(113.5, 25.0, 46.5), v3(13.0, 7.5, 15.0), 3.5, -0.18, 0, 3, 8);
+  box(b, OP_UNION, 0, v3(113.5, 25.0, 46.5), v3(13.0, 7.5, 15.0), 5.5, -0.18, 0, 3, 8);
   b = &bones[CUN_INT];
-  box(b, OP_UNION, 0, v3(109.5, 12.0, 52.5), v3(8.5, 5.8, 9.5), 2.5, 0.25, 0, 3, 0);
+  box(b, OP_UNION, 0, v3(109.5, 12.0, 52.5), v3(8.5, 5.8, 9.5), 3.5, 0.25, 0, 3, 0);
   b = &bones[CUN_LAT];
-  box(b, OP_UNION, 0, v3(110.0, 0.5, 49.0), v3(10.0, 6.6, 10.5), 2.5, 0.22, 0, 4, -8);
+  box(b, OP_UNION, 0, v3(106.0, 0.5, 49.0), v3(10.0, 6.6, 10.5), 3.5, 0.22, 0, 4, -8);
 
   for (int k = 0; k < 5; k++) {
     build_metatarsal(&bones[MT1 + k], k);
@@ -696,18 +716,13 @@ static int collapse_pass(mesh *m, const field_ctx *fc, double lmin, double lmax,
   for (int t = 0; t < m->nt; t++) {
     if (m->t[3 * t] < 0) continue;
     const int *T = &m->t[3 * t];
-    int qs = 0;
-    if (sliver_q > 0) {
-      if (tri_quality(m->v[T[0]], m->v[T[1]], m->v[T[2]]) >= sliver_q &&
-          vlen(tri_normal(m->v[T[0]], m->v[T[1]], m->v[T[2]])) > 0.02)
-        continue;
-      for (int q = 1; q < 3; q++)
-        if (vlen(vsub(m->v[T[q]], m->v[T[(q + 1) % 3]])) < vlen(vsub(m->v[T[qs]], m->v[T[(qs + 1) % 3]]))) qs = q;
-    }
+    if (sliver_q > 0 && tri_quality(m->v[T[0]], m->v[T[1]], m->v[T[2]]) >= sliver_q &&
+        vlen(tri_normal(m->v[T[0]], m->v[T[1]], m->v[T[2]])) > 0.02)
+      continue;
     for (int q = 0; q < 3; q++) {
       int a = T[q], b = T[(q + 1) % 3];
       if (sliver_q > 0) {
-        if (q != qs) continue;
+        /* all three edges are candidates, the shortest first (sorted below) */
         if (a > b) { int tmp = a; a = b; b = tmp; }
       } else if (a > b) continue; /* each interior edge once */
       double l = vlen(vsub(m->v[a], m->v[b]));
@@ -1025,9 +1040,9 @@ static void mesh_bone(const bone *bones, int i, mesh *m)
     smooth_pass(m, &fc);
   }
   /* remove remaining slivers and caps */
-  for (int pass = 0; pass < 6; pass++) {
+  for (int pass = 0; pass < 12; pass++) {
     int n = flip_pass(m);
-    n += collapse_pass(m, &fc, 0.0, 2.2 * L, 0.05, 0.12);
+    n += collapse_pass(m, &fc, 0.0, (pass < 6 ? 2.2 : 3.0) * L, pass < 6 ? 0.05 : 0.02, 0.12);
     if (!n) break;
   }
   compact_largest(m);
@@ -1212,7 +1227,7 @@ static int write_yaml(const char *dir, const mesh *m)
   }
   /* talocalcaneal: interosseous in the tarsal canal, cervical at the sinus tarsi (lateral) */
   {
-    vec3 s1 = v3(58.0, 2.0, 50.5), s2 = v3(66.0, -9.0, 50.0);
+    vec3 s1 = HF(58.0, 2.0, 50.5), s2 = HF(66.0, -9.0, 50.0);
     put_ligament(fp, "talocalcaneal_interosseous", TALUS, pick(&m[TALUS], down, s1, 9.0), 4.0, CALCANEUS,
                  pick(&m[CALCANEUS], up, s1, 9.0), 4.0, 8, "ligament");
     put_ligament(fp, "talocalcaneal_cervical", TALUS, pick(&m[TALUS], down, s2, 8.0), 3.5, CALCANEUS,
@@ -1220,9 +1235,9 @@ static int write_yaml(const char *dir, const mesh *m)
   }
   /* long plantar ligament: deep (plantar calcaneocuboid) and superficial (to bases of MT 2-4) */
   {
-    vec3 cal_ant = pick(&m[CALCANEUS], down, v3(66.0, -6.0, 38.0), 10.0);
-    vec3 cal_mid = pick(&m[CALCANEUS], down, v3(38.0, -3.0, 26.0), 12.0);
-    vec3 cub = pick(&m[CUBOID], down, v3(91.0, -19.0, 31.0), 8.0);
+    vec3 cal_ant = pick(&m[CALCANEUS], down, HF(66.0, -6.0, 38.0), 10.0);
+    vec3 cal_mid = pick(&m[CALCANEUS], down, HF(38.0, -3.0, 26.0), 12.0);
+    vec3 cub = pick(&m[CUBOID], down, v3(88.5, -19.0, 31.0), 8.0);
     put_ligament(fp, "long_plantar_deep", CALCANEUS, cal_ant, 5.0, CUBOID, cub, 5.0, 12, "ligament");
     fprintf(fp, "  - name: long_plantar_superficial\n    from: ");
     put_region(fp, CALCANEUS, cal_mid, 6.0);
@@ -1237,7 +1252,7 @@ static int write_yaml(const char *dir, const mesh *m)
   }
   /* plantar aponeurosis: medial process of the calcaneal tuberosity -> plantar base of each toe */
   {
-    vec3 tub = pick(&m[CALCANEUS], down, v3(16.0, 6.0, 18.0), 10.0);
+    vec3 tub = pick(&m[CALCANEUS], down, HF(16.0, 6.0, 18.0), 10.0);
     for (int k = 0; k < 5; k++) {
       char name[64];
       snprintf(name, sizeof(name), "plantar_aponeurosis_%d", k + 1);
@@ -1269,12 +1284,12 @@ static int write_yaml(const char *dir, const mesh *m)
     fprintf(fp, "  PT:\n");
     put_part(fp, MT5, pick(&m[MT5], up, vadd(d5->P, v3(10.0, -2.0, 0.0)), 8.0), 4.0, 1.0);
     fprintf(fp, "  TS:\n");
-    put_part(fp, CALCANEUS, pick(&m[CALCANEUS], post, v3(2.0, 0.0, 34.0), 12.0), 9.0, 1.0);
+    put_part(fp, CALCANEUS, pick(&m[CALCANEUS], post, HF(2.0, 0.0, 34.0), 12.0), 9.0, 1.0);
     fprintf(fp, "  TP:\n");
     put_part(fp, NAVICULAR, pick(&m[NAVICULAR], v3(0, 1, -0.5), v3(93.0, 30.0, 44.5), 9.0), 5.0, 0.55);
     put_part(fp, CUN_MED, pick(&m[CUN_MED], down, v3(112.0, 24.0, 34.0), 10.0), 3.5, 0.10);
     put_part(fp, CUN_INT, pick(&m[CUN_INT], down, v3(110.0, 12.0, 44.0), 8.0), 3.0, 0.05);
-    put_part(fp, CUN_LAT, pick(&m[CUN_LAT], down, v3(110.0, 0.5, 40.0), 8.0), 3.0, 0.05);
+    put_part(fp, CUN_LAT, pick(&m[CUN_LAT], down, v3(106.0, 0.5, 40.0), 8.0), 3.0, 0.05);
     for (int k = 1; k <= 3; k++) {
       vec3 base = vadd(mt_des[k].P, vscl(vnorm(vsub(mt_des[k].H, mt_des[k].P)), 6.0));
       put_part(fp, MT1 + k, pick(&m[MT1 + k], down, base, 9.0), 3.0, 0.25 / 3.0);
@@ -1289,16 +1304,16 @@ static int write_yaml(const char *dir, const mesh *m)
     fprintf(fp, "  PB:\n");
     put_part(fp, MT5, pick(&m[MT5], lat, v3(d5->P.x, d5->P.y - 6.5, d5->P.z - 3.5), 10.0), 4.0, 1.0);
     fprintf(fp, "  AH_origin:\n");
-    put_part(fp, CALCANEUS, pick(&m[CALCANEUS], v3(0, 1, -0.7), v3(16.0, 10.0, 22.0), 10.0), 5.0, 1.0);
+    put_part(fp, CALCANEUS, pick(&m[CALCANEUS], v3(0, 1, -0.7), HF(16.0, 10.0, 22.0), 10.0), 5.0, 1.0);
     fprintf(fp, "  AH_insertion:\n");
     put_part(fp, TOE1, pick(&m[TOE1], v3(0, 1, -0.3), toe_des[0].q[0], 10.0), 4.0, 1.0);
     /* the ankle joint load acts on the dome: top point of the talus, radius covering the trochlea */
     fprintf(fp, "  AJL:\n");
-    put_part(fp, TALUS, pick(&m[TALUS], up, v3(52.0, 4.0, 80.0), 0.0), 14.0, 1.0);
+    put_part(fp, TALUS, pick(&m[TALUS], up, HF(52.0, 4.0, 80.0), 0.0), 14.0, 1.0);
     fprintf(fp, "  medial_pulley:\n");
-    put_part(fp, CALCANEUS, pick(&m[CALCANEUS], med, v3(50.0, 20.0, 45.0), 10.0), 6.0, 1.0);
+    put_part(fp, CALCANEUS, pick(&m[CALCANEUS], med, HF(50.0, 20.0, 45.0), 10.0), 6.0, 1.0);
     fprintf(fp, "  lateral_pulley:\n");
-    put_part(fp, CALCANEUS, pick(&m[CALCANEUS], lat, v3(52.0, -19.0, 34.0), 7.0), 4.0, 1.0);
+    put_part(fp, CALCANEUS, pick(&m[CALCANEUS], lat, HF(52.0, -19.0, 34.0), 7.0), 4.0, 1.0);
   }
 
   /* plantar regions: footprint boxes in the ground plane */
@@ -1339,13 +1354,13 @@ static int write_yaml(const char *dir, const mesh *m)
             mt_des[k].H.x, mt_des[k].H.y, mt_des[k].H.z, ax.x, ax.y, ax.z);
   }
   {
-    vec3 hp = pick(&m[CALCANEUS], down, v3(0, 0, 0), 0.0);
+    vec3 hp = pick(&m[CALCANEUS], down, HF(0, 0, 0), 0.0);
     double fx = 0, fy = 0;
     for (int k = 0; k < 5; k++) {
       fx += mt_des[k].H.x / 5.0;
       fy += mt_des[k].H.y / 5.0;
     }
-    fprintf(fp, "  ankle: {point: [51.00, 4.00, 67.00], axis: [0.0000, 1.0000, 0.0000]}   # trochlear centre\n");
+    fprintf(fp, "  ankle: {point: [52.00, %.2f, 67.00], axis: [0.0000, 1.0000, 0.0000]}   # trochlear centre\n", 4.0 + HF_DY);
     fprintf(fp, "  heel_pivot: {point: [%.2f, %.2f, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heel\n", hp.x, hp.y);
     fprintf(fp, "  forefoot_pivot: {point: [%.2f, %.2f, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heads\n", fx, fy);
   }
