@@ -1,5 +1,6 @@
-/* The even-power Ogden kernel: W_iso = sum_t c_t (J^{-2m/3} tr(C^m) - 3), used by neo_hookean
- * (m = 1) and fat_pad (a fitted sum). Written with powers of C instead of principal stretches
+/* The even-power Ogden kernel: W_iso = sum_t c_t (J^{-2m/3} tr(C^m) - 3). neo_hookean uses it
+ * with m = 1, fat_pad for I1bar and its derivatives; other m are an Ogden law with even integer
+ * exponents (tested in test_material_kernel.c). Written with powers of C instead of principal stretches
  * so that P and A are exact polynomials/rationals in F with no eigen-decomposition: the tangent
  * is smooth where stretches coincide (F = I in particular).
  *
