@@ -210,14 +210,15 @@ int main(void) {
     CHECK(strcmp(s->name, "release") == 0 && s->nlgeom == 0 && s->max_inc == 10 && s->max_iter == 25, "step 3 header");
     CHECK(s->dt0 == 0.25 && s->period == 2.0 && s->dtmin == 2e-5 && s->dtmax == 2.0, "step 3 *STATIC %g %g %g %g", s->dt0,
           s->period, s->dtmin, s->dtmax);
-    /* OP=NEW: back to the model-level list, then Right, 1 = 0.1 (two replaced, two new). */
-    dv bc3[22];
-    memcpy(bc3, bc1, sizeof(bc1));
+    /* OP=NEW removes everything, the model-level conditions included (as ccx does); then fixed
+     * again, and Right, 1 = 0.1 (two values replaced, two new entries); node 201 is free. */
+    dv bc3[20];
+    memcpy(bc3, bc1, 18 * sizeof(dv));
     bc3[12].value = 0.1; /* node index 8, dof 0 */
     bc3[15].value = 0.1; /* node index 9, dof 0 */
-    bc3[20] = (dv){10, 0, 0.1};
-    bc3[21] = (dv){11, 0, 0.1};
-    check_dofs("step 3 bc", s->bc, s->nbc, bc3, 22);
+    bc3[18] = (dv){10, 0, 0.1};
+    bc3[19] = (dv){11, 0, 0.1};
+    check_dofs("step 3 bc", s->bc, s->nbc, bc3, 20);
     dv ld3[1] = {{13, 2, -1.0}};
     check_dofs("step 3 load", s->load, s->nload, ld3, 1);
     CHECK(s->nreq == 0, "step 3 nreq = %d", s->nreq);

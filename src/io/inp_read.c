@@ -12,8 +12,8 @@
  *
  * Steps: the boundary conditions of a step are those of the previous step (the model-level
  * ones for the first) plus the step's own, a later entry for the same (node, dof) replacing the
- * earlier value (Abaqus OP=MOD); OP=NEW falls back to the model-level list. Loads likewise,
- * OP=NEW dropping every load. */
+ * earlier value (Abaqus OP=MOD); OP=NEW removes all of them, the model-level ones included, as
+ * CalculiX does. Loads likewise. */
 #include "footfe/io.h"
 
 #include <ctype.h>
@@ -731,7 +731,7 @@ static int card_set(reader *r, int elements) {
   FF_TRY(set_get(r, elements, name, &s));
   const idmap *at = elements ? &r->elem_at : &r->node_at;
   for (;;) {
-    FF_TRY(read_record(r, 1, &got));
+    FF_TRY(read_record(r, !generate, &got));
     if (!got) break;
     if (generate) {
       if (r->nfld < 2 || r->nfld > 3)
@@ -1157,7 +1157,9 @@ static int card_boundary(reader *r) {
   dof_list *l;
   if (r->in_step) {
     l = &r->cur_bc;
-    if (op_new) FF_TRY(dof_list_copy(l, &r->model_bc, r->ctx));
+    /* As in CalculiX (checked with ccx 2.20): OP=NEW removes every boundary condition in
+     * effect, the model-level ones included. */
+    if (op_new) dof_list_clear(l);
   } else {
     if (r->nsteps_seen) RD_FAIL(r, r->kw.line, "*BOUNDARY after the first step must be inside *STEP ... *END STEP");
     if (op_new) RD_FAIL(r, r->kw.line, "*BOUNDARY: OP=NEW is only allowed inside a step");
