@@ -1,5 +1,6 @@
 /* Determinism: meshing three bones (two articulations, a fat pad) with 1 and with 2 OpenMP
- * threads gives identical arrays, bit for bit.
+ * threads (and with ctx->nthreads = 2), every loop forced parallel, gives identical arrays, bit
+ * for bit.
  * ctest-label: unit */
 #include "footfe/mesh.h"
 
@@ -23,10 +24,21 @@ int main(void) {
   ff_mesh_opts o;
   ff_mesh_opts_default(&o);
   o.h = 1.7;
+  o.parallel_min = 0; /* every loop parallel, however small */
   ff_hexmesh m[2];
   for (int t = 0; t < 2; t++) {
     omp_set_num_threads(t + 1);
     if (ff_hexmesh_build(&in, &o, &m[t], &ctx)) FAIL("threads %d: %s", t + 1, ctx.err_msg);
+  }
+  /* ctx->nthreads overrides the OpenMP default */
+  {
+    omp_set_num_threads(1);
+    ctx.nthreads = 2;
+    ff_hexmesh m2;
+    if (ff_hexmesh_build(&in, &o, &m2, &ctx)) FAIL("ctx.nthreads 2: %s", ctx.err_msg);
+    if (m2.nhex != m[0].nhex || memcmp(m2.x, m[0].x, 3 * (size_t)m2.nnode * sizeof(double)))
+      FAIL("ctx.nthreads = 2 differs from 1 thread");
+    ff_hexmesh_free(&m2);
   }
   if (m[0].nnode != m[1].nnode || m[0].nhex != m[1].nhex) FAIL("sizes differ");
   size_t nn = (size_t)m[0].nnode, ne = (size_t)m[0].nhex;

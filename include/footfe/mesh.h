@@ -164,7 +164,10 @@ typedef struct ff_mesh_opts {
   double min_scaled_jacobian; /* a move is undone if it takes an element below this; default 0.3 */
   int project_bones;         /* 1 (default): after smoothing, move bone boundary nodes onto the surface */
   int keep_fragments;        /* 0 (default): drop bone voxels not in the bone's largest component */
-  int check_surfaces;        /* 1 (default): ff_surfaces_validate-like closedness check first */
+  int check_surfaces;        /* 1 (default): check each bone is closed and outward first */
+  size_t parallel_min;       /* loops over fewer items (voxels, ...) than this run on one thread:
+                                a small parallel region costs more than it saves on a busy
+                                machine; default 4e6; 0 = always parallel. Never changes results. */
 } ff_mesh_opts;
 
 #define FF_MESH_DEFAULT_H 2.0

@@ -257,7 +257,7 @@ int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, f
         for (size_t c = ncell; c > 0; c--) cstart[c] = cstart[c - 1]; /* undo the fill shift */
       if (pass == 1) cstart[0] = 0;
     }
-#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx))
+#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) if ((size_t)nnod > o->parallel_min / 64)
     for (int q = 0; q < nnod; q++) {
       int n = nodes[q];
       const double *p = m->x + 3 * n;

@@ -28,6 +28,7 @@ void ff_mesh_opts_default(ff_mesh_opts *o) {
   o->project_bones = 1;
   o->keep_fragments = 0;
   o->check_surfaces = 1;
+  o->parallel_min = 4000000;
 }
 
 void ff_hexmesh_init(ff_hexmesh *m) { memset(m, 0, sizeof(*m)); }
@@ -62,6 +63,7 @@ typedef struct {
   double o[3], h;
   size_t nvox;
   int *lab;
+  size_t par_min; /* opts->parallel_min */
 } grid;
 
 static inline size_t vid(const grid *g, int i, int j, int k) { return ((size_t)k * g->n[1] + j) * g->n[0] + i; }
@@ -132,7 +134,7 @@ static int voxelise_bone(grid *g, const ff_surface *s, int b, int *noverlap, ff_
     }
   }
   int nov = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nov) num_threads(ffm_threads(ctx))
+#pragma omp parallel for schedule(static) reduction(+ : nov) num_threads(ffm_threads(ctx)) if (start[ncol] > g->par_min / 8)
   for (long c = 0; c < (long)ncol; c++) {
     int j = lo[1] + (int)(c % nj), k = lo[2] + (int)(c / nj);
     crossing *q = cr + start[c];
@@ -222,7 +224,7 @@ static int separate_bones(grid *g, int nbone, int *demoted, ff_ctx *ctx) {
     if (g->lab[v] >= 0 && g->lab[v] < nbone) count[g->lab[v]]++;
   /* Of two touching voxels the one of the larger bone (more voxels; ties: higher index) is
    * emptied: it loses the smaller fraction of its volume, and thin bones stay whole. */
-#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx))
+#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) if (g->nvox > g->par_min / 8)
   for (long k = 0; k < g->n[2]; k++)
     for (int j = 0; j < g->n[1]; j++)
       for (int i = 0; i < g->n[0]; i++) {
@@ -287,7 +289,7 @@ static void edt_1d(const double *f, int n, double *d, int *v, double *z) {
 }
 
 /* In-place squared EDT of f (0 on sources, EDT_INF elsewhere) on an nx*ny*nz box. */
-static int edt_3d(double *f, const int n[3], ff_ctx *ctx) {
+static int edt_3d(double *f, const int n[3], size_t par_min, ff_ctx *ctx) {
   int err = FF_OK;
   int nmax = n[0] > n[1] ? n[0] : n[1];
   if (n[2] > nmax) nmax = n[2];
@@ -296,7 +298,7 @@ static int edt_3d(double *f, const int n[3], ff_ctx *ctx) {
     int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     size_t str[3] = {1, (size_t)n[0], (size_t)n[0] * n[1]};
     long nlines = (long)n[a1] * n[a2];
-#pragma omp parallel reduction(| : fail) num_threads(ffm_threads(ctx))
+#pragma omp parallel reduction(| : fail) num_threads(ffm_threads(ctx)) if ((size_t)n[0] * n[1] * n[2] > par_min)
     {
       double *buf = malloc((size_t)nmax * 3 * sizeof(double) + sizeof(double));
       int *v = malloc((size_t)nmax * sizeof(int));
@@ -365,8 +367,8 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
         da[BID(i, j, k)] = l == p ? 0.0 : EDT_INF;
         db[BID(i, j, k)] = l == q ? 0.0 : EDT_INF;
       }
-  FF_TRY(edt_3d(da, n, ctx));
-  FF_TRY(edt_3d(db, n, ctx));
+  FF_TRY(edt_3d(da, n, g->par_min, ctx));
+  FF_TRY(edt_3d(db, n, g->par_min, ctx));
   /* Candidates: empty voxels within max_gap of both bones and not touching a third bone. */
   double maxg = o->cartilage_max_gap / g->h, gmin = EDT_INF;
   for (int k = 0; k < n[2]; k++)
@@ -497,7 +499,8 @@ static int fat_pad(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int 
   /* Dilate sideways by the margin: a column near the footprint takes the lowest top within reach. */
   double R = o->fatpad_margin / g->h;
   int r = (int)floor(R);
-#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx))
+#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) \
+    if ((size_t)nx * ny * (2 * r + 1) * (2 * r + 1) > g->par_min)
   for (int j = 0; j < ny; j++)
     for (int i = 0; i < nx; i++) {
       int t = INT_MAX;
@@ -605,6 +608,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   }
   double pad = o.fatpad_margin + 2.0 * o.h;
   g.h = o.h;
+  g.par_min = o.parallel_min;
   for (int d = 0; d < 2; d++) {
     g.o[d] = floor((lo[d] - pad) / o.h) * o.h;
     g.n[d] = (int)ceil((hi[d] + pad - g.o[d]) / o.h);
