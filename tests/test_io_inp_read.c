@@ -49,6 +49,11 @@ static void check_dofs(const char *what, const ff_dof_value *got, int n, const d
           want[i].dof, want[i].value);
 }
 
+/* Counts the info notes about skipped .frd requests. */
+static void count_skips(void *data, ff_log_level level, const char *msg) {
+  if (level == FF_LOG_INFO && strstr(msg, "skipped") && strstr(msg, "rich.inp:")) (*(int *)data)++;
+}
+
 static double rod_force(const ff_material *mat, double lambda, double area, double length) {
   double N = 0, dN = 0;
   unsigned flags = 0;
@@ -61,6 +66,9 @@ int main(void) {
   snprintf(path, sizeof(path), "%s/tests/decks/rich.inp", FF_SOURCE_DIR);
   ff_ctx ctx;
   ff_ctx_init(&ctx);
+  int skips = 0;
+  ctx.log = count_skips;
+  ctx.log_data = &skips;
   ff_model m;
   ff_model_init(&m);
   int err = ff_inp_read(path, &m, &ctx);
@@ -68,6 +76,8 @@ int main(void) {
     fprintf(stderr, "ff_inp_read failed (%d): %s\n", err, ctx.err_msg);
     return 1;
   }
+  /* *NODE FILE, *EL FILE, *OUTPUT, *NODE OUTPUT, *ELEMENT OUTPUT: each skipped with a note. */
+  CHECK(skips == 5, "%d notes about skipped output requests, expected 5", skips);
   CHECK(m.source && strcmp(m.source, path) == 0, "source '%s'", m.source ? m.source : "(null)");
   CHECK(m.heading && strcmp(m.heading, "Rich deck, line one\nsecond line, with commas") == 0, "heading '%s'",
         m.heading ? m.heading : "(null)");

@@ -135,6 +135,35 @@ static void check_format(void) {
   CHECK(exact > n / 2, "only %d of %d exact", exact, n);
 }
 
+/* A law the writer does not know: ff_inp_write must refuse it and leave no file. */
+static int mystery_create(const ff_params *p, void *params, ff_ctx *ctx) {
+  double v = 1.0;
+  ff_params_find(p, "q", &v);
+  *(double *)params = v * v;
+  return FF_OK;
+}
+
+static void check_unknown_law(ff_model *a) {
+  static const ff_solid_ops mystery = {"mystery", sizeof(double), 0, mystery_create, NULL, NULL, NULL};
+  const ff_solid_ops *saved = a->mat[1].solid;
+  void *saved_params = a->mat[1].solid_params;
+  double block = 4.0;
+  a->mat[1].solid = &mystery;
+  a->mat[1].solid_params = &block;
+  ff_ctx ctx;
+  ff_ctx_init(&ctx);
+  const char *out = "test_io_inp_roundtrip_unknown.inp";
+  remove(out);
+  int err = ff_inp_write(out, a, &ctx);
+  CHECK(err == FF_ERR_INPUT && strstr(ctx.err_msg, "mystery") && strstr(ctx.err_msg, a->mat[1].name),
+        "unknown law: error %d '%s'", err, ctx.err_msg);
+  FILE *fp = fopen(out, "r");
+  CHECK(fp == NULL, "a failed write left %s behind", out);
+  if (fp) fclose(fp);
+  a->mat[1].solid = saved;
+  a->mat[1].solid_params = saved_params;
+}
+
 int main(void) {
   char path[4096];
   snprintf(path, sizeof(path), "%s/tests/decks/rich.inp", FF_SOURCE_DIR);
@@ -144,6 +173,7 @@ int main(void) {
   ff_model_init(&b);
   if (read_write_read(path, &a, &b, 0)) return 1;
   compare(&a, &b, 0);
+  check_unknown_law(&a);
   /* Coordinates with 17 significant digits that still fit 20 characters stay exact. */
   ff_model_free(&b);
   a.x[0] = 123.45678901234567;
