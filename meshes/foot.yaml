@@ -66,7 +66,7 @@ fat_pad:
   x_range: [-10.12, 193.14]   # posterior skin to just past the metatarsal heads
   side_margin: 10.0        # soft tissue beyond the bony outline medially, laterally, posteriorly
   thickness_heel: 17.00     # lowest calcaneus point above the ground
-  thickness_metatarsal_heads: [9.70, 9.56, 9.47, 9.45, 9.36]
+  thickness_metatarsal_heads: [9.70, 9.56, 9.47, 9.49, 9.36]
 
 # tension-only rod bundles; rods join surface nodes within 'radius' of 'at' on each bone
 ligaments:
@@ -111,13 +111,13 @@ ligaments:
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_4
-    from: {bone: cuboid, at: [104.44, -14.82, 47.84], radius: 3.0}
-    to: {bone: metatarsal_4, at: [109.33, -16.16, 42.64], radius: 3.0}
+    from: {bone: cuboid, at: [104.46, -11.39, 46.33], radius: 3.0}
+    to: {bone: metatarsal_4, at: [109.13, -16.13, 42.62], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_5
-    from: {bone: cuboid, at: [103.16, -25.05, 43.48], radius: 3.0}
-    to: {bone: metatarsal_5, at: [105.93, -28.99, 36.10], radius: 3.0}
+    from: {bone: cuboid, at: [101.70, -27.22, 42.25], radius: 3.0}
+    to: {bone: metatarsal_5, at: [106.25, -30.28, 36.14], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_1
@@ -136,8 +136,8 @@ ligaments:
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_4
-    from: {bone: metatarsal_4, at: [163.24, -23.32, 22.60], radius: 3.0}
-    to: {bone: toe_4, at: [169.63, -24.55, 21.45], radius: 3.0}
+    from: {bone: metatarsal_4, at: [163.47, -24.27, 22.46], radius: 3.0}
+    to: {bone: toe_4, at: [170.23, -24.12, 21.49], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_5
@@ -182,17 +182,17 @@ ligaments:
     law: ligament
   - name: plantar_tarsometatarsal_3
     from: {bone: cuneiform_lateral, at: [110.42, 2.14, 38.75], radius: 3.0}
-    to: {bone: metatarsal_3, at: [117.26, -2.65, 33.64], radius: 3.0}
+    to: {bone: metatarsal_3, at: [116.91, -4.72, 32.87], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_4
-    from: {bone: cuboid, at: [99.08, -18.84, 35.05], radius: 3.0}
-    to: {bone: metatarsal_4, at: [105.80, -9.97, 31.44], radius: 3.0}
+    from: {bone: cuboid, at: [97.05, -11.52, 34.18], radius: 3.0}
+    to: {bone: metatarsal_4, at: [103.75, -12.11, 28.79], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_5
-    from: {bone: cuboid, at: [94.73, -22.69, 32.95], radius: 3.0}
-    to: {bone: metatarsal_5, at: [102.33, -24.25, 26.00], radius: 3.0}
+    from: {bone: cuboid, at: [94.08, -22.22, 32.43], radius: 3.0}
+    to: {bone: metatarsal_5, at: [102.30, -24.27, 25.99], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_1
@@ -211,8 +211,8 @@ ligaments:
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_4
-    from: {bone: metatarsal_4, at: [164.72, -23.93, 11.93], radius: 3.0}
-    to: {bone: toe_4, at: [168.31, -24.51, 10.89], radius: 3.0}
+    from: {bone: metatarsal_4, at: [164.35, -24.94, 10.97], radius: 3.0}
+    to: {bone: toe_4, at: [170.22, -22.80, 10.63], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_5
@@ -232,11 +232,11 @@ ligaments:
     law: ligament
   - name: transverse_metatarsal_3_4
     from: {bone: metatarsal_3, at: [174.38, -15.28, 12.72], radius: 3.0}
-    to: {bone: metatarsal_4, at: [160.85, -17.96, 11.85], radius: 3.0}
+    to: {bone: metatarsal_4, at: [160.79, -17.81, 12.01], radius: 3.0}
     rods: 5
     law: ligament
   - name: transverse_metatarsal_4_5
-    from: {bone: metatarsal_4, at: [159.37, -29.37, 12.69], radius: 3.0}
+    from: {bone: metatarsal_4, at: [159.84, -29.50, 12.94], radius: 3.0}
     to: {bone: metatarsal_5, at: [151.15, -31.00, 12.96], radius: 3.0}
     rods: 5
     law: ligament
@@ -246,21 +246,21 @@ ligaments:
     rods: 8
     law: ligament
   - name: talocalcaneal_cervical
-    from: {bone: talus, at: [66.00, -5.00, 50.00], radius: 3.5}
-    to: {bone: calcaneus, at: [66.19, -10.41, 55.84], radius: 3.5}
+    from: {bone: talus, at: [68.30, 5.48, 53.91], radius: 3.5}
+    to: {bone: calcaneus, at: [63.96, -4.96, 55.44], radius: 3.5}
     rods: 8
     law: ligament
   - name: long_plantar_deep
     from: {bone: calcaneus, at: [59.69, -0.78, 32.27], radius: 5.0}
-    to: {bone: cuboid, at: [88.01, -19.77, 29.49], radius: 5.0}
+    to: {bone: cuboid, at: [87.86, -19.72, 29.49], radius: 5.0}
     rods: 12
     law: ligament
   - name: long_plantar_superficial
     from: {bone: calcaneus, at: [27.62, 2.70, 22.24], radius: 6.0}
     to:   # rods are spread evenly over the listed regions
       - {bone: metatarsal_2, at: [127.20, 11.79, 33.54], radius: 3.5}
-      - {bone: metatarsal_3, at: [123.70, -4.84, 29.04], radius: 3.5}
-      - {bone: metatarsal_4, at: [108.22, -15.14, 25.32], radius: 3.5}
+      - {bone: metatarsal_3, at: [122.31, -8.12, 29.60], radius: 3.5}
+      - {bone: metatarsal_4, at: [109.86, -16.34, 25.42], radius: 3.5}
     rods: 12
     law: ligament
   - name: plantar_aponeurosis_1
@@ -283,7 +283,7 @@ ligaments:
     fascia: true
   - name: plantar_aponeurosis_4
     from: {bone: calcaneus, at: [17.24, 11.74, 17.00], radius: 4.0}
-    to: {bone: toe_4, at: [170.56, -24.81, 10.33], radius: 3.0}
+    to: {bone: toe_4, at: [170.64, -24.69, 10.33], radius: 3.0}
     rods: 6
     law: plantar_fascia
     fascia: true
@@ -298,49 +298,49 @@ ligaments:
 # region sum to 1 and split its force over the parts
 regions:
   TA:
-      - {bone: cuneiform_medial, at: [112.05, 33.69, 33.87], radius: 5.0, weight: 0.600}
-      - {bone: metatarsal_1, at: [133.55, 31.59, 32.99], radius: 4.0, weight: 0.400}
+    - {bone: cuneiform_medial, at: [112.05, 33.69, 33.87], radius: 5.0, weight: 0.600}
+    - {bone: metatarsal_1, at: [133.55, 31.59, 32.99], radius: 4.0, weight: 0.400}
   EHL:
-      - {bone: toe_1, at: [245.42, 19.66, 18.29], radius: 4.0, weight: 1.000}
+    - {bone: toe_1, at: [245.42, 19.66, 18.29], radius: 4.0, weight: 1.000}
   EDL:
-      - {bone: toe_2, at: [239.70, -3.10, 13.61], radius: 2.5, weight: 0.250}
-      - {bone: toe_3, at: [229.58, -19.72, 12.89], radius: 2.5, weight: 0.250}
-      - {bone: toe_4, at: [209.60, -33.88, 12.60], radius: 2.5, weight: 0.250}
-      - {bone: toe_5, at: [194.46, -47.49, 12.76], radius: 2.5, weight: 0.250}
+    - {bone: toe_2, at: [239.70, -3.10, 13.61], radius: 2.5, weight: 0.250}
+    - {bone: toe_3, at: [229.58, -19.72, 12.89], radius: 2.5, weight: 0.250}
+    - {bone: toe_4, at: [209.60, -33.88, 12.60], radius: 2.5, weight: 0.250}
+    - {bone: toe_5, at: [194.46, -47.49, 12.76], radius: 2.5, weight: 0.250}
   PT:
-      - {bone: metatarsal_5, at: [105.93, -28.99, 36.10], radius: 4.0, weight: 1.000}
+    - {bone: metatarsal_5, at: [106.25, -30.28, 36.14], radius: 4.0, weight: 1.000}
   TS:
-      - {bone: calcaneus, at: [-0.12, 5.05, 39.61], radius: 9.0, weight: 1.000}
+    - {bone: calcaneus, at: [-0.12, 5.05, 39.61], radius: 9.0, weight: 1.000}
   TP:
-      - {bone: navicular, at: [94.27, 35.82, 42.11], radius: 5.0, weight: 0.550}
-      - {bone: cuneiform_medial, at: [106.67, 23.14, 30.75], radius: 3.5, weight: 0.100}
-      - {bone: cuneiform_intermediate, at: [104.59, 11.12, 42.75], radius: 3.0, weight: 0.050}
-      - {bone: cuneiform_lateral, at: [100.36, 2.13, 38.04], radius: 3.0, weight: 0.050}
-      - {bone: metatarsal_2, at: [124.74, 3.68, 35.34], radius: 3.0, weight: 0.083}
-      - {bone: metatarsal_3, at: [117.97, -5.43, 31.09], radius: 3.0, weight: 0.083}
-      - {bone: metatarsal_4, at: [108.22, -15.14, 25.32], radius: 3.0, weight: 0.083}
+    - {bone: navicular, at: [94.27, 35.82, 42.11], radius: 5.0, weight: 0.550}
+    - {bone: cuneiform_medial, at: [106.67, 23.14, 30.75], radius: 3.5, weight: 0.100}
+    - {bone: cuneiform_intermediate, at: [104.59, 11.12, 42.75], radius: 3.0, weight: 0.050}
+    - {bone: cuneiform_lateral, at: [100.36, 2.13, 38.04], radius: 3.0, weight: 0.050}
+    - {bone: metatarsal_2, at: [124.74, 3.68, 35.34], radius: 3.0, weight: 0.083}
+    - {bone: metatarsal_3, at: [117.95, -5.36, 31.12], radius: 3.0, weight: 0.083}
+    - {bone: metatarsal_4, at: [107.54, -16.49, 25.43], radius: 3.0, weight: 0.083}
   FHL:
-      - {bone: toe_1, at: [246.38, 19.23, 6.26], radius: 4.0, weight: 1.000}
+    - {bone: toe_1, at: [246.38, 19.23, 6.26], radius: 4.0, weight: 1.000}
   FDL:
-      - {bone: toe_2, at: [241.28, -4.30, 5.43], radius: 2.5, weight: 0.250}
-      - {bone: toe_3, at: [230.24, -18.88, 5.30], radius: 2.5, weight: 0.250}
-      - {bone: toe_4, at: [211.75, -34.64, 5.06], radius: 2.5, weight: 0.250}
-      - {bone: toe_5, at: [196.69, -49.27, 5.40], radius: 2.5, weight: 0.250}
+    - {bone: toe_2, at: [241.28, -4.30, 5.43], radius: 2.5, weight: 0.250}
+    - {bone: toe_3, at: [230.24, -18.88, 5.30], radius: 2.5, weight: 0.250}
+    - {bone: toe_4, at: [211.75, -34.64, 5.06], radius: 2.5, weight: 0.250}
+    - {bone: toe_5, at: [196.69, -49.27, 5.40], radius: 2.5, weight: 0.250}
   PL:
-      - {bone: cuneiform_medial, at: [112.89, 20.08, 32.01], radius: 4.0, weight: 0.500}
-      - {bone: metatarsal_1, at: [130.42, 16.52, 33.47], radius: 4.0, weight: 0.500}
+    - {bone: cuneiform_medial, at: [112.89, 20.08, 32.01], radius: 4.0, weight: 0.500}
+    - {bone: metatarsal_1, at: [130.42, 16.52, 33.47], radius: 4.0, weight: 0.500}
   PB:
-      - {bone: metatarsal_5, at: [101.05, -40.62, 25.63], radius: 4.0, weight: 1.000}
+    - {bone: metatarsal_5, at: [101.05, -40.62, 25.63], radius: 4.0, weight: 1.000}
   AH_origin:
-      - {bone: calcaneus, at: [17.57, 20.06, 21.23], radius: 5.0, weight: 1.000}
+    - {bone: calcaneus, at: [17.57, 20.06, 21.23], radius: 5.0, weight: 1.000}
   AH_insertion:
-      - {bone: toe_1, at: [193.45, 33.14, 18.42], radius: 4.0, weight: 1.000}
+    - {bone: toe_1, at: [193.45, 33.14, 18.42], radius: 4.0, weight: 1.000}
   AJL:
-      - {bone: talus, at: [50.60, 5.13, 81.23], radius: 14.0, weight: 1.000}
+    - {bone: talus, at: [50.60, 5.13, 81.23], radius: 14.0, weight: 1.000}
   medial_pulley:
-      - {bone: calcaneus, at: [50.40, 27.84, 47.12], radius: 6.0, weight: 1.000}
+    - {bone: calcaneus, at: [50.40, 27.84, 47.12], radius: 6.0, weight: 1.000}
   lateral_pulley:
-      - {bone: calcaneus, at: [49.97, -16.16, 34.81], radius: 4.0, weight: 1.000}
+    - {bone: calcaneus, at: [49.97, -16.16, 34.81], radius: 4.0, weight: 1.000}
 
 # footprint boxes (ground plane) for plantar pressure output: x and y ranges in mm
 plantar_regions:
@@ -349,12 +349,12 @@ plantar_regions:
   - {name: metatarsal_head_1, x: [170.00, 189.79], y: [14.50, 44.00]}
   - {name: metatarsal_head_2, x: [171.50, 190.14], y: [-2.25, 14.50]}
   - {name: metatarsal_head_3, x: [163.50, 182.18], y: [-16.50, -2.25]}
-  - {name: metatarsal_head_4, x: [149.00, 167.21], y: [-30.50, -16.50]}
+  - {name: metatarsal_head_4, x: [149.00, 167.20], y: [-30.50, -16.50]}
   - {name: metatarsal_head_5, x: [139.50, 157.93], y: [-53.50, -30.50]}
   - {name: toe_1, x: [189.79, 263.85], y: [14.50, 44.00]}
   - {name: toe_2, x: [190.14, 253.77], y: [-2.25, 14.50]}
   - {name: toe_3, x: [182.18, 242.29], y: [-16.50, -2.25]}
-  - {name: toe_4, x: [167.21, 222.75], y: [-30.50, -16.50]}
+  - {name: toe_4, x: [167.20, 222.75], y: [-30.50, -16.50]}
   - {name: toe_5, x: [157.93, 208.06], y: [-53.50, -30.50]}
 
 # pivots for the stance subphases: rotate a toe about its MTP axis (right-hand rule; a
@@ -363,10 +363,10 @@ plantar_regions:
 positioning:
   mtp:
     - {toe: toe_1, point: [182.00, 24.00, 20.50], axis: [0.0000, 1.0000, 0.0000]}
-    - {toe: toe_2, point: [183.50, 5.00, 17.50], axis: [0.0619, 0.9981, -0.0000]}
-    - {toe: toe_3, point: [175.50, -9.50, 17.00], axis: [0.0767, 0.9971, -0.0000]}
-    - {toe: toe_4, point: [161.00, -23.50, 16.50], axis: [0.1426, 0.9898, -0.0000]}
-    - {toe: toe_5, point: [151.50, -37.50, 16.00], axis: [0.1705, 0.9854, -0.0000]}
+    - {toe: toe_2, point: [183.50, 5.00, 17.50], axis: [0.0619, 0.9981, 0.0000]}
+    - {toe: toe_3, point: [175.50, -9.50, 17.00], axis: [0.0767, 0.9971, 0.0000]}
+    - {toe: toe_4, point: [161.00, -23.50, 16.50], axis: [0.1508, 0.9886, 0.0000]}
+    - {toe: toe_5, point: [151.50, -37.50, 16.00], axis: [0.1705, 0.9854, 0.0000]}
   ankle: {point: [52.00, 8.00, 67.00], axis: [0.0000, 1.0000, 0.0000]}   # trochlear centre
   heel_pivot: {point: [17.24, 11.74, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heel
   forefoot_pivot: {point: [170.70, -8.30, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heads

@@ -250,7 +250,7 @@ static const mt_design mt_des[5] = {
   /* 3 */
   {{117.0, -5.0, 41.0}, {175.5, -9.5, 17.0}, {7.0, 6.0, 7.0}, {7.5, 7.2, 9.5}, 4.4, 4.0},
   /* 4: articulates with the cuboid */
-  {{102.0, -15.0, 36.0}, {161.0, -23.5, 16.5}, {6.8, 6.0, 6.5}, {7.5, 6.8, 8.5}, 4.3, 3.9},
+  {{102.0, -14.5, 36.0}, {161.0, -23.5, 16.5}, {6.8, 6.0, 6.5}, {7.5, 6.8, 8.5}, 4.3, 3.9},
   /* 5: lowest, with the styloid tuberosity at its lateral base */
   {{99.5, -28.5, 30.0}, {151.5, -37.5, 16.0}, {6.5, 6.0, 6.0}, {7.5, 7.0, 7.5}, 4.3, 4.0},
 };
@@ -1080,16 +1080,28 @@ static int write_obj(const char *dir, const char *name, const mesh *m)
  * always agrees with the OBJ files written in the same run. */
 static vec3 pick(const mesh *m, vec3 dir, vec3 centre, double radius)
 {
-  double best = -1e30;
-  vec3 r = centre;
+  double best = -1e30, nearest = 1e30;
+  vec3 r = centre, rn = centre;
+  int found = 0;
   dir = vnorm(dir);
   for (int v = 0; v < m->nv; v++) {
-    if (radius > 0 && vlen(vsub(m->v[v], centre)) > radius) continue;
+    double dist = vlen(vsub(m->v[v], centre));
+    if (dist < nearest) {
+      nearest = dist;
+      rn = m->v[v];
+    }
+    if (radius > 0 && dist > radius) continue;
     double s = vdot(m->v[v], dir);
     if (s > best) {
       best = s;
       r = m->v[v];
+      found = 1;
     }
+  }
+  if (!found) {
+    fprintf(stderr, "footgen: warning: no vertex within %.1f mm of (%.1f, %.1f, %.1f); using the nearest\n", radius,
+            centre.x, centre.y, centre.z);
+    return rn;
   }
   return r;
 }
@@ -1142,7 +1154,7 @@ static void put_ligament(FILE *fp, const char *name, int ba, vec3 a, double ra, 
 
 static void put_part(FILE *fp, int bone_id, vec3 at, double radius, double weight)
 {
-  fprintf(fp, "      - {bone: %s, at: [%.2f, %.2f, %.2f], radius: %.1f, weight: %.3f}\n", bone_names[bone_id],
+  fprintf(fp, "    - {bone: %s, at: [%.2f, %.2f, %.2f], radius: %.1f, weight: %.3f}\n", bone_names[bone_id],
           at.x, at.y, at.z, radius, weight);
 }
 
@@ -1227,7 +1239,7 @@ static int write_yaml(const char *dir, const mesh *m)
   }
   /* talocalcaneal: interosseous in the tarsal canal, cervical at the sinus tarsi (lateral) */
   {
-    vec3 s1 = HF(58.0, 2.0, 50.5), s2 = HF(66.0, -9.0, 50.0);
+    vec3 s1 = HF(58.0, 2.0, 50.5), s2 = HF(64.0, -4.0, 53.0);
     put_ligament(fp, "talocalcaneal_interosseous", TALUS, pick(&m[TALUS], down, s1, 9.0), 4.0, CALCANEUS,
                  pick(&m[CALCANEUS], up, s1, 9.0), 4.0, 8, "ligament");
     put_ligament(fp, "talocalcaneal_cervical", TALUS, pick(&m[TALUS], down, s2, 8.0), 3.5, CALCANEUS,
@@ -1350,6 +1362,7 @@ static int write_yaml(const char *dir, const mesh *m)
   for (int k = 0; k < 5; k++) {
     vec3 u = vsub(mt_des[k].H, mt_des[k].P);
     vec3 ax = vnorm(vcross(v3(0, 0, 1), v3(u.x, u.y, 0)));
+    ax.z = 0.0; /* exactly horizontal (and no "-0.0000" in the file) */
     fprintf(fp, "    - {toe: toe_%d, point: [%.2f, %.2f, %.2f], axis: [%.4f, %.4f, %.4f]}\n", k + 1,
             mt_des[k].H.x, mt_des[k].H.y, mt_des[k].H.z, ax.x, ax.y, ax.z);
   }
