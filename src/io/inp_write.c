@@ -563,7 +563,8 @@ static int write_deck(writer *w) {
   FF_CALLOC(w->ctx, cls, ne);
   FF_TRY(section_classes(w, cls, &ncls, &cmat, &carea));
   FF_TRY(cover_build(w, cls, ncls, 1, "SECTION", &csec, &g));
-  for (int e = 0; e < ne; e++) cls[e] = e < m->nhex ? (m->hex_form[e] == FF_HEX_FULL ? 0 : -1) : -2;
+  /* hex_form and rod_share may be NULL in a model built in code (all default), as in assembly. */
+  for (int e = 0; e < ne; e++) cls[e] = e < m->nhex ? (m->hex_form && m->hex_form[e] == FF_HEX_FULL ? 0 : -1) : -2;
   FF_TRY(cover_build(w, cls, 1, 0, "FULL", &cform, &g));
   FF_CALLOC(w->ctx, shares, m->nrod);
   int nshare = 0;
@@ -572,7 +573,7 @@ static int write_deck(writer *w) {
       cls[e] = -2;
       continue;
     }
-    double s = m->rod_share[e - m->nhex];
+    double s = m->rod_share ? m->rod_share[e - m->nhex] : 1.0;
     cls[e] = -1;
     if (s == 1.0) continue;
     for (int k = 0; k < nshare && cls[e] < 0; k++)
