@@ -66,7 +66,7 @@ fat_pad:
   x_range: [-10.12, 193.14]   # posterior skin to just past the metatarsal heads
   side_margin: 10.0        # soft tissue beyond the bony outline medially, laterally, posteriorly
   thickness_heel: 17.00     # lowest calcaneus point above the ground
-  thickness_metatarsal_heads: [9.70, 9.56, 9.47, 9.49, 9.36]
+  thickness_metatarsal_heads: [9.70, 9.56, 9.47, 9.48, 9.36]
 
 # tension-only rod bundles; rods join surface nodes within 'radius' of 'at' on each bone
 ligaments:
@@ -107,17 +107,17 @@ ligaments:
     law: ligament
   - name: dorsal_tarsometatarsal_3
     from: {bone: cuneiform_lateral, at: [116.01, 0.58, 49.23], radius: 3.0}
-    to: {bone: metatarsal_3, at: [122.55, -5.54, 47.49], radius: 3.0}
+    to: {bone: metatarsal_3, at: [122.59, -5.44, 47.50], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_4
-    from: {bone: cuboid, at: [104.46, -11.39, 46.33], radius: 3.0}
-    to: {bone: metatarsal_4, at: [109.13, -16.13, 42.62], radius: 3.0}
+    from: {bone: cuboid, at: [103.36, -9.75, 46.14], radius: 3.0}
+    to: {bone: metatarsal_4, at: [108.86, -15.09, 42.62], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_5
-    from: {bone: cuboid, at: [101.70, -27.22, 42.25], radius: 3.0}
-    to: {bone: metatarsal_5, at: [106.25, -30.28, 36.14], radius: 3.0}
+    from: {bone: cuboid, at: [101.83, -27.15, 42.05], radius: 3.0}
+    to: {bone: metatarsal_5, at: [106.43, -30.16, 36.15], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_1
@@ -136,8 +136,8 @@ ligaments:
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_4
-    from: {bone: metatarsal_4, at: [163.47, -24.27, 22.46], radius: 3.0}
-    to: {bone: toe_4, at: [170.23, -24.12, 21.49], radius: 3.0}
+    from: {bone: metatarsal_4, at: [165.16, -22.67, 20.50], radius: 3.0}
+    to: {bone: toe_4, at: [168.66, -23.41, 20.76], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_5
@@ -182,17 +182,17 @@ ligaments:
     law: ligament
   - name: plantar_tarsometatarsal_3
     from: {bone: cuneiform_lateral, at: [110.42, 2.14, 38.75], radius: 3.0}
-    to: {bone: metatarsal_3, at: [116.91, -4.72, 32.87], radius: 3.0}
+    to: {bone: metatarsal_3, at: [118.74, -1.03, 33.22], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_4
-    from: {bone: cuboid, at: [97.05, -11.52, 34.18], radius: 3.0}
-    to: {bone: metatarsal_4, at: [103.75, -12.11, 28.79], radius: 3.0}
+    from: {bone: cuboid, at: [96.75, -15.30, 34.12], radius: 3.0}
+    to: {bone: metatarsal_4, at: [102.35, -12.71, 30.04], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_5
-    from: {bone: cuboid, at: [94.08, -22.22, 32.43], radius: 3.0}
-    to: {bone: metatarsal_5, at: [102.30, -24.27, 25.99], radius: 3.0}
+    from: {bone: cuboid, at: [93.91, -22.15, 32.30], radius: 3.0}
+    to: {bone: metatarsal_5, at: [99.85, -27.46, 25.79], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_1
@@ -211,8 +211,8 @@ ligaments:
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_4
-    from: {bone: metatarsal_4, at: [164.35, -24.94, 10.97], radius: 3.0}
-    to: {bone: toe_4, at: [170.22, -22.80, 10.63], radius: 3.0}
+    from: {bone: metatarsal_4, at: [162.46, -24.43, 9.73], radius: 3.0}
+    to: {bone: toe_4, at: [170.53, -24.52, 10.33], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_5
@@ -232,11 +232,11 @@ ligaments:
     law: ligament
   - name: transverse_metatarsal_3_4
     from: {bone: metatarsal_3, at: [174.38, -15.28, 12.72], radius: 3.0}
-    to: {bone: metatarsal_4, at: [160.79, -17.81, 12.01], radius: 3.0}
+    to: {bone: metatarsal_4, at: [158.64, -17.12, 13.28], radius: 3.0}
     rods: 5
     law: ligament
   - name: transverse_metatarsal_4_5
-    from: {bone: metatarsal_4, at: [159.84, -29.50, 12.94], radius: 3.0}
+    from: {bone: metatarsal_4, at: [159.34, -29.32, 12.65], radius: 3.0}
     to: {bone: metatarsal_5, at: [151.15, -31.00, 12.96], radius: 3.0}
     rods: 5
     law: ligament
@@ -259,8 +259,8 @@ ligaments:
     from: {bone: calcaneus, at: [27.62, 2.70, 22.24], radius: 6.0}
     to:   # rods are spread evenly over the listed regions
       - {bone: metatarsal_2, at: [127.20, 11.79, 33.54], radius: 3.5}
-      - {bone: metatarsal_3, at: [122.31, -8.12, 29.60], radius: 3.5}
-      - {bone: metatarsal_4, at: [109.86, -16.34, 25.42], radius: 3.5}
+      - {bone: metatarsal_3, at: [123.81, -4.82, 29.06], radius: 3.5}
+      - {bone: metatarsal_4, at: [109.82, -15.20, 25.37], radius: 3.5}
     rods: 12
     law: ligament
   - name: plantar_aponeurosis_1
@@ -283,7 +283,7 @@ ligaments:
     fascia: true
   - name: plantar_aponeurosis_4
     from: {bone: calcaneus, at: [17.24, 11.74, 17.00], radius: 4.0}
-    to: {bone: toe_4, at: [170.64, -24.69, 10.33], radius: 3.0}
+    to: {bone: toe_4, at: [170.53, -24.52, 10.33], radius: 3.0}
     rods: 6
     law: plantar_fascia
     fascia: true
@@ -308,7 +308,7 @@ regions:
     - {bone: toe_4, at: [209.60, -33.88, 12.60], radius: 2.5, weight: 0.250}
     - {bone: toe_5, at: [194.46, -47.49, 12.76], radius: 2.5, weight: 0.250}
   PT:
-    - {bone: metatarsal_5, at: [106.25, -30.28, 36.14], radius: 4.0, weight: 1.000}
+    - {bone: metatarsal_5, at: [106.43, -30.16, 36.15], radius: 4.0, weight: 1.000}
   TS:
     - {bone: calcaneus, at: [-0.12, 5.05, 39.61], radius: 9.0, weight: 1.000}
   TP:
@@ -317,8 +317,8 @@ regions:
     - {bone: cuneiform_intermediate, at: [104.59, 11.12, 42.75], radius: 3.0, weight: 0.050}
     - {bone: cuneiform_lateral, at: [100.36, 2.13, 38.04], radius: 3.0, weight: 0.050}
     - {bone: metatarsal_2, at: [124.74, 3.68, 35.34], radius: 3.0, weight: 0.083}
-    - {bone: metatarsal_3, at: [117.95, -5.36, 31.12], radius: 3.0, weight: 0.083}
-    - {bone: metatarsal_4, at: [107.54, -16.49, 25.43], radius: 3.0, weight: 0.083}
+    - {bone: metatarsal_3, at: [119.16, -2.32, 31.17], radius: 3.0, weight: 0.083}
+    - {bone: metatarsal_4, at: [107.45, -15.70, 25.42], radius: 3.0, weight: 0.083}
   FHL:
     - {bone: toe_1, at: [246.38, 19.23, 6.26], radius: 4.0, weight: 1.000}
   FDL:
@@ -349,12 +349,12 @@ plantar_regions:
   - {name: metatarsal_head_1, x: [170.00, 189.79], y: [14.50, 44.00]}
   - {name: metatarsal_head_2, x: [171.50, 190.14], y: [-2.25, 14.50]}
   - {name: metatarsal_head_3, x: [163.50, 182.18], y: [-16.50, -2.25]}
-  - {name: metatarsal_head_4, x: [149.00, 167.20], y: [-30.50, -16.50]}
+  - {name: metatarsal_head_4, x: [149.00, 167.19], y: [-30.50, -16.50]}
   - {name: metatarsal_head_5, x: [139.50, 157.93], y: [-53.50, -30.50]}
   - {name: toe_1, x: [189.79, 263.85], y: [14.50, 44.00]}
   - {name: toe_2, x: [190.14, 253.77], y: [-2.25, 14.50]}
   - {name: toe_3, x: [182.18, 242.29], y: [-16.50, -2.25]}
-  - {name: toe_4, x: [167.20, 222.75], y: [-30.50, -16.50]}
+  - {name: toe_4, x: [167.19, 222.75], y: [-30.50, -16.50]}
   - {name: toe_5, x: [157.93, 208.06], y: [-53.50, -30.50]}
 
 # pivots for the stance subphases: rotate a toe about its MTP axis (right-hand rule; a
@@ -365,7 +365,7 @@ positioning:
     - {toe: toe_1, point: [182.00, 24.00, 20.50], axis: [0.0000, 1.0000, 0.0000]}
     - {toe: toe_2, point: [183.50, 5.00, 17.50], axis: [0.0619, 0.9981, 0.0000]}
     - {toe: toe_3, point: [175.50, -9.50, 17.00], axis: [0.0767, 0.9971, 0.0000]}
-    - {toe: toe_4, point: [161.00, -23.50, 16.50], axis: [0.1508, 0.9886, 0.0000]}
+    - {toe: toe_4, point: [161.00, -23.50, 16.50], axis: [0.1622, 0.9868, 0.0000]}
     - {toe: toe_5, point: [151.50, -37.50, 16.00], axis: [0.1705, 0.9854, 0.0000]}
   ankle: {point: [52.00, 8.00, 67.00], axis: [0.0000, 1.0000, 0.0000]}   # trochlear centre
   heel_pivot: {point: [17.24, 11.74, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heel
