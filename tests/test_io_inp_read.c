@@ -231,7 +231,9 @@ int main(void) {
     check_dofs("step 3 bc", s->bc, s->nbc, bc3, 20);
     dv ld3[1] = {{13, 2, -1.0}};
     check_dofs("step 3 load", s->load, s->nload, ld3, 1);
-    CHECK(s->nreq == 0, "step 3 nreq = %d", s->nreq);
+    CHECK(s->nreq == 1 && s->req[0].elements == 1 && s->req[0].set == ff_model_find_elset(&m, "fascia_set") &&
+              s->req[0].fields == FF_OUT_AXIAL && s->req[0].frequency == 3,
+          "step 3 *FOOTFE EL PRINT");
   }
   ff_model_free(&m);
   if (fails) fprintf(stderr, "%d check(s) failed\n", fails);
