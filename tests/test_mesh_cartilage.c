@@ -94,6 +94,12 @@ int main(void) {
     nfat_far += xc > 28.0;
   }
   if (nfat_far == 0) FAIL("no fat pad under the anterior part of bone 1");
+  /* the text report names the bones and says the body is one piece */
+  char rep[4096];
+  int len = ff_hexmesh_summary(&m, names, rep, sizeof(rep));
+  if (len <= 0 || len >= (int)sizeof(rep) || !strstr(rep, "navicular") || !strstr(rep, "1 connected body") ||
+      strstr(rep, "NOT ONE PIECE") || !strstr(rep, "min scaled Jacobian"))
+    FAIL("summary: %s", rep);
   free(vox);
   free(nbone);
   ff_hexmesh_free(&m);

@@ -239,6 +239,10 @@ double ff_hex_volume(const double *x, const int *hex);
 /* Recompute the quality part of m->stats (scaled Jacobians, histogram, element counts and
  * bone_volume_mesh, components). */
 int ff_hexmesh_quality(ff_hexmesh *m, ff_ctx *ctx);
+/* A human-readable report of m->stats (counts per tissue and bone, quality, histogram,
+ * connectivity problems named, times, memory) into buf (always NUL-terminated). bone_name may be
+ * NULL (then "bone <i>"). Returns the length it needed, like snprintf. */
+int ff_hexmesh_summary(const ff_hexmesh *m, const char *const *bone_name, char *buf, size_t size);
 /* Copy nodes and hexes into a model (initialised with ff_model_init): x (smoothed), node_id and
  * hex_id 1-based, hex_mat -1 (materials are the caller's), hex_form FF_HEX_DEFAULT. */
 int ff_hexmesh_to_model(const ff_hexmesh *m, ff_model *model, ff_ctx *ctx);

@@ -5,6 +5,8 @@
 #include "mesh/mesh_internal.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -118,4 +120,52 @@ cleanup:
   free(queue);
   free(comp);
   return err;
+}
+
+typedef struct {
+  char *buf;
+  size_t size, len;
+} sbuf;
+
+static void sb_printf(sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void sb_printf(sbuf *b, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  size_t room = b->len < b->size ? b->size - b->len : 0;
+  int n = vsnprintf(room ? b->buf + b->len : NULL, room, fmt, ap);
+  va_end(ap);
+  if (n > 0) b->len += (size_t)n;
+}
+
+int ff_hexmesh_summary(const ff_hexmesh *m, const char *const *bone_name, char *buf, size_t size) {
+  sbuf b = {buf, size, 0};
+  const ff_hexmesh_stats *s = &m->stats;
+  if (size) buf[0] = '\0';
+  sb_printf(&b, "hex8 mesh at h = %g mm: %d nodes, %d elements (bone %d, cartilage %d, fat pad %d)\n", m->h, m->nnode,
+            m->nhex, s->nhex_tissue[FF_TISSUE_BONE], s->nhex_tissue[FF_TISSUE_CARTILAGE],
+            s->nhex_tissue[FF_TISSUE_FAT_PAD]);
+  sb_printf(&b, "min scaled Jacobian %.3f (bone %.3f, cartilage %.3f, fat pad %.3f), %d inverted\n",
+            s->min_scaled_jacobian, s->min_scaled_jacobian_tissue[0], s->min_scaled_jacobian_tissue[1],
+            s->min_scaled_jacobian_tissue[2], s->nsj_negative);
+  sb_printf(&b, "scaled Jacobian histogram [0,0.1) ... [0.9,1]:");
+  for (int i = 0; i < 10; i++) sb_printf(&b, " %d", s->sj_hist[i]);
+  sb_printf(&b, "\n");
+  for (int i = 0; i < m->nbone; i++) {
+    char nm[32];
+    const char *n = bone_name && bone_name[i] ? bone_name[i] : (snprintf(nm, sizeof(nm), "bone %d", i), nm);
+    sb_printf(&b, "  %-24s %6d hex, volume %9.0f mm3 meshed / %9.0f mm3 surface (%+.1f %%)%s\n", n, s->nhex_bone[i],
+              s->bone_volume_mesh[i], s->bone_volume_surface[i],
+              s->bone_volume_surface[i] > 0 ? 100.0 * (s->bone_volume_mesh[i] / s->bone_volume_surface[i] - 1.0) : 0.0,
+              s->bone_components[i] == 1 ? "" : "  NOT ONE PIECE");
+    if (s->bone_components[i] != 1) sb_printf(&b, "    -> in %d pieces\n", s->bone_components[i]);
+  }
+  for (int a = 0; a < m->nart; a++)
+    if (s->art_components[a] != 1)
+      sb_printf(&b, "  cartilage of articulation %d in %d pieces\n", a, s->art_components[a]);
+  sb_printf(&b, "%d connected bod%s%s\n", s->nbody_components, s->nbody_components == 1 ? "y" : "ies",
+            s->nbody_components == 1 ? "" : " (the foot is not one piece)");
+  sb_printf(&b, "time %.2f s (voxelise %.2f, cartilage %.2f, fat pad %.2f, extract %.2f, smooth %.2f), peak RSS %.0f MB\n",
+            s->time_total, s->time_voxelise, s->time_cartilage, s->time_fatpad, s->time_extract, s->time_smooth,
+            s->peak_rss / 1048576.0);
+  return (int)b.len;
 }

@@ -777,6 +777,18 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   /* 6. quality */
   FF_TRY(ff_hexmesh_quality(&m, ctx));
   m.stats.time_total = ff_wtime() - t_start;
+  for (int b = 0; b < nb; b++)
+    if (m.stats.bone_components[b] != 1)
+      ff_log(ctx, FF_LOG_WARN, "bone %d (%s) is in %d pieces in the mesh", b, bone_name(in, b), m.stats.bone_components[b]);
+  for (int b = 0; b < nb; b++)
+    if (m.stats.bone_fragments[b] > 1)
+      ff_log(ctx, FF_LOG_WARN, "bone %d (%s): %d voxel fragments at h = %g mm; %s", b, bone_name(in, b),
+             m.stats.bone_fragments[b], o.h, o.keep_fragments ? "kept" : "only the largest kept");
+  if (m.stats.noverlap_voxels)
+    ff_log(ctx, FF_LOG_WARN, "%d voxel centres lie inside more than one bone (given to the lower-numbered bone)",
+           m.stats.noverlap_voxels);
+  if (m.stats.nbody_components != 1)
+    ff_log(ctx, FF_LOG_WARN, "the mesh is %d separate bodies", m.stats.nbody_components);
   m.stats.peak_rss = ff_peak_rss();
   *out = m;
   ff_hexmesh_init(&m);
