@@ -235,6 +235,41 @@ int main(void) {
               s->req[0].fields == FF_OUT_AXIAL && s->req[0].frequency == 3,
           "step 3 *FOOTFE EL PRINT");
   }
+
+  /* The same deck with DOS line ends and tabs after the commas reads to the same model. */
+  FILE *in = fopen(path, "rb"), *out = fopen("test_io_inp_read_crlf.inp", "wb");
+  if (!in || !out) {
+    fprintf(stderr, "cannot copy %s\n", path);
+    return 1;
+  }
+  int c, prev = 0;
+  while ((c = fgetc(in)) != EOF) {
+    if (c == '\n') fputc('\r', out);
+    if (c == ' ' && prev == ',') c = '\t';
+    fputc(c, out);
+    prev = c;
+  }
+  fclose(in);
+  fclose(out);
+  ff_model m2;
+  ff_model_init(&m2);
+  ctx.log = NULL;
+  err = ff_inp_read("test_io_inp_read_crlf.inp", &m2, &ctx);
+  CHECK(err == FF_OK, "CRLF/tab deck: %s", ctx.err_msg);
+  if (err == FF_OK) {
+    CHECK(m2.nnode == m.nnode && m2.nhex == m.nhex && m2.nrod == m.nrod && m2.nmat == m.nmat && m2.nnset == m.nnset &&
+              m2.nelset == m.nelset && m2.nstep == m.nstep,
+          "CRLF/tab deck: counts differ");
+    CHECK(m2.nnode == m.nnode && memcmp(m2.x, m.x, 3 * sizeof(double) * (size_t)m.nnode) == 0, "CRLF/tab deck: coordinates");
+    /* The heading is free text kept verbatim: the tabs stay, the carriage returns go. */
+    for (char *q = m2.heading; q && *q; q++)
+      if (*q == '\t') *q = ' ';
+    CHECK(m2.heading && m.heading && strcmp(m2.heading, m.heading) == 0, "CRLF/tab deck: heading '%s'", m2.heading);
+    for (int k = 0; k < m.nstep && k < m2.nstep; k++)
+      CHECK(m2.step[k].nbc == m.step[k].nbc && m2.step[k].nload == m.step[k].nload, "CRLF/tab deck: step %d", k + 1);
+  }
+  ff_model_free(&m2);
+  remove("test_io_inp_read_crlf.inp");
   ff_model_free(&m);
   if (fails) fprintf(stderr, "%d check(s) failed\n", fails);
   return fails ? 1 : 0;
