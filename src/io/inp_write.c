@@ -232,7 +232,7 @@ static int try_form(create_fn create, size_t size, const law_form *f, const void
 static int law_params(writer *w, const char *mat, int rod, const char *law, create_fn create, size_t size,
                       const void *blk, const law_form **form, double *v) {
   int err = FF_OK;
-  void *w0 = NULL, *w1 = NULL;
+  unsigned char *w0 = NULL, *w1 = NULL; /* scratch blocks (create gets zeroed bytes, material.h) */
   *form = NULL;
   FF_CALLOC(w->ctx, w0, size + 1);
   FF_CALLOC(w->ctx, w1, size + 1);
