@@ -164,7 +164,11 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     *iters = it;
     ff_linsol_status lst;
     int bad;
-    *err = ff_linsol_factor(s->ls, s->S.val, &lst, &bad, s->ctx);
+    double beta;
+    /* A tangent that is not positive definite at the start of an increment (a converged state)
+     * is physical (an instability, slack rods) and gets the exact LDL' factorisation; at a
+     * transient iterate a shifted Cholesky step is enough and far cheaper. */
+    *err = ff_linsol_factor(s->ls, s->S.val, it > 1, &lst, &bad, &beta, s->ctx);
     if (*err) return ATT_SINGULAR;
     if (lst == FF_LINSOL_SINGULAR) {
       char b[32];
@@ -175,9 +179,19 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
         snprintf(s->detail, sizeof(s->detail), "tangent numerically singular (reciprocal condition below 1e-15)");
       return ATT_SINGULAR;
     }
+    if (lst == FF_LINSOL_SHIFTED) {
+      s->st->nshifted++;
+      ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d iteration %d: tangent not positive definite, shifted by %.3g",
+             step + 1, incr, it, beta);
+    }
     if (lst == FF_LINSOL_INDEFINITE && !s->st->used_ldl) {
-      ff_log(s->ctx, FF_LOG_WARN, "tangent not positive definite (step %d, increment %d): using LDL' factorisation",
-             step + 1, incr);
+      const ff_linsol_stats *ls = ff_linsol_get_stats(s->ls);
+      char b[32] = "?";
+      if (ls->minor >= 0) node_label(s->m, ls->minor / 3, b, sizeof(b));
+      ff_log(s->ctx, FF_LOG_WARN,
+             "tangent not positive definite (step %d, increment %d, iteration %d; Cholesky stopped at node %s dof %d; "
+             "%d negative pivots): using LDL' factorisation",
+             step + 1, incr, it, b, ls->minor >= 0 ? ls->minor % 3 + 1 : 0, ls->neg_pivots);
       s->st->used_ldl = 1;
     }
     for (int d = 0; d < n; d++) s->du[d] = -s->R[d];
