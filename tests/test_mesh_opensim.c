@@ -127,9 +127,12 @@ int main(void) {
            "fat pad %d; min scaled Jacobian %.3f; %.2f s, %.0f MB\n",
            nb, nbad, noverlap, na, m.nnode, m.nhex, q->nhex_tissue[0], q->nhex_tissue[1], q->nhex_tissue[2],
            q->min_scaled_jacobian, q->time_total, q->peak_rss / 1048576.0);
+    printf("| bone | hex8 | surface volume (mm³) | voxel volume | meshed volume | voxels removed | fragments |\n"
+           "|---|---:|---:|---:|---:|---:|---:|\n");
     for (int b = 0; b < nb; b++)
-      printf("  %-22s %5d hex, surface %8.0f mm3, voxels %8.0f mm3, %d removed to keep bones apart, %d fragments\n",
-             names[b], q->nhex_bone[b], q->bone_volume_surface[b], q->bone_volume_voxel[b], q->bone_demoted[b],
+      printf("| %s | %d | %.0f | %+.1f %% | %+.1f %% | %d | %d |\n", names[b], q->nhex_bone[b],
+             q->bone_volume_surface[b], 100.0 * (q->bone_volume_voxel[b] / q->bone_volume_surface[b] - 1.0),
+             100.0 * (q->bone_volume_mesh[b] / q->bone_volume_surface[b] - 1.0), q->bone_demoted[b],
              q->bone_fragments[b]);
   }
   ff_hexmesh_free(&m);
