@@ -559,7 +559,7 @@ static int write_deck(writer *w) {
   FF_TRY(validate(w));
 
   /* Covers first: the generated sets must be written before the sections that use them. */
-  int ncls;
+  int ncls = 0;
   FF_CALLOC(w->ctx, cls, ne);
   FF_TRY(section_classes(w, cls, &ncls, &cmat, &carea));
   FF_TRY(cover_build(w, cls, ncls, 1, "SECTION", &csec, &g));
