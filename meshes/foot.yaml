@@ -71,53 +71,53 @@ fat_pad:
 # tension-only rod bundles; rods join surface nodes within 'radius' of 'at' on each bone
 ligaments:
   - name: dorsal_talonavicular
-    from: {bone: talus, at: [84.44, 6.79, 63.57], radius: 3.0}
-    to: {bone: navicular, at: [92.24, 10.11, 63.19], radius: 3.0}
+    from: {bone: talus, at: [79.81, 11.80, 66.14], radius: 3.0}
+    to: {bone: navicular, at: [94.21, 11.87, 63.60], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_calcaneocuboid
-    from: {bone: calcaneus, at: [76.08, -8.59, 54.22], radius: 3.0}
-    to: {bone: cuboid, at: [87.73, -15.59, 51.97], radius: 3.0}
+    from: {bone: calcaneus, at: [75.34, -11.91, 54.85], radius: 3.0}
+    to: {bone: cuboid, at: [88.22, -11.12, 51.93], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_naviculocuneiform_1
-    from: {bone: navicular, at: [97.14, 22.87, 59.40], radius: 3.0}
-    to: {bone: cuneiform_medial, at: [101.91, 25.62, 59.60], radius: 3.0}
+    from: {bone: navicular, at: [97.71, 23.89, 58.62], radius: 3.0}
+    to: {bone: cuneiform_medial, at: [102.37, 24.00, 59.10], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_naviculocuneiform_2
-    from: {bone: navicular, at: [97.93, 11.54, 61.61], radius: 3.0}
-    to: {bone: cuneiform_intermediate, at: [102.44, 15.26, 61.26], radius: 3.0}
+    from: {bone: navicular, at: [99.18, 9.08, 56.58], radius: 3.0}
+    to: {bone: cuneiform_intermediate, at: [102.07, 11.07, 57.80], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_naviculocuneiform_3
-    from: {bone: navicular, at: [95.39, 3.16, 61.00], radius: 3.0}
-    to: {bone: cuneiform_lateral, at: [99.89, -1.12, 59.43], radius: 3.0}
+    from: {bone: navicular, at: [97.71, 5.41, 59.95], radius: 3.0}
+    to: {bone: cuneiform_lateral, at: [101.81, 2.20, 59.10], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_1
-    from: {bone: cuneiform_medial, at: [126.35, 23.54, 49.69], radius: 3.0}
-    to: {bone: metatarsal_1, at: [130.00, 22.17, 48.45], radius: 3.0}
+    from: {bone: cuneiform_medial, at: [126.09, 23.00, 47.02], radius: 3.0}
+    to: {bone: metatarsal_1, at: [129.28, 26.31, 47.37], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_2
-    from: {bone: cuneiform_intermediate, at: [117.52, 8.04, 53.48], radius: 3.0}
-    to: {bone: metatarsal_2, at: [124.48, 9.16, 51.46], radius: 3.0}
+    from: {bone: cuneiform_intermediate, at: [117.52, 8.05, 53.49], radius: 3.0}
+    to: {bone: metatarsal_2, at: [124.30, 11.29, 50.74], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_3
-    from: {bone: cuneiform_lateral, at: [116.01, 0.58, 49.23], radius: 3.0}
-    to: {bone: metatarsal_3, at: [122.59, -5.44, 47.50], radius: 3.0}
+    from: {bone: cuneiform_lateral, at: [115.57, -4.07, 50.52], radius: 3.0}
+    to: {bone: metatarsal_3, at: [124.07, -4.02, 47.69], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_4
-    from: {bone: cuboid, at: [103.36, -9.75, 46.14], radius: 3.0}
-    to: {bone: metatarsal_4, at: [108.86, -15.09, 42.62], radius: 3.0}
+    from: {bone: cuboid, at: [104.12, -18.49, 46.41], radius: 3.0}
+    to: {bone: metatarsal_4, at: [110.09, -16.10, 42.55], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_tarsometatarsal_5
-    from: {bone: cuboid, at: [101.83, -27.15, 42.05], radius: 3.0}
-    to: {bone: metatarsal_5, at: [106.43, -30.16, 36.15], radius: 3.0}
+    from: {bone: cuboid, at: [100.61, -26.41, 43.87], radius: 3.0}
+    to: {bone: metatarsal_5, at: [105.63, -30.32, 36.09], radius: 3.0}
     rods: 5
     law: ligament
   - name: dorsal_metatarsophalangeal_1
@@ -146,53 +146,53 @@ ligaments:
     rods: 5
     law: ligament
   - name: plantar_talonavicular
-    from: {bone: talus, at: [79.31, 10.59, 44.24], radius: 3.0}
-    to: {bone: navicular, at: [91.85, 11.68, 42.24], radius: 3.0}
+    from: {bone: talus, at: [82.04, 6.70, 46.89], radius: 3.0}
+    to: {bone: navicular, at: [86.81, 10.75, 46.03], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_calcaneocuboid
-    from: {bone: calcaneus, at: [70.94, -10.36, 36.42], radius: 3.0}
-    to: {bone: cuboid, at: [82.80, -13.42, 32.44], radius: 3.0}
+    from: {bone: calcaneus, at: [71.09, -9.53, 36.49], radius: 3.0}
+    to: {bone: cuboid, at: [81.59, -13.91, 33.26], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_naviculocuneiform_1
-    from: {bone: navicular, at: [97.05, 23.00, 41.89], radius: 3.0}
-    to: {bone: cuneiform_medial, at: [100.79, 23.30, 41.50], radius: 3.0}
+    from: {bone: navicular, at: [96.59, 22.83, 41.43], radius: 3.0}
+    to: {bone: cuneiform_medial, at: [100.81, 24.74, 40.30], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_naviculocuneiform_2
-    from: {bone: navicular, at: [99.28, 10.83, 46.92], radius: 3.0}
-    to: {bone: cuneiform_intermediate, at: [102.81, 16.05, 48.13], radius: 3.0}
+    from: {bone: navicular, at: [97.80, 11.88, 43.02], radius: 3.0}
+    to: {bone: cuneiform_intermediate, at: [105.06, 10.74, 42.78], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_naviculocuneiform_3
-    from: {bone: navicular, at: [94.28, 4.73, 45.77], radius: 3.0}
-    to: {bone: cuneiform_lateral, at: [96.46, 3.08, 43.70], radius: 3.0}
+    from: {bone: navicular, at: [95.73, 7.88, 43.77], radius: 3.0}
+    to: {bone: cuneiform_lateral, at: [99.15, 5.70, 43.29], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_1
-    from: {bone: cuneiform_medial, at: [120.88, 24.53, 31.65], radius: 3.0}
-    to: {bone: metatarsal_1, at: [125.63, 24.65, 31.12], radius: 3.0}
+    from: {bone: cuneiform_medial, at: [120.84, 23.90, 31.72], radius: 3.0}
+    to: {bone: metatarsal_1, at: [126.37, 24.55, 28.62], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_2
-    from: {bone: cuneiform_intermediate, at: [110.08, 10.94, 43.02], radius: 3.0}
-    to: {bone: metatarsal_2, at: [118.85, 9.65, 36.49], radius: 3.0}
+    from: {bone: cuneiform_intermediate, at: [110.12, 11.04, 43.02], radius: 3.0}
+    to: {bone: metatarsal_2, at: [119.12, 7.08, 36.30], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_3
-    from: {bone: cuneiform_lateral, at: [110.42, 2.14, 38.75], radius: 3.0}
-    to: {bone: metatarsal_3, at: [118.74, -1.03, 33.22], radius: 3.0}
+    from: {bone: cuneiform_lateral, at: [113.13, 1.82, 38.87], radius: 3.0}
+    to: {bone: metatarsal_3, at: [116.25, -5.91, 35.07], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_4
-    from: {bone: cuboid, at: [96.75, -15.30, 34.12], radius: 3.0}
-    to: {bone: metatarsal_4, at: [102.35, -12.71, 30.04], radius: 3.0}
+    from: {bone: cuboid, at: [99.04, -22.55, 34.54], radius: 3.0}
+    to: {bone: metatarsal_4, at: [102.29, -16.10, 29.70], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_tarsometatarsal_5
-    from: {bone: cuboid, at: [93.91, -22.15, 32.30], radius: 3.0}
-    to: {bone: metatarsal_5, at: [99.85, -27.46, 25.79], radius: 3.0}
+    from: {bone: cuboid, at: [95.30, -21.33, 33.19], radius: 3.0}
+    to: {bone: metatarsal_5, at: [100.27, -25.96, 27.57], radius: 3.0}
     rods: 5
     law: ligament
   - name: plantar_metatarsophalangeal_1
@@ -241,18 +241,18 @@ ligaments:
     rods: 5
     law: ligament
   - name: talocalcaneal_interosseous
-    from: {bone: talus, at: [52.07, 11.76, 51.52], radius: 4.0}
-    to: {bone: calcaneus, at: [61.70, 0.39, 53.67], radius: 4.0}
+    from: {bone: talus, at: [51.89, 10.68, 52.02], radius: 4.0}
+    to: {bone: calcaneus, at: [64.57, 2.05, 53.72], radius: 4.0}
     rods: 8
     law: ligament
   - name: talocalcaneal_cervical
-    from: {bone: talus, at: [68.30, 5.48, 53.91], radius: 3.5}
-    to: {bone: calcaneus, at: [63.96, -4.96, 55.44], radius: 3.5}
+    from: {bone: talus, at: [66.55, 7.51, 52.99], radius: 3.5}
+    to: {bone: calcaneus, at: [66.06, -6.36, 55.57], radius: 3.5}
     rods: 8
     law: ligament
   - name: long_plantar_deep
     from: {bone: calcaneus, at: [59.69, -0.78, 32.27], radius: 5.0}
-    to: {bone: cuboid, at: [87.86, -19.72, 29.49], radius: 5.0}
+    to: {bone: cuboid, at: [89.10, -18.75, 29.50], radius: 5.0}
     rods: 12
     law: ligament
   - name: long_plantar_superficial
@@ -260,7 +260,7 @@ ligaments:
     to:   # rods are spread evenly over the listed regions
       - {bone: metatarsal_2, at: [127.20, 11.79, 33.54], radius: 3.5}
       - {bone: metatarsal_3, at: [123.81, -4.82, 29.06], radius: 3.5}
-      - {bone: metatarsal_4, at: [109.82, -15.20, 25.37], radius: 3.5}
+      - {bone: metatarsal_4, at: [109.81, -15.20, 25.37], radius: 3.5}
     rods: 12
     law: ligament
   - name: plantar_aponeurosis_1
@@ -298,8 +298,8 @@ ligaments:
 # region sum to 1 and split its force over the parts
 regions:
   TA:
-    - {bone: cuneiform_medial, at: [112.05, 33.69, 33.87], radius: 5.0, weight: 0.600}
-    - {bone: metatarsal_1, at: [133.55, 31.59, 32.99], radius: 4.0, weight: 0.400}
+    - {bone: cuneiform_medial, at: [109.33, 33.27, 34.24], radius: 5.0, weight: 0.600}
+    - {bone: metatarsal_1, at: [133.56, 31.63, 33.09], radius: 4.0, weight: 0.400}
   EHL:
     - {bone: toe_1, at: [245.42, 19.66, 18.29], radius: 4.0, weight: 1.000}
   EDL:
@@ -308,17 +308,17 @@ regions:
     - {bone: toe_4, at: [209.60, -33.88, 12.60], radius: 2.5, weight: 0.250}
     - {bone: toe_5, at: [194.46, -47.49, 12.76], radius: 2.5, weight: 0.250}
   PT:
-    - {bone: metatarsal_5, at: [106.43, -30.16, 36.15], radius: 4.0, weight: 1.000}
+    - {bone: metatarsal_5, at: [105.63, -30.32, 36.09], radius: 4.0, weight: 1.000}
   TS:
     - {bone: calcaneus, at: [-0.12, 5.05, 39.61], radius: 9.0, weight: 1.000}
   TP:
-    - {bone: navicular, at: [94.27, 35.82, 42.11], radius: 5.0, weight: 0.550}
-    - {bone: cuneiform_medial, at: [106.67, 23.14, 30.75], radius: 3.5, weight: 0.100}
-    - {bone: cuneiform_intermediate, at: [104.59, 11.12, 42.75], radius: 3.0, weight: 0.050}
-    - {bone: cuneiform_lateral, at: [100.36, 2.13, 38.04], radius: 3.0, weight: 0.050}
+    - {bone: navicular, at: [91.69, 35.30, 41.03], radius: 5.0, weight: 0.550}
+    - {bone: cuneiform_medial, at: [107.78, 23.12, 31.13], radius: 3.5, weight: 0.100}
+    - {bone: cuneiform_intermediate, at: [105.06, 10.74, 42.78], radius: 3.0, weight: 0.050}
+    - {bone: cuneiform_lateral, at: [100.43, 2.09, 38.03], radius: 3.0, weight: 0.050}
     - {bone: metatarsal_2, at: [124.74, 3.68, 35.34], radius: 3.0, weight: 0.083}
     - {bone: metatarsal_3, at: [119.16, -2.32, 31.17], radius: 3.0, weight: 0.083}
-    - {bone: metatarsal_4, at: [107.45, -15.70, 25.42], radius: 3.0, weight: 0.083}
+    - {bone: metatarsal_4, at: [107.62, -13.80, 25.42], radius: 3.0, weight: 0.083}
   FHL:
     - {bone: toe_1, at: [246.38, 19.23, 6.26], radius: 4.0, weight: 1.000}
   FDL:
@@ -327,8 +327,8 @@ regions:
     - {bone: toe_4, at: [211.75, -34.64, 5.06], radius: 2.5, weight: 0.250}
     - {bone: toe_5, at: [196.69, -49.27, 5.40], radius: 2.5, weight: 0.250}
   PL:
-    - {bone: cuneiform_medial, at: [112.89, 20.08, 32.01], radius: 4.0, weight: 0.500}
-    - {bone: metatarsal_1, at: [130.42, 16.52, 33.47], radius: 4.0, weight: 0.500}
+    - {bone: cuneiform_medial, at: [111.60, 21.83, 31.68], radius: 4.0, weight: 0.500}
+    - {bone: metatarsal_1, at: [130.94, 16.49, 33.14], radius: 4.0, weight: 0.500}
   PB:
     - {bone: metatarsal_5, at: [101.05, -40.62, 25.63], radius: 4.0, weight: 1.000}
   AH_origin:
@@ -338,14 +338,14 @@ regions:
   AJL:
     - {bone: talus, at: [50.60, 5.13, 81.23], radius: 14.0, weight: 1.000}
   medial_pulley:
-    - {bone: calcaneus, at: [50.40, 27.84, 47.12], radius: 6.0, weight: 1.000}
+    - {bone: calcaneus, at: [51.45, 28.01, 45.60], radius: 6.0, weight: 1.000}
   lateral_pulley:
     - {bone: calcaneus, at: [49.97, -16.16, 34.81], radius: 4.0, weight: 1.000}
 
 # footprint boxes (ground plane) for plantar pressure output: x and y ranges in mm
 plantar_regions:
-  - {name: heel, x: [-10.12, 39.63], y: [-32.00, 37.84]}
-  - {name: midfoot, x: [39.63, 139.50], y: [-53.50, 44.00]}
+  - {name: heel, x: [-10.12, 39.50], y: [-32.00, 38.01]}
+  - {name: midfoot, x: [39.50, 139.50], y: [-53.50, 44.00]}
   - {name: metatarsal_head_1, x: [170.00, 189.79], y: [14.50, 44.00]}
   - {name: metatarsal_head_2, x: [171.50, 190.14], y: [-2.25, 14.50]}
   - {name: metatarsal_head_3, x: [163.50, 182.18], y: [-16.50, -2.25]}

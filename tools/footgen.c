@@ -58,6 +58,7 @@ typedef struct {
   vec3 r;       /* radii (ellipsoid) or half sizes (box) */
   double round; /* box corner rounding (mm) */
   double taper; /* box: half-width along e[1] scales by (1 + taper * local z / r.z) — a wedge */
+  double taper_x; /* box: half-length along e[0] scales by (1 + taper_x * local y / r.y) */
   vec3 a, b;    /* capsule end points */
   double ra, rb;/* capsule radii at a and b */
 } prim;
@@ -176,7 +177,8 @@ static double sd_box(const prim *p, vec3 x)
   vec3 d = vsub(x, p->c);
   vec3 q = v3(vdot(d, p->e[0]), vdot(d, p->e[1]), vdot(d, p->e[2]));
   double wy = p->r.y * (1.0 + p->taper * clampd(q.z / p->r.z, -1.0, 1.0));
-  vec3 h = v3(p->r.x - p->round, wy - p->round, p->r.z - p->round);
+  double wx = p->r.x * (1.0 + p->taper_x * clampd(q.y / p->r.y, -1.0, 1.0));
+  vec3 h = v3(wx - p->round, wy - p->round, p->r.z - p->round);
   vec3 a = v3(fabs(q.x) - h.x, fabs(q.y) - h.y, fabs(q.z) - h.z);
   vec3 o = v3(fmax(a.x, 0), fmax(a.y, 0), fmax(a.z, 0));
   return vlen(o) + fmin(fmax(a.x, fmax(a.y, a.z)), 0.0) - p->round;
@@ -349,7 +351,7 @@ static void build_foot(bone *bones)
   ell(b, OP_UNION, 4.0, v3(17.0, -8.5, 25.8), v3(10.0, 7.5, 7.0), 0, 0, 0);      /* lateral process */
   ell(b, OP_UNION, 6.0, v3(45.0, -2.0, 40.0), v3(29.0, 14.5, 13.5), -5, 20, 0);  /* body */
   ell(b, OP_UNION, 5.0, v3(68.0, -10.5 - HF_DY, 46.0), v3(13.0, 11.5, 10.0), -12, 12, 0); /* anterior process */
-  ell(b, OP_UNION, 3.0, v3(50.0, 13.0, 46.0), v3(12.5, 11.0, 5.0), 10, 5, 0);    /* sustentaculum tali */
+  ell(b, OP_UNION, 6.0, v3(50.0, 13.0, 45.5), v3(12.5, 11.0, 6.0), 10, 5, 0);    /* sustentaculum tali */
   ell(b, OP_UNION, 2.0, v3(52.0, -16.5, 34.0), v3(6.5, 4.0, 4.0), 0, 10, 0);     /* peroneal tubercle */
   ell(b, OP_UNION, 4.0, v3(30.0, 0.0, 53.0), v3(14.0, 12.0, 6.0), 0, -15, 0);    /* posterior-superior body */
 
@@ -362,8 +364,8 @@ static void build_foot(bone *bones)
   ell(b, OP_UNION, 4.0, v3(58.0, 4.5, 66.0), v3(11.0, 15.0, 13.5), 0, 0, 0);       /* trochlea, anterior (wider) */
   cap(b, OP_SUB, 3.0, v3(30.0, 4.0, 85.5), 3.5, v3(75.0, 4.5, 84.5), 3.5);         /* trochlear groove */
   ell(b, OP_UNION, 4.0, v3(49.0, 3.0, 57.0), v3(15.0, 14.0, 8.5), 0, 0, 0);        /* body */
-  cap(b, OP_UNION, 4.0, v3(62.0, 7.0, 63.0), 9.0, v3(75.0, 11.5 - HF_DY, 57.5), 9.5); /* neck */
-  ell(b, OP_UNION, 3.0, v3(79.5, 13.0 - HF_DY, 55.0), v3(8.0, 13.0, 11.0), 20, -10, 0); /* head */
+  cap(b, OP_UNION, 4.0, v3(62.0, 7.0, 63.0), 9.0, v3(73.5, 11.5 - HF_DY, 57.5), 9.5); /* neck */
+  ell(b, OP_UNION, 3.0, v3(77.5, 13.0 - HF_DY, 55.0), v3(8.0, 13.0, 11.0), 20, -10, 0); /* head */
   ell(b, OP_UNION, 3.0, v3(49.0, -9.5, 56.0), v3(7.0, 5.0, 6.5), 0, 0, 0);         /* lateral process */
   ell(b, OP_UNION, 3.0, v3(38.0, 3.0, 59.0), v3(4.5, 6.0, 5.0), 0, 0, 0);          /* posterior process */
 
@@ -373,20 +375,20 @@ static void build_foot(bone *bones)
   /* Navicular: boat-shaped, concave posteriorly (talar head), convex anteriorly (three
    * cuneiform facets), medial-plantar tuberosity (tibialis posterior insertion). */
   b = &bones[NAVICULAR];
-  ell(b, OP_UNION, 0, v3(94.0, 15.5, 52.0), v3(7.0, 16.5, 11.0), 0, 0, -18);
-  ell(b, OP_UNION, 3.0, v3(93.0, 30.0, 44.5), v3(6.5, 6.5, 6.0), 0, 0, 0);          /* tuberosity */
+  ell(b, OP_UNION, 0, v3(93.5, 15.5, 52.0), v3(9.0, 16.5, 11.0), 0, 0, -18);
+  ell(b, OP_UNION, 3.0, v3(92.0, 30.0, 44.5), v3(7.0, 6.5, 6.0), 0, 0, 0);          /* tuberosity */
 
   /* Cuboid: lateral column between the calcaneus and metatarsals 4-5; plantar tuberosity
    * (ridge) with the peroneal groove anterior to it for the peroneus longus tendon. */
   b = &bones[CUBOID];
-  box(b, OP_UNION, 0, v3(92.0, -17.0, 42.5), v3(12.5, 10.0, 10.0), 5.0, 0.0, -10, 8, 0);
+  box(b, OP_UNION, 0, v3(92.0, -17.0, 42.5), v3(12.5, 10.0, 10.0), 5.0, 0.0, -10, 8, 0)->taper_x = 0.15;
   ell(b, OP_UNION, 3.0, v3(88.5, -19.0, 34.0), v3(5.5, 10.0, 4.5), -30, 0, 0);     /* tuberosity */
   cap(b, OP_SUB, 1.5, v3(97.0, -31.0, 30.5), 3.0, v3(100.5, -7.0, 33.5), 3.0);     /* peroneal groove */
 
   /* Cuneiforms: medial (tall, wide plantarly), intermediate (short, wedge with the wide side
    * dorsal) and lateral (wedge) — the keystones of the transverse arch. */
   b = &bones[CUN_MED];
-  box(b, OP_UNION, 0, v3(113.5, 25.0, 46.5), v3(13.0, 7.5, 15.0), 5.5, -0.18, 0, 3, 8);
+  box(b, OP_UNION, 0, v3(113.5, 25.0, 46.5), v3(13.0, 7.5, 15.0), 7.0, -0.18, 0, 3, 8);
   b = &bones[CUN_INT];
   box(b, OP_UNION, 0, v3(109.5, 12.0, 52.5), v3(8.5, 5.8, 9.5), 3.5, 0.25, 0, 3, 0);
   b = &bones[CUN_LAT];
@@ -418,7 +420,7 @@ static void bone_bounds(bone *b)
       c = vscl(vadd(l, u), 0.5);
       r = vscl(vsub(u, l), 0.5);
     } else {
-      double m = fmax(p->r.x, fmax(p->r.y, p->r.z)) * (1.0 + fabs(p->taper));
+      double m = fmax(p->r.x, fmax(p->r.y, p->r.z)) * (1.0 + fabs(p->taper) + fabs(p->taper_x));
       c = p->c;
       r = v3(m, m, m);
     }
@@ -1298,7 +1300,7 @@ static int write_yaml(const char *dir, const mesh *m)
     fprintf(fp, "  TS:\n");
     put_part(fp, CALCANEUS, pick(&m[CALCANEUS], post, HF(2.0, 0.0, 34.0), 12.0), 9.0, 1.0);
     fprintf(fp, "  TP:\n");
-    put_part(fp, NAVICULAR, pick(&m[NAVICULAR], v3(0, 1, -0.5), v3(93.0, 30.0, 44.5), 9.0), 5.0, 0.55);
+    put_part(fp, NAVICULAR, pick(&m[NAVICULAR], v3(0, 1, -0.5), v3(92.0, 30.0, 44.5), 9.0), 5.0, 0.55);
     put_part(fp, CUN_MED, pick(&m[CUN_MED], down, v3(112.0, 24.0, 34.0), 10.0), 3.5, 0.10);
     put_part(fp, CUN_INT, pick(&m[CUN_INT], down, v3(110.0, 12.0, 44.0), 8.0), 3.0, 0.05);
     put_part(fp, CUN_LAT, pick(&m[CUN_LAT], down, v3(106.0, 0.5, 40.0), 8.0), 3.0, 0.05);
