@@ -739,7 +739,7 @@ static int collapse_pass(mesh *m, const field_ctx *fc, double lmin, double lmax,
       ne++;
     }
   }
-  qsort(E, (size_t)ne, sizeof(edge_rec), cmp_edge);
+  if (ne > 1) qsort(E, (size_t)ne, sizeof(edge_rec), cmp_edge);
   char *dead = xrealloc(NULL, (size_t)m->nv);
   memset(dead, 0, (size_t)m->nv);
   int ncol = 0;
