@@ -1,6 +1,6 @@
 /* Assembly is independent of the thread count: the tangent and internal force of a box with
  * rods at a random large displacement agree between 1 and 2 threads to 1e-12 relative (the
- * colouring makes them identical), and so does a whole nonlinear solve.
+ * serial scatter in element order makes them identical), and so does a whole nonlinear solve.
  * ctest-label: unit */
 #include <omp.h>
 
@@ -52,7 +52,6 @@ int main(void) {
   }
   if (dk > 1e-12 * kmax || df > 1e-12 * fm || fabs(e1 - e2) > 1e-12 * fabs(e1))
     TM_FAIL("1 vs 2 threads: tangent %.3e, force %.3e, energy %.3e (relative)", dk / kmax, df / fm, fabs(e1 - e2) / fabs(e1));
-  if (S1.ncolor < 8) TM_FAIL("colouring of a hex mesh needs at least 8 colours, got %d", S1.ncolor);
 
   /* A whole solve: clamp one end, pull and twist the other. */
   int st_ = tm_step(&m, 1, 0.5, 1e-3);

@@ -36,8 +36,7 @@ static const int *elem_nodes(const ff_model *m, int e, int *nn) {
 
 int ff_system_create(const ff_model *m, ff_system *S, ff_ctx *ctx) {
   int err = FF_OK;
-  int *cnt = NULL, *adj_ptr = NULL, *adj = NULL, *fill = NULL, *color = NULL;
-  uint64_t *node_mask = NULL;
+  int *cnt = NULL, *adj_ptr = NULL, *adj = NULL, *fill = NULL;
   memset(S, 0, sizeof(*S));
   const int nn = m->nnode, ne = m->nhex + m->nrod;
   S->n = 3 * nn;
@@ -116,53 +115,17 @@ int ff_system_create(const ff_model *m, ff_system *S, ff_ctx *ctx) {
       }
   }
 
-  /* Greedy colouring in element order, 64 colours per pass. */
-  FF_CALLOC(ctx, color, ne);
-  FF_CALLOC(ctx, node_mask, nn);
-  for (int e = 0; e < ne; e++) color[e] = -1;
-  {
-    int base = 0, left = ne;
-    while (left > 0) {
-      memset(node_mask, 0, sizeof(uint64_t) * (size_t)nn);
-      for (int e = 0; e < ne; e++) {
-        if (color[e] >= 0) continue;
-        int k;
-        const int *c = elem_nodes(m, e, &k);
-        uint64_t used = 0;
-        for (int a = 0; a < k; a++) used |= node_mask[c[a]];
-        if (~used == 0) continue;
-        int bit = __builtin_ctzll(~used);
-        color[e] = base + bit;
-        for (int a = 0; a < k; a++) node_mask[c[a]] |= (uint64_t)1 << bit;
-        left--;
-      }
-      base += 64;
-    }
-    int nc = 0;
-    for (int e = 0; e < ne; e++)
-      if (color[e] + 1 > nc) nc = color[e] + 1;
-    S->ncolor = nc;
-    FF_CALLOC(ctx, S->color_ptr, nc + 1);
-    FF_CALLOC(ctx, S->color_elem, ne);
-    for (int e = 0; e < ne; e++) S->color_ptr[color[e] + 1]++;
-    for (int q = 0; q < nc; q++) S->color_ptr[q + 1] += S->color_ptr[q];
-  }
-  {
-    int *cur = NULL;
-    FF_CALLOC(ctx, cur, S->ncolor + 1);
-    memcpy(cur, S->color_ptr, sizeof(int) * (size_t)S->ncolor);
-    for (int e = 0; e < ne; e++) S->color_elem[cur[color[e]]++] = e;
-    free(cur);
-  }
   FF_CALLOC(ctx, S->elem_energy, ne);
+  S->chunk = FF_ASSEMBLY_CHUNK;
+  FF_CALLOC(ctx, S->Kbuf, (size_t)S->chunk * 576);
+  FF_CALLOC(ctx, S->fbuf, (size_t)S->chunk * 24);
+  FF_CALLOC(ctx, S->status, S->chunk);
 
 cleanup:
   free(cnt);
   free(adj_ptr);
   free(adj);
   free(fill);
-  free(color);
-  free(node_mask);
   if (err) ff_system_destroy(S);
   return err;
 }
@@ -174,9 +137,10 @@ void ff_system_destroy(ff_system *S) {
   free(S->val);
   free(S->hex_off);
   free(S->rod_off);
-  free(S->color_ptr);
-  free(S->color_elem);
   free(S->elem_energy);
+  free(S->Kbuf);
+  free(S->fbuf);
+  free(S->status);
   memset(S, 0, sizeof(*S));
 }
 
@@ -206,6 +170,67 @@ static void scatter(ff_system *S, int k, const int *c, const int *off, const dou
     }
 }
 
+/* Evaluate element e into the buffers fe (24) and Ke (576); returns FF_OK or FF_ERR_NUMERIC. */
+static int eval_element(ff_system *S, const ff_model *m, const ff_assembly_args *args, int e, double *fe,
+                        double *Ke) {
+  const int nhex = m->nhex;
+  int k;
+  const int *c = elem_nodes(m, e, &k);
+  double Xe[24], ue[24];
+  for (int a = 0; a < k; a++)
+    for (int i = 0; i < 3; i++) {
+      Xe[3 * a + i] = m->x[3 * c[a] + i];
+      ue[3 * a + i] = args->u[3 * c[a] + i];
+    }
+  const int want_K = args->want_K || args->du_presc != NULL;
+  int rc;
+  if (e < nhex) {
+    ff_hex8_out ho;
+    const ff_material *mat = &m->mat[m->hex_mat[e]];
+    rc = ff_hex8_eval(Xe, ue, mat, m->hex_form ? m->hex_form[e] : FF_HEX_DEFAULT, args->nlgeom, want_K,
+                      args->post != NULL, &ho);
+    if (rc != FF_OK) return rc;
+    memcpy(fe, ho.f, sizeof(ho.f));
+    if (want_K) memcpy(Ke, ho.K, sizeof(ho.K));
+    S->elem_energy[e] = ho.energy;
+    if (args->post) {
+      memcpy(args->post->hex_stress + 6 * (size_t)e, ho.stress, sizeof(ho.stress));
+      args->post->hex_strain[e] = ho.strain_max;
+    }
+  } else {
+    ff_rod2_out ro;
+    int r = e - nhex;
+    const ff_material *mat = &m->mat[m->rod_mat[r]];
+    rc = ff_rod2_eval(Xe, ue, mat, m->rod_area[r], m->rod_share ? m->rod_share[r] : 1.0, args->nlgeom, want_K, &ro);
+    if (rc != FF_OK) return rc;
+    memcpy(fe, ro.f, sizeof(ro.f));
+    if (want_K) memcpy(Ke, ro.K, sizeof(ro.K));
+    S->elem_energy[e] = 0;
+    if (args->post) {
+      args->post->rod_force[r] = ro.force;
+      args->post->rod_flags[r] = ro.flags;
+    }
+  }
+  if (args->du_presc) {
+    /* Linearised effect of the prescribed increment: fe += Ke * du_e. */
+    const int nd = 3 * k;
+    double due[24];
+    int any = 0;
+    for (int a = 0; a < k; a++)
+      for (int i = 0; i < 3; i++) {
+        due[3 * a + i] = args->du_presc[3 * c[a] + i];
+        any |= due[3 * a + i] != 0.0;
+      }
+    if (any)
+      for (int r = 0; r < nd; r++) {
+        double s = 0;
+        for (int q = 0; q < nd; q++) s += Ke[nd * r + q] * due[q];
+        fe[r] += s;
+      }
+  }
+  return FF_OK;
+}
+
 int ff_system_assemble(ff_system *S, const ff_model *m, const ff_assembly_args *args, double *energy,
                        int *bad_elem) {
   const int nhex = m->nhex, ne = m->nhex + m->nrod;
@@ -214,74 +239,24 @@ int ff_system_assemble(ff_system *S, const ff_model *m, const ff_assembly_args *
   if (args->want_K) memset(S->val, 0, sizeof(double) * (size_t)S->nnz);
   int nthreads = args->nthreads > 0 ? args->nthreads : omp_get_max_threads();
 
-  for (int q = 0; q < S->ncolor; q++) {
-    const int lo = S->color_ptr[q], hi = S->color_ptr[q + 1];
-#pragma omp parallel num_threads(nthreads)
-    {
-      ff_hex8_out ho;
-      ff_rod2_out ro;
-      double Xe[24], ue[24];
-#pragma omp for schedule(static) reduction(min : failed)
-      for (int t = lo; t < hi; t++) {
-        int e = S->color_elem[t];
-        int k;
-        const int *c = elem_nodes(m, e, &k);
-        for (int a = 0; a < k; a++)
-          for (int i = 0; i < 3; i++) {
-            Xe[3 * a + i] = m->x[3 * c[a] + i];
-            ue[3 * a + i] = args->u[3 * c[a] + i];
-          }
-        const int want_K = args->want_K || args->du_presc != NULL;
-        double *fe, *Ke;
-        int rc;
-        if (e < nhex) {
-          const ff_material *mat = &m->mat[m->hex_mat[e]];
-          rc = ff_hex8_eval(Xe, ue, mat, m->hex_form ? m->hex_form[e] : FF_HEX_DEFAULT, args->nlgeom, want_K,
-                            args->post != NULL, &ho);
-          fe = ho.f;
-          Ke = ho.K;
-          S->elem_energy[e] = ho.energy;
-          if (rc == FF_OK && args->post) {
-            memcpy(args->post->hex_stress + 6 * (size_t)e, ho.stress, sizeof(ho.stress));
-            args->post->hex_strain[e] = ho.strain_max;
-          }
-        } else {
-          int r = e - nhex;
-          const ff_material *mat = &m->mat[m->rod_mat[r]];
-          rc = ff_rod2_eval(Xe, ue, mat, m->rod_area[r], m->rod_share ? m->rod_share[r] : 1.0, args->nlgeom,
-                            want_K, &ro);
-          fe = ro.f;
-          Ke = ro.K;
-          S->elem_energy[e] = 0;
-          if (rc == FF_OK && args->post) {
-            args->post->rod_force[r] = ro.force;
-            args->post->rod_flags[r] = ro.flags;
-          }
-        }
-        if (rc != FF_OK) {
-          if (e < failed) failed = e;
-          continue;
-        }
-        if (args->du_presc) {
-          /* Linearised effect of the prescribed increment: fe += Ke * du_e. */
-          const int nd = 3 * k;
-          double due[24];
-          int any = 0;
-          for (int a = 0; a < k; a++)
-            for (int i = 0; i < 3; i++) {
-              due[3 * a + i] = args->du_presc[3 * c[a] + i];
-              any |= due[3 * a + i] != 0.0;
-            }
-          if (any)
-            for (int r = 0; r < nd; r++) {
-              double s = 0;
-              for (int cc = 0; cc < nd; cc++) s += Ke[nd * r + cc] * due[cc];
-              fe[r] += s;
-            }
-        }
-        const int *off = e < nhex ? S->hex_off + 64 * (size_t)e : S->rod_off + 4 * (size_t)(e - nhex);
-        scatter(S, k, c, off, fe, Ke, args->fixed, args->fint, args->want_K);
+  /* Elements are evaluated in parallel a chunk at a time into per-element buffers, then
+   * scattered serially in element order: every sum is formed in the same order whatever the
+   * number of threads, and the parallel part has one barrier per chunk. */
+  for (int lo = 0; lo < ne; lo += S->chunk) {
+    const int hi = lo + S->chunk < ne ? lo + S->chunk : ne;
+#pragma omp parallel for num_threads(nthreads) schedule(dynamic, 32)
+    for (int e = lo; e < hi; e++)
+      S->status[e - lo] = eval_element(S, m, args, e, S->fbuf + 24 * (size_t)(e - lo), S->Kbuf + 576 * (size_t)(e - lo));
+    for (int e = lo; e < hi; e++) {
+      if (S->status[e - lo] != FF_OK) {
+        if (e < failed) failed = e;
+        continue;
       }
+      int k;
+      const int *c = elem_nodes(m, e, &k);
+      const int *off = e < nhex ? S->hex_off + 64 * (size_t)e : S->rod_off + 4 * (size_t)(e - nhex);
+      scatter(S, k, c, off, S->fbuf + 24 * (size_t)(e - lo), S->Kbuf + 576 * (size_t)(e - lo), args->fixed,
+              args->fint, args->want_K);
     }
   }
   if (failed != INT_MAX) {

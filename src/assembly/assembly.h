@@ -1,14 +1,16 @@
 /* Global assembly: the sparsity pattern of the tangent over all 3*nnode dofs (upper triangle,
- * compressed sparse columns, for CHOLMOD), each element's scatter map into it, and an element
- * colouring such that no two elements of one colour share a node. Elements of a colour are
- * evaluated in parallel and scattered without atomics; colours are processed in order, so every
- * matrix and vector entry is summed in the same order whatever the thread count. */
+ * compressed sparse columns, for CHOLMOD) and each element's scatter map into it, built once.
+ * Elements are evaluated in parallel, a chunk at a time, into per-element buffers and
+ * scattered serially in element order, so every matrix and vector entry is summed in the same
+ * order whatever the thread count (results are bitwise independent of it). */
 #ifndef FF_ASSEMBLY_H
 #define FF_ASSEMBLY_H
 
 #include "footfe/element.h"
 #include "footfe/model.h"
 #include "footfe/result.h"
+
+enum { FF_ASSEMBLY_CHUNK = 4096 };
 
 typedef struct ff_system {
   int n;          /* number of dofs, 3*nnode */
@@ -18,10 +20,11 @@ typedef struct ff_system {
   double *val;    /* nnz */
   int *hex_off;   /* 64 per hex: 3 * rank of node min(na,nb) in the column list of max(na,nb) */
   int *rod_off;   /* 4 per rod, likewise */
-  int ncolor;
-  int *color_ptr; /* ncolor+1 */
-  int *color_elem;/* unified element indices (hex e, rod nhex + r), grouped by colour */
   double *elem_energy; /* scratch: energy per element, summed in a fixed order */
+  int chunk;      /* elements per parallel chunk */
+  double *Kbuf;   /* chunk x 576 element tangents */
+  double *fbuf;   /* chunk x 24 element forces */
+  int *status;    /* chunk element return codes */
 } ff_system;
 
 int ff_system_create(const ff_model *m, ff_system *S, ff_ctx *ctx);

@@ -109,7 +109,8 @@ static double max_eig_sym(const double e[6]) {
   return pr[0];
 }
 
-/* Accumulate K_aibk += w sum_AB G_aA M_iAkB G_bB for a 9x9 tensor M. */
+/* Accumulate K_aibk += w sum_AB G_aA M_iAkB G_bB for a 9x9 tensor M with major symmetry,
+ * node blocks b >= a only (the lower blocks are mirrored once at the end, see mirror_blocks). */
 static void add_gAg(double *K, const double *G, const double *M, double w) {
   for (int a = 0; a < 8; a++) {
     /* T[i][k][B] = sum_A G_aA M_iAkB */
@@ -121,7 +122,7 @@ static void add_gAg(double *K, const double *G, const double *M, double w) {
           for (int A = 0; A < 3; A++) s += G[3 * a + A] * M[9 * (3 * i + A) + 3 * k + B];
           T[9 * i + 3 * k + B] = w * s;
         }
-    for (int b = 0; b < 8; b++) {
+    for (int b = a; b < 8; b++) {
       const double *Gb = G + 3 * b;
       for (int i = 0; i < 3; i++)
         for (int k = 0; k < 3; k++) {
@@ -130,6 +131,14 @@ static void add_gAg(double *K, const double *G, const double *M, double w) {
         }
     }
   }
+}
+
+/* Fill node blocks b < a from the symmetric counterparts: K[3b+k][3a+i] = K[3a+i][3b+k]. */
+static void mirror_blocks(double *K) {
+  for (int a = 0; a < 8; a++)
+    for (int b = 0; b < a; b++)
+      for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++) K[24 * (3 * a + i) + 3 * b + k] = K[24 * (3 * b + k) + 3 * a + i];
 }
 
 int ff_hex8_eval(const double X[24], const double u[24], const ff_material *mat, int form, int nlgeom,
@@ -179,7 +188,8 @@ int ff_hex8_eval(const double X[24], const double u[24], const ff_material *mat,
     }
     if (mixed)
       for (int r = 0; r < 24; r++)
-        for (int c = 0; c < 24; c++) Kl[24 * r + c] += kappa0 / V * gref[r] * gref[c];
+        for (int c = 3 * (r / 3); c < 24; c++) Kl[24 * r + c] += kappa0 / V * gref[r] * gref[c];
+    mirror_blocks(Kl);
     for (int r = 0; r < 24; r++) {
       double s = 0;
       for (int c = 0; c < 24; c++) s += Kl[24 * r + c] * u[c];
@@ -281,7 +291,7 @@ int ff_hex8_eval(const double X[24], const double u[24], const ff_material *mat,
         for (int i = 0; i < 3; i++) {
           double *Krow = out->K + 24 * (3 * a + i);
           double nai = n[3 * a + i];
-          for (int b = 0; b < 8; b++)
+          for (int b = a; b < 8; b++)
             for (int k = 0; k < 3; k++)
               Krow[3 * b + k] += pw * (nai * n[3 * b + k] - n[3 * a + k] * n[3 * b + i]) + kw * nai * n[3 * b + k];
         }
@@ -289,8 +299,9 @@ int ff_hex8_eval(const double X[24], const double u[24], const ff_material *mat,
     if (mixed) {
       double c = kappa / V;
       for (int r = 0; r < 24; r++)
-        for (int q = 0; q < 24; q++) out->K[24 * r + q] += c * gsp[r] * gsp[q];
+        for (int q = 3 * (r / 3); q < 24; q++) out->K[24 * r + q] += c * gsp[r] * gsp[q];
     }
+    mirror_blocks(out->K);
   }
 
   if (want_stress) {
