@@ -1,7 +1,8 @@
 /* Surface import through assimp: one cube written as ascii STL, binary STL, OBJ (with quads),
  * PLY and OFF gives the same welded surface (8 vertices, 12 triangles, volume and box exact to
  * 1e-9 relative); scale, transform and mirror are applied; the weld merges within and only
- * within its tolerance; unreadable files are FF_ERR_INPUT naming the file.
+ * within its tolerance; a glTF scene with two node-transformed instances of a mesh merges them
+ * with their transforms; unreadable files are FF_ERR_INPUT naming the file.
  * ctest-label: unit */
 #include "footfe/mesh.h"
 
@@ -75,6 +76,51 @@ static int write_files(void) {
   for (int v = 0; v < 8; v++) fprintf(f, "%g %g %g\n", V[v][0], V[v][1], V[v][2]);
   for (int q = 0; q < 6; q++) fprintf(f, "4 %d %d %d %d\n", Q[q][0], Q[q][1], Q[q][2], Q[q][3]);
   fclose(f);
+  /* glTF 2.0, the cube mesh used by two nodes: one translated by (100, 0, 0), one scaled by 2
+   * under a parent translated by (0, 50, 0) — the importer must apply the node transforms */
+  {
+    unsigned char buf[96 + 72];
+    for (int v = 0; v < 8; v++)
+      for (int d = 0; d < 3; d++) {
+        float c = (float)V[v][d];
+        memcpy(buf + 12 * v + 4 * d, &c, 4);
+      }
+    for (int t = 0; t < 12; t++) {
+      int v[3];
+      tri_of(t, v);
+      for (int k = 0; k < 3; k++) {
+        uint16_t i = (uint16_t)v[k];
+        memcpy(buf + 96 + 2 * (3 * t + k), &i, 2);
+      }
+    }
+    static const char b64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    char enc[4 * (sizeof(buf) + 2) / 3 + 1];
+    size_t n = 0;
+    for (size_t i = 0; i < sizeof(buf); i += 3) {
+      unsigned w = (unsigned)buf[i] << 16 | (i + 1 < sizeof(buf) ? (unsigned)buf[i + 1] << 8 : 0) |
+                   (i + 2 < sizeof(buf) ? buf[i + 2] : 0);
+      enc[n++] = b64[(w >> 18) & 63];
+      enc[n++] = b64[(w >> 12) & 63];
+      enc[n++] = i + 1 < sizeof(buf) ? b64[(w >> 6) & 63] : '=';
+      enc[n++] = i + 2 < sizeof(buf) ? b64[w & 63] : '=';
+    }
+    enc[n] = 0;
+    f = fopen("two_cubes.gltf", "w");
+    if (!f) return 1;
+    fprintf(f,
+            "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],"
+            "\"nodes\":[{\"mesh\":0,\"translation\":[100,0,0]},{\"translation\":[0,50,0],\"children\":[2]},"
+            "{\"mesh\":0,\"scale\":[2,2,2]}],"
+            "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1}]}],"
+            "\"buffers\":[{\"byteLength\":168,\"uri\":\"data:application/octet-stream;base64,%s\"}],"
+            "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":96,\"target\":34962},"
+            "{\"buffer\":0,\"byteOffset\":96,\"byteLength\":72,\"target\":34963}],"
+            "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":8,\"type\":\"VEC3\","
+            "\"min\":[0,0,0],\"max\":[10,10,10]},"
+            "{\"bufferView\":1,\"componentType\":5123,\"count\":36,\"type\":\"SCALAR\"}]}\n",
+            enc);
+    fclose(f);
+  }
   f = fopen("garbage.stl", "w");
   if (!f) return 1;
   fprintf(f, "this is not a surface mesh at all\n\x01\x02\x03\n");
@@ -124,6 +170,19 @@ int main(void) {
     const double M[12] = {-1, 0, 0, 10, 0, 1, 0, 0, 0, 0, 1, 0};
     if (ff_surface_import("cube.obj", 1.0, M, &s, &ctx) != FF_OK) FAIL("mirror: %s", ctx.err_msg);
     if (check_cube(&s, "mirrored", 1.0, zero)) return 1;
+    ff_surface_free(&s);
+  }
+  /* glTF with node transforms: two cubes, 1000 + 8000 mm^3, box [0, 110] x [0, 70] x [0, 20] */
+  {
+    ff_surface s;
+    if (ff_surface_import("two_cubes.gltf", 1.0, NULL, &s, &ctx) != FF_OK) FAIL("gltf: %s", ctx.err_msg);
+    double bb[6], vol = ff_surface_volume(&s);
+    ff_surface_bbox(&s, bb);
+    const double ebb[6] = {0, 0, 0, 110, 70, 20};
+    if (s.nvert != 16 || s.ntri != 24 || fabs(vol - 9000.0) > 1e-6)
+      FAIL("gltf: %d vertices, %d triangles, volume %g (expected 16, 24, 9000)", s.nvert, s.ntri, vol);
+    for (int d = 0; d < 6; d++)
+      if (fabs(bb[d] - ebb[d]) > 1e-9) FAIL("gltf: bbox[%d] = %g, expected %g", d, bb[d], ebb[d]);
     ff_surface_free(&s);
   }
   /* unreadable files */
