@@ -265,7 +265,7 @@ ligaments:
     law: ligament
   - name: plantar_aponeurosis_1
     from: {bone: calcaneus, at: [17.24, 11.74, 17.00], radius: 4.0}
-    to: {bone: toe_1, at: [200.99, 23.92, 10.42], radius: 3.0}
+    to: {bone: toe_1, at: [201.03, 23.89, 10.41], radius: 3.0}
     rods: 6
     law: plantar_fascia
     fascia: true
@@ -301,12 +301,12 @@ regions:
     - {bone: cuneiform_medial, at: [109.33, 33.27, 34.24], radius: 5.0, weight: 0.600}
     - {bone: metatarsal_1, at: [133.56, 31.63, 33.09], radius: 4.0, weight: 0.400}
   EHL:
-    - {bone: toe_1, at: [245.42, 19.66, 18.29], radius: 4.0, weight: 1.000}
+    - {bone: toe_1, at: [245.01, 18.02, 18.08], radius: 4.0, weight: 1.000}
   EDL:
     - {bone: toe_2, at: [239.70, -3.10, 13.61], radius: 2.5, weight: 0.250}
     - {bone: toe_3, at: [229.58, -19.72, 12.89], radius: 2.5, weight: 0.250}
-    - {bone: toe_4, at: [209.60, -33.88, 12.60], radius: 2.5, weight: 0.250}
-    - {bone: toe_5, at: [194.46, -47.49, 12.76], radius: 2.5, weight: 0.250}
+    - {bone: toe_4, at: [209.51, -33.90, 12.62], radius: 2.5, weight: 0.250}
+    - {bone: toe_5, at: [194.01, -46.87, 12.70], radius: 2.5, weight: 0.250}
   PT:
     - {bone: metatarsal_5, at: [105.63, -30.32, 36.09], radius: 4.0, weight: 1.000}
   TS:
@@ -320,11 +320,11 @@ regions:
     - {bone: metatarsal_3, at: [119.16, -2.32, 31.17], radius: 3.0, weight: 0.083}
     - {bone: metatarsal_4, at: [107.62, -13.80, 25.42], radius: 3.0, weight: 0.083}
   FHL:
-    - {bone: toe_1, at: [246.38, 19.23, 6.26], radius: 4.0, weight: 1.000}
+    - {bone: toe_1, at: [246.40, 19.26, 6.26], radius: 4.0, weight: 1.000}
   FDL:
     - {bone: toe_2, at: [241.28, -4.30, 5.43], radius: 2.5, weight: 0.250}
     - {bone: toe_3, at: [230.24, -18.88, 5.30], radius: 2.5, weight: 0.250}
-    - {bone: toe_4, at: [211.75, -34.64, 5.06], radius: 2.5, weight: 0.250}
+    - {bone: toe_4, at: [211.75, -34.65, 5.06], radius: 2.5, weight: 0.250}
     - {bone: toe_5, at: [196.69, -49.27, 5.40], radius: 2.5, weight: 0.250}
   PL:
     - {bone: cuneiform_medial, at: [111.60, 21.83, 31.68], radius: 4.0, weight: 0.500}

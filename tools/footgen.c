@@ -305,6 +305,11 @@ static void build_toe(bone *b, int k)
   cap(b, OP_UNION, 1.5, d->q[2], d->r[2], d->q[3], d->r[3]);
   vec3 u = vnorm(vsub(d->q[1], d->q[0]));
   ell_dir(b, OP_UNION, 2.0, vadd(d->q[0], vscl(u, 1.0)), v3(0.65 * d->r[0], 1.1 * d->r[0], 1.05 * d->r[0]), u);
+  /* interphalangeal joints: heads of the proximal (and middle) phalanges, slightly wider */
+  for (int j = 1; j <= 2; j++) {
+    vec3 wj = vnorm(vsub(d->q[j + 1], d->q[j - 1]));
+    ell_dir(b, OP_UNION, 1.5, vsub(d->q[j], vscl(wj, 0.6 * d->r[j])), v3(0.7 * d->r[j], 1.12 * d->r[j], 0.95 * d->r[j]), wj);
+  }
   /* distal tuft, flattened dorso-plantarly */
   vec3 w = vnorm(vsub(d->q[3], d->q[2]));
   ell_dir(b, OP_UNION, 1.5, d->q[3], v3(1.0 * d->r[3], 1.15 * d->r[3], 0.8 * d->r[3]), w);
