@@ -254,6 +254,13 @@ int main(int argc, char **argv)
   check_range("top of the talar dome above ground (mm)", m[TAL].hi[2], 70, 90);
   check_range("navicular lowest point (tuberosity) above ground (mm)", m[NAV].lo[2], 35, 50);
   check_range("calcaneus lowest point above ground (heel pad) (mm)", m[CALC].lo[2], 15, 20);
+  /* arches: the medial column stands higher than the lateral one, and across the cuneiforms the
+   * plantar surface is highest at the intermediate cuneiform (keystone) */
+  check_range("medial over lateral arch: navicular - cuboid lowest points (mm)", m[NAV].lo[2] - m[CUB].lo[2], 5, 20);
+  check_range("transverse arch: intermediate cuneiform lowest point above medial cuneiform's (mm)",
+              m[CINT].lo[2] - m[CMED].lo[2], 5, 20);
+  check_range("transverse arch: intermediate cuneiform lowest point above cuboid's (mm)",
+              m[CINT].lo[2] - m[CUB].lo[2], 5, 20);
   double len[5];
   for (int k = 0; k < 5; k++) {
     char what[128];
