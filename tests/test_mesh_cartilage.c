@@ -3,7 +3,7 @@
  * bone; no two bones share a face or even a node; every bone is one piece and the whole is one
  * body; the fat pad reaches the ground plane, its ground nodes stay exactly on z = 0 after
  * smoothing, and it is bonded to the bone by faces; no element is inverted. Also: an
- * articulation between far-apart bones is FF_ERR_INPUT naming it.
+ * articulation between far-apart bones, and one listed twice, are FF_ERR_INPUT naming them.
  * ctest-label: verification */
 #include "footfe/mesh.h"
 
@@ -113,6 +113,13 @@ int main(void) {
   int rc = ff_hexmesh_build(&in, &o, &m, &ctx);
   if (rc != FF_ERR_INPUT || !strstr(ctx.err_msg, "articulation 0 (talus - navicular)"))
     FAIL("far-apart articulation: rc %d, %s", rc, ctx.err_msg);
+  /* the same joint listed twice */
+  const int twice[4] = {0, 1, 1, 0};
+  in.art = twice;
+  in.nart = 2;
+  ff_error_clear(&ctx);
+  rc = ff_hexmesh_build(&in, &o, &m, &ctx);
+  if (rc != FF_ERR_INPUT || !strstr(ctx.err_msg, "repeats articulation 0")) FAIL("repeated articulation: rc %d, %s", rc, ctx.err_msg);
   ff_surface_free(&b[0]);
   ff_surface_free(&b[1]);
   return 0;

@@ -563,10 +563,17 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   FF_CHECK(ctx, o.cartilage_max_gap > 0.0 && o.fatpad_margin >= 0.0 && o.smooth_iters >= 0, FF_ERR_INPUT,
            "mesher: cartilage_max_gap > 0, fatpad_margin >= 0 and smooth_iters >= 0 required");
   int nb = in->nbone, na = in->nart;
+  FF_CHECK(ctx, na >= 0 && (na == 0 || in->art) && in->nfat >= 0 && (in->nfat == 0 || in->fat), FF_ERR_INPUT,
+           "mesher: %d articulations and %d fat-pad parts announced but not given", na, in->nfat);
   for (int a = 0; a < na; a++) {
     int p = in->art[2 * a], q = in->art[2 * a + 1];
     FF_CHECK(ctx, p >= 0 && p < nb && q >= 0 && q < nb && p != q, FF_ERR_INPUT,
              "articulation %d: bone indices (%d, %d) must be two different bones of 0..%d", a, p, q, nb - 1);
+    for (int c = 0; c < a; c++) {
+      int r = in->art[2 * c], t = in->art[2 * c + 1];
+      FF_CHECK(ctx, !((p == r && q == t) || (p == t && q == r)), FF_ERR_INPUT,
+               "articulation %d (%s - %s) repeats articulation %d", a, bone_name(in, p), bone_name(in, q), c);
+    }
   }
   for (int f = 0; f < in->nfat; f++)
     FF_CHECK(ctx, in->fat[f].bone >= 0 && in->fat[f].bone < nb && in->fat[f].from <= in->fat[f].to, FF_ERR_INPUT,
