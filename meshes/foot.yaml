@@ -316,9 +316,9 @@ regions:
     - {bone: cuneiform_medial, at: [107.78, 23.12, 31.13], radius: 3.5, weight: 0.100}
     - {bone: cuneiform_intermediate, at: [105.06, 10.74, 42.78], radius: 3.0, weight: 0.050}
     - {bone: cuneiform_lateral, at: [100.43, 2.09, 38.03], radius: 3.0, weight: 0.050}
-    - {bone: metatarsal_2, at: [124.74, 3.68, 35.34], radius: 3.0, weight: 0.083}
-    - {bone: metatarsal_3, at: [119.16, -2.32, 31.17], radius: 3.0, weight: 0.083}
-    - {bone: metatarsal_4, at: [107.62, -13.80, 25.42], radius: 3.0, weight: 0.083}
+    - {bone: metatarsal_2, at: [124.74, 3.68, 35.34], radius: 3.0, weight: 0.080}
+    - {bone: metatarsal_3, at: [119.16, -2.32, 31.17], radius: 3.0, weight: 0.080}
+    - {bone: metatarsal_4, at: [107.62, -13.80, 25.42], radius: 3.0, weight: 0.090}
   FHL:
     - {bone: toe_1, at: [246.40, 19.26, 6.26], radius: 4.0, weight: 1.000}
   FDL:

@@ -1309,7 +1309,7 @@ static int write_yaml(const char *dir, const mesh *m)
     put_part(fp, CUN_LAT, pick(&m[CUN_LAT], down, v3(106.0, 0.5, 40.0), 8.0), 3.0, 0.05);
     for (int k = 1; k <= 3; k++) {
       vec3 base = vadd(mt_des[k].P, vscl(vnorm(vsub(mt_des[k].H, mt_des[k].P)), 6.0));
-      put_part(fp, MT1 + k, pick(&m[MT1 + k], down, base, 9.0), 3.0, 0.25 / 3.0);
+      put_part(fp, MT1 + k, pick(&m[MT1 + k], down, base, 9.0), 3.0, k == 3 ? 0.09 : 0.08); /* sum 1 */
     }
     fprintf(fp, "  FHL:\n");
     put_part(fp, TOE1, pick(&m[TOE1], down, toe_des[0].q[3], 8.0), 4.0, 1.0);
