@@ -644,9 +644,9 @@ static int cmp_edge(const void *pa, const void *pb)
   return a->b - b->b;
 }
 
-/* One pass of edge collapses for edges shorter than lmin. Incidence lists are extended in place
- * by appending: collapsed vertex v's triangles are re-labelled to u, so each vertex keeps a
- * dynamic list. For simplicity we keep per-vertex dynamic arrays here. */
+/* Vertex -> triangle lists, one growable array per vertex. When v collapses into u, v's
+ * triangles are re-labelled and appended to u's list; stale entries (dead triangles, or ones
+ * that no longer contain the vertex) are dropped lazily by vtl_live. */
 typedef struct {
   int **l;
   int *n, *c;
@@ -709,8 +709,8 @@ static int vtl_live(const mesh *m, vtl *V, int v)
 
 static int has_vertex(const int *T, int v) { return T[0] == v || T[1] == v || T[2] == v; }
 
-/* One pass of edge collapses: edges shorter than lmin, or (sliver_q > 0) the shortest edge of
- * every triangle whose quality is below sliver_q. */
+/* One pass of edge collapses: edges shorter than lmin, or (sliver_q > 0) the edges of every
+ * triangle whose quality is below sliver_q (or that is tiny), shortest first. */
 static int collapse_pass(mesh *m, const field_ctx *fc, double lmin, double lmax, double qmin, double sliver_q)
 {
   vtl V;
