@@ -94,6 +94,21 @@ int main(void) {
     nfat_far += xc > 28.0;
   }
   if (nfat_far == 0) FAIL("no fat pad under the anterior part of bone 1");
+  /* under bone 0 (wholly a fat-pad part) the pad fills each column from the ground up to the bone */
+  for (int j = 0; j < m.dims[1]; j++)
+    for (int i = 0; i < m.dims[0]; i++) {
+      int klow = -1, kfat = -1;
+      for (int k = 0; k < m.dims[2]; k++) {
+        int e = elem_at(&m, vox, i, j, k);
+        if (e < 0) continue;
+        if (m.tissue[e] == FF_TISSUE_FAT_PAD) kfat = k;
+        else if (klow < 0) klow = k;
+      }
+      if (klow < 0) continue;
+      int e = elem_at(&m, vox, i, j, klow);
+      if (m.tissue[e] == FF_TISSUE_BONE && m.owner[e] == 0 && kfat != klow - 1)
+        FAIL("column (%d, %d): pad top at %d, bone 0 starts at %d", i, j, kfat, klow);
+    }
   /* the text report names the bones and says the body is one piece */
   char rep[4096];
   int len = ff_hexmesh_summary(&m, names, rep, sizeof(rep));

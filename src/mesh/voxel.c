@@ -496,7 +496,7 @@ static int fat_pad(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int 
           }
       }
   }
-  /* Dilate sideways by the margin: a column near the footprint takes the lowest top within reach. */
+  /* Dilate sideways by the margin. */
   double R = o->fatpad_margin / g->h;
   int r = (int)floor(R);
 #pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) \
@@ -510,8 +510,11 @@ static int fat_pad(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int 
           if (x < 0 || y < 0 || x >= nx || y >= ny || (double)(di * di + dj * dj) > R * R + 1e-9) continue;
           if (top[y * nx + x] < t) t = top[y * nx + x];
         }
-      /* no footprint within reach: no pad; else up to the lower of that top and this column's solid */
-      padtop[j * nx + i] = t == INT_MAX ? INT_MAX : (t < kmin[j * nx + i] ? t : kmin[j * nx + i]);
+      /* a footprint column fills up to its bone; a column beside it up to the lowest footprint top
+       * within reach (capped by its own solid); no footprint within reach: no pad */
+      int c = j * nx + i;
+      if (top[c] != INT_MAX) padtop[c] = top[c];
+      else padtop[c] = t == INT_MAX ? INT_MAX : (t < kmin[c] ? t : kmin[c]);
     }
   int lfat = in->nbone + in->nart;
   for (int j = 0; j < ny; j++)
