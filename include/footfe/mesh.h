@@ -163,6 +163,9 @@ typedef struct ff_mesh_opts {
   double smooth_mu;          /* default -0.53 (Taubin 1995: 1/lambda + 1/mu ~ 0.1) */
   double min_scaled_jacobian; /* a move is undone if it takes an element below this; default 0.3 */
   int project_bones;         /* 1 (default): after smoothing, move bone boundary nodes onto the surface */
+  int project_rounds;        /* passes of that projection (default 1; more put more nodes on the
+                                surface but flatten more elements towards the guard and, with
+                                straight element faces between surface points, shrink bones) */
   int keep_fragments;        /* 0 (default): drop bone voxels not in the bone's largest component */
   int check_surfaces;        /* 1 (default): check each bone is closed and outward first */
   size_t parallel_min;       /* loops over fewer items (voxels, ...) than this run on one thread:
@@ -194,9 +197,9 @@ typedef struct ff_hexmesh_stats {
   int nsj_negative;          /* elements with a corner scaled Jacobian <= 0 (must be 0) */
   int smooth_moved;          /* node moves accepted over all iterations */
   int smooth_rejected;       /* node moves undone because they degraded an element */
-  int project_moved;         /* bone boundary nodes moved onto their surface (fully or partly) */
-  int project_partial;       /* of which only part of the way (1/2 or 1/4) */
-  int project_rejected;      /* left where they were (the move would have degraded an element) */
+  int project_moved;         /* bone boundary nodes moved towards their surface */
+  int project_partial;       /* of which not all the way (the last step accepted was 1/2 or 1/4) */
+  int project_rejected;      /* never moved (every step would have degraded an element) */
   double time_voxelise, time_cartilage, time_fatpad, time_extract, time_smooth, time_total; /* s */
   size_t peak_rss;           /* bytes, at the end of the run */
 } ff_hexmesh_stats;

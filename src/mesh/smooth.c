@@ -196,12 +196,13 @@ static void closest_on_tri(const double *p, const double *a, const double *b, co
 
 int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, ff_ctx *ctx) {
   int err = FF_OK;
-  int *estart = NULL, *elist = NULL, *cstart = NULL, *clist = NULL, *nodes = NULL;
+  int *estart = NULL, *elist = NULL, *cstart = NULL, *clist = NULL, *nodes = NULL, *pst = NULL;
   double *sj = NULL, *disp = NULL;
   FF_TRY(node_elements(m, &estart, &elist, ctx));
   FF_CALLOC(ctx, sj, m->nhex);
   FF_CALLOC(ctx, disp, 3 * (size_t)m->nnode);
   FF_CALLOC(ctx, nodes, m->nnode);
+  FF_CALLOC(ctx, pst, m->nnode);
   for (int e = 0; e < m->nhex; e++) sj[e] = ff_hex_min_scaled_jacobian(m->x, m->hex + 8 * e);
   /* Nodes are searched within r of the surface: a boundary node of the voxel bone is within
    * sqrt(3) h of it, smoothing moves it by less than h. */
@@ -257,6 +258,9 @@ int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, f
         for (size_t c = ncell; c > 0; c--) cstart[c] = cstart[c - 1]; /* undo the fill shift */
       if (pass == 1) cstart[0] = 0;
     }
+    /* Rounds: a node that could not go all the way may, once its neighbours have moved. */
+    for (int q = 0; q < nnod; q++) pst[nodes[q]] = 0;
+    for (int round = 0; round < o->project_rounds; round++) {
 #pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) if ((size_t)nnod > o->parallel_min / 64)
     for (int q = 0; q < nnod; q++) {
       int n = nodes[q];
@@ -281,12 +285,19 @@ int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, f
     }
     for (int q = 0; q < nnod; q++) {
       int n = nodes[q];
+      if (pst[n] == 2) continue;
       if (m->node_flags[n] & FF_NODE_GROUND) disp[3 * n + 2] = 0.0;
       int ok = 0, tries = 0;
-      for (; tries < 3 && !ok; tries++) ok = try_move(m, n, disp + 3 * n, ldexp(1.0, -tries), estart, elist, sj, o->min_scaled_jacobian);
-      if (ok && tries > 1) m->stats.project_partial++;
-      if (ok) m->stats.project_moved++;
-      else m->stats.project_rejected++;
+      for (; tries < 3 && !ok; tries++)
+        ok = try_move(m, n, disp + 3 * n, ldexp(1.0, -tries), estart, elist, sj, o->min_scaled_jacobian);
+      if (ok) pst[n] = tries == 1 ? 2 : 1;
+    }
+    }
+    for (int q = 0; q < nnod; q++) {
+      int n = nodes[q];
+      if (pst[n] > 0) m->stats.project_moved++;
+      if (pst[n] == 1) m->stats.project_partial++;
+      if (pst[n] == 0) m->stats.project_rejected++;
     }
   }
 cleanup:
@@ -295,6 +306,7 @@ cleanup:
   free(cstart);
   free(clist);
   free(nodes);
+  free(pst);
   free(sj);
   free(disp);
   return err;

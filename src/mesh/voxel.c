@@ -26,6 +26,7 @@ void ff_mesh_opts_default(ff_mesh_opts *o) {
   o->smooth_mu = -0.53;
   o->min_scaled_jacobian = 0.3;
   o->project_bones = 1;
+  o->project_rounds = 1;
   o->keep_fragments = 0;
   o->check_surfaces = 1;
   o->parallel_min = 4000000;
@@ -563,8 +564,8 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   else ff_mesh_opts_default(&o);
   FF_CHECK(ctx, in && in->nbone > 0 && in->bone, FF_ERR_INPUT, "mesher: no bone surfaces given");
   FF_CHECK(ctx, o.h > 0.0, FF_ERR_INPUT, "mesher: resolution h must be positive (got %g)", o.h);
-  FF_CHECK(ctx, o.cartilage_max_gap > 0.0 && o.fatpad_margin >= 0.0 && o.smooth_iters >= 0, FF_ERR_INPUT,
-           "mesher: cartilage_max_gap > 0, fatpad_margin >= 0 and smooth_iters >= 0 required");
+  FF_CHECK(ctx, o.cartilage_max_gap > 0.0 && o.fatpad_margin >= 0.0 && o.smooth_iters >= 0 && o.project_rounds >= 0,
+           FF_ERR_INPUT, "mesher: cartilage_max_gap > 0, fatpad_margin >= 0, smooth_iters >= 0 and project_rounds >= 0 required");
   int nb = in->nbone, na = in->nart;
   FF_CHECK(ctx, na >= 0 && (na == 0 || in->art) && in->nfat >= 0 && (in->nfat == 0 || in->fat), FF_ERR_INPUT,
            "mesher: %d articulations and %d fat-pad parts announced but not given", na, in->nfat);
