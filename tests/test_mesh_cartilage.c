@@ -7,6 +7,7 @@
  * ctest-label: verification */
 #include "footfe/mesh.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -69,6 +70,15 @@ int main(void) {
       if (m.tissue[e] == FF_TISSUE_CARTILAGE && m.tissue[w] == FF_TISSUE_BONE) cart_touch[m.owner[w]] = 1;
       if (m.tissue[e] == FF_TISSUE_FAT_PAD && m.tissue[w] == FF_TISSUE_BONE) fat_bone = 1;
     }
+  }
+  /* the layer lies in the joint space: near the segment between the spheres' closest points
+   * (x = 10 .. 12 on the axis y = 0, z = 15), not wrapped around either bone */
+  for (int e = 0; e < m.nhex; e++) {
+    if (m.tissue[e] != FF_TISSUE_CARTILAGE) continue;
+    double c[3];
+    for (int d = 0; d < 3; d++) c[d] = m.origin[d] + (m.ijk[3 * e + d] + 0.5) * m.h;
+    if (c[0] < 10.0 - 2.0 * o.h || c[0] > 12.0 + 2.0 * o.h || fabs(c[1]) > 7.0 || fabs(c[2] - 15.0) > 7.0)
+      FAIL("cartilage element at (%g, %g, %g), outside the joint space", c[0], c[1], c[2]);
   }
   if (!cart_touch[0] || !cart_touch[1]) FAIL("cartilage does not share a face with both bones (%d %d)", cart_touch[0], cart_touch[1]);
   if (!fat_bone) FAIL("fat pad not bonded to a bone");
