@@ -82,7 +82,7 @@ typedef struct ff_solve_stats {
   double t_setup, t_assembly, t_factor, t_solve, t_total;
   int nthreads;
   int used_ldl;            /* an LDL' fallback was used at least once */
-  int nshifted;            /* iterations that used a shifted Cholesky factorisation */
+  int nldl;                /* iterations that used the LDL' factorisation */
   int overstretched_rods;  /* rods past the law's validity at the last converged state */
 } ff_solve_stats;
 

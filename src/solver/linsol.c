@@ -72,12 +72,10 @@ cleanup:
   return err;
 }
 
-int ff_linsol_factor(ff_linsol ls, const double *val, int allow_shift, ff_linsol_status *status, int *bad_dof,
-                     double *beta_used, ff_ctx *ctx) {
+int ff_linsol_factor(ff_linsol ls, const double *val, ff_linsol_status *status, int *bad_dof, ff_ctx *ctx) {
   int err = FF_OK;
   *status = FF_LINSOL_OK;
   *bad_dof = -1;
-  *beta_used = 0;
   ls->A.x = (void *)val;
   ls->A.xtype = CHOLMOD_REAL;
   double t0 = ff_wtime();
@@ -91,23 +89,6 @@ int ff_linsol_factor(ff_linsol ls, const double *val, int allow_shift, ff_linsol
       const int *perm = ls->L->Perm;
       size_t k = ls->L->minor;
       ls->st.minor = k < (size_t)ls->n ? (perm ? perm[k] : (int)k) : -1;
-    }
-    if (allow_shift) {
-      const int *Ap = ls->A.p;
-      double dmean = 0;
-      for (int j = 0; j < ls->n; j++) dmean += fabs(val[Ap[j + 1] - 1]); /* diagonal: last entry of column j */
-      dmean /= ls->n;
-      for (double f = 1e-4; f <= 1.0; f *= 100) {
-        double beta[2] = {f * dmean, 0};
-        cholmod_factorize_p(&ls->A, beta, NULL, 0, ls->L, &ls->cm);
-        if (ls->cm.status == CHOLMOD_OK) {
-          *status = FF_LINSOL_SHIFTED;
-          *beta_used = beta[0];
-          ls->st.t_factor += ff_wtime() - t0;
-          ls->st.nfactor++;
-          return FF_OK;
-        }
-      }
     }
     /* Not positive definite: slack rods, a softening law or an instability. LDL' without
      * pivoting on the same fill-reducing ordering handles indefinite but nonsingular tangents. */

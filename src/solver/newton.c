@@ -164,11 +164,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     *iters = it;
     ff_linsol_status lst;
     int bad;
-    double beta;
-    /* A tangent that is not positive definite at the start of an increment (a converged state)
-     * is physical (an instability, slack rods) and gets the exact LDL' factorisation; at a
-     * transient iterate a shifted Cholesky step is enough and far cheaper. */
-    *err = ff_linsol_factor(s->ls, s->S.val, it > 1, &lst, &bad, &beta, s->ctx);
+    *err = ff_linsol_factor(s->ls, s->S.val, &lst, &bad, s->ctx);
     if (*err) return ATT_SINGULAR;
     if (lst == FF_LINSOL_SINGULAR) {
       char b[32];
@@ -179,11 +175,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
         snprintf(s->detail, sizeof(s->detail), "tangent numerically singular (reciprocal condition below 1e-15)");
       return ATT_SINGULAR;
     }
-    if (lst == FF_LINSOL_SHIFTED) {
-      s->st->nshifted++;
-      ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d iteration %d: tangent not positive definite, shifted by %.3g",
-             step + 1, incr, it, beta);
-    }
+    if (lst == FF_LINSOL_INDEFINITE) s->st->nldl++;
     if (lst == FF_LINSOL_INDEFINITE && !s->st->used_ldl) {
       const ff_linsol_stats *ls = ff_linsol_get_stats(s->ls);
       char b[32] = "?";
