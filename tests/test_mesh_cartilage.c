@@ -128,6 +128,18 @@ int main(void) {
   free(vox);
   free(nbone);
   ff_hexmesh_free(&m);
+  /* an x range clips the pad */
+  o.fatpad_xrange[0] = -5.0;
+  o.fatpad_xrange[1] = 5.0;
+  if (ff_hexmesh_build(&in, &o, &m, &ctx)) FAIL("build with x range: %s", ctx.err_msg);
+  for (int e = 0; e < m.nhex; e++) {
+    double xc = m.origin[0] + (m.ijk[3 * e] + 0.5) * m.h;
+    if (m.tissue[e] == FF_TISSUE_FAT_PAD && (xc < -5.0 || xc > 5.0)) FAIL("fat pad at x = %g outside [-5, 5]", xc);
+  }
+  if (m.stats.nhex_tissue[FF_TISSUE_FAT_PAD] <= 0) FAIL("x range left no fat pad");
+  ff_hexmesh_free(&m);
+  o.fatpad_xrange[0] = -HUGE_VAL;
+  o.fatpad_xrange[1] = HUGE_VAL;
 
   /* far apart: an error naming the articulation */
   ff_surface_free(&b[1]);

@@ -158,6 +158,8 @@ typedef struct ff_mesh_opts {
   double cartilage_slack;    /* cartilage fills voxels with d_a + d_b <= gap + slack (mm); default h */
   double cartilage_max_gap;  /* max distance (mm) of a cartilage voxel from either bone; default 8 */
   double fatpad_margin;      /* sideways dilation of the pad's footprint (mm); default 4 */
+  double fatpad_xrange[2];   /* the pad only where xmin <= x (voxel centre) <= xmax (foot.yaml's
+                                fat_pad.x_range); default unbounded */
   int smooth_iters;          /* Taubin iterations (each one lambda and one mu step); default 6 */
   double smooth_lambda;      /* default 0.5 */
   double smooth_mu;          /* default -0.53 (Taubin 1995: 1/lambda + 1/mu ~ 0.1) */

@@ -21,6 +21,8 @@ void ff_mesh_opts_default(ff_mesh_opts *o) {
   o->cartilage_slack = -1.0; /* = h */
   o->cartilage_max_gap = 8.0;
   o->fatpad_margin = 4.0;
+  o->fatpad_xrange[0] = -HUGE_VAL;
+  o->fatpad_xrange[1] = HUGE_VAL;
   o->smooth_iters = 6;
   o->smooth_lambda = 0.5;
   o->smooth_mu = -0.53;
@@ -521,7 +523,8 @@ static int fat_pad(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int 
   for (int j = 0; j < ny; j++)
     for (int i = 0; i < nx; i++) {
       int t = padtop[j * nx + i];
-      if (t == INT_MAX) continue;
+      double xc = g->o[0] + (i + 0.5) * g->h;
+      if (t == INT_MAX || xc < o->fatpad_xrange[0] || xc > o->fatpad_xrange[1]) continue;
       for (int k = kground; k < t; k++) g->lab[vid(g, i, j, k)] = lfat;
     }
 cleanup:
