@@ -23,17 +23,17 @@ typedef struct box_deck {
   int full;            /* add *FOOTFE SECTION CONTROLS, FORMULATION=FULL (ccx ignores it with a warning) */
 } box_deck;
 
-static int box_node(const box_deck *b, int i, int j, int k) { return 1 + i + (b->nx + 1) * (j + (b->ny + 1) * k); }
+static inline int box_node(const box_deck *b, int i, int j, int k) { return 1 + i + (b->nx + 1) * (j + (b->ny + 1) * k); }
 
 /* Print one member of a set list, eight per line, without a trailing comma. */
-static void box_item(FILE *f, int *cnt, int id) {
+static inline void box_item(FILE *f, int *cnt, int id) {
   if (*cnt) fputs((*cnt % 8) ? ", " : ",\n", f);
   fprintf(f, "%d", id);
   (*cnt)++;
 }
 
 /* Write the deck; returns 0 or -1 on an I/O error. */
-static int box_deck_write(const box_deck *b, const char *path) {
+static inline int box_deck_write(const box_deck *b, const char *path) {
   FILE *f = fopen(path, "w");
   if (!f) return -1;
   fprintf(f, "*HEADING\nfootfe box deck: %s %dx%dx%d %s %s (units mm, N, MPa)\n", b->cube ? "block" : "cantilever",
@@ -109,7 +109,7 @@ static int box_deck_write(const box_deck *b, const char *path) {
 
 /* Sum of the z components of set TIP in the last block of a ccx .dat file whose title contains
  * `title` ("displacements (vx,vy,vz)" or "forces (fx,fy,fz)"); *count gets the number of nodes. */
-static double box_ccx_sum_z(const char *dat_path, const char *title, int *count) {
+static inline double box_ccx_sum_z(const char *dat_path, const char *title, int *count) {
   FILE *f = fopen(dat_path, "r");
   *count = 0;
   if (!f) return 0.0 / 0.0;
@@ -139,14 +139,14 @@ static double box_ccx_sum_z(const char *dat_path, const char *title, int *count)
 }
 
 /* Mean uz of set TIP from a ccx .dat file. */
-static double box_ccx_tip_uz(const char *dat_path, int *count) {
+static inline double box_ccx_tip_uz(const char *dat_path, int *count) {
   double s = box_ccx_sum_z(dat_path, "displacements (vx,vy,vz)", count);
   return *count ? s / *count : s;
 }
 
 /* Sum over the nodes of footfe's node_print_TIP.csv (last increment) of the column named col
  * ("uz" or "rfz"); *count gets the number of nodes. */
-static double box_footfe_sum(const char *csv_path, const char *col, int *count) {
+static inline double box_footfe_sum(const char *csv_path, const char *col, int *count) {
   FILE *f = fopen(csv_path, "r");
   *count = 0;
   if (!f) return 0.0 / 0.0;
@@ -185,7 +185,7 @@ static double box_footfe_sum(const char *csv_path, const char *col, int *count) 
   return n ? sum : 0.0 / 0.0;
 }
 
-static double box_footfe_tip_uz(const char *csv_path, int *count) {
+static inline double box_footfe_tip_uz(const char *csv_path, int *count) {
   double s = box_footfe_sum(csv_path, "uz", count);
   return *count ? s / *count : s;
 }

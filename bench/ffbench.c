@@ -167,7 +167,7 @@ int main(int argc, char **argv) {
       return 1;
     }
   }
-  static char self_dir[4096], footfe_path[4096];
+  static char self_dir[4096], footfe_path[4200];
   if (!footfe) {
     ssize_t k = readlink("/proc/self/exe", self_dir, sizeof(self_dir) - 1);
     if (k <= 0) return 1;
@@ -213,7 +213,7 @@ int main(int argc, char **argv) {
          "MiB", "iters", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s", "ratio");
   for (int c = 0; c < ncase; c++) {
     const box_deck *b = &cases[c].b;
-    char deck[1024], job[64], out[1024], log[1024], path[1024];
+    char deck[1024], job[64], out[1024], log[1024], path[2048];
     snprintf(job, sizeof(job), "case%d", c);
     snprintf(deck, sizeof(deck), "%s/%s.inp", dir, job);
     if (box_deck_write(b, deck) != 0) {
