@@ -62,6 +62,23 @@ int main(void) {
     int want = rr < 9.0, got = ff_surface_winding(&sph, p);
     if (got != want) FAIL("winding at (%g %g %g), r = %g: %d, expected %d", p[0], p[1], p[2], rr, got, want);
   }
+  /* closest point: to the box from outside a face, an edge and a corner, and from inside */
+  {
+    ff_surface box;
+    const double lo[3] = {0, 0, 0}, hi[3] = {10, 10, 10};
+    ff_surface_make_box(&box, lo, hi, &ctx);
+    const double p[4][3] = {{5, 5, 13}, {13, 5, -4}, {-1, -2, -2}, {5, 5, 2}};
+    const double q[4][3] = {{5, 5, 10}, {10, 5, 0}, {0, 0, 0}, {5, 5, 0}};
+    const double dist[4] = {3, 5, 3, 2};
+    for (int i = 0; i < 4; i++) {
+      double c[3];
+      int t;
+      double d = ff_surface_closest(&box, p[i], c, &t);
+      if (fabs(d - dist[i]) > 1e-12 || t < 0 || fabs(c[0] - q[i][0]) + fabs(c[1] - q[i][1]) + fabs(c[2] - q[i][2]) > 1e-12)
+        FAIL("closest point %d: distance %g at (%g %g %g)", i, d, c[0], c[1], c[2]);
+    }
+    ff_surface_free(&box);
+  }
   /* a box: rays along its edges and faces */
   {
     ff_surface box;

@@ -69,6 +69,10 @@ void ff_surface_bbox(const ff_surface *s, double bbox[6]);
  * inside a reversed one. O(ntri) per call; the voxeliser uses the same rule per grid column. */
 int ff_surface_winding(const ff_surface *s, const double p[3]);
 
+/* Distance from p to the surface; q (may be NULL) gets the closest point and tri (may be NULL)
+ * its triangle (-1 for an empty surface, distance HUGE_VAL). O(ntri) per call. */
+double ff_surface_closest(const ff_surface *s, const double p[3], double q[3], int *tri);
+
 /* What ff_surface_check found. Counts are 0 when the property holds; *_at is the location
  * (mm) of the first instance found (in a deterministic order). */
 typedef struct ff_surface_report {

@@ -30,6 +30,9 @@ static inline void ffm_cross(const double *a, const double *b, double *c) {
  * triangle facing +x, -1 facing -x, 0 if it misses; *xc = x of the crossing. */
 int ffm_ray_cross(const double *p0, const double *p1, const double *p2, double u, double v, double *xc);
 
+/* Closest point q to p on triangle abc (surface.c). */
+void ffm_closest_on_tri(const double *p, const double *a, const double *b, const double *c, double *q);
+
 /* Label of a voxel: FFM_EMPTY, a bone index b (0 <= b < nbone), nbone + a for the cartilage
  * of articulation a, nbone + nart for the fat pad. */
 #define FFM_EMPTY (-1)

@@ -147,6 +147,56 @@ int ff_surface_winding(const ff_surface *s, const double p[3]) {
   return w;
 }
 
+/* Closest point to p on triangle abc (Ericson 2005, Real-Time Collision Detection, 5.1.5). */
+void ffm_closest_on_tri(const double *p, const double *a, const double *b, const double *c, double *q) {
+  double ab[3], ac[3], ap[3], bp[3], cp[3];
+  for (int i = 0; i < 3; i++) ab[i] = b[i] - a[i], ac[i] = c[i] - a[i], ap[i] = p[i] - a[i];
+  double d1 = ffm_dot(ab, ap), d2 = ffm_dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) { memcpy(q, a, 3 * sizeof(double)); return; }
+  for (int i = 0; i < 3; i++) bp[i] = p[i] - b[i];
+  double d3 = ffm_dot(ab, bp), d4 = ffm_dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) { memcpy(q, b, 3 * sizeof(double)); return; }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    for (int i = 0; i < 3; i++) q[i] = a[i] + v * ab[i];
+    return;
+  }
+  for (int i = 0; i < 3; i++) cp[i] = p[i] - c[i];
+  double d5 = ffm_dot(ab, cp), d6 = ffm_dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) { memcpy(q, c, 3 * sizeof(double)); return; }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double w = d2 / (d2 - d6);
+    for (int i = 0; i < 3; i++) q[i] = a[i] + w * ac[i];
+    return;
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    for (int i = 0; i < 3; i++) q[i] = b[i] + w * (c[i] - b[i]);
+    return;
+  }
+  double den = 1.0 / (va + vb + vc), v = vb * den, w = vc * den;
+  for (int i = 0; i < 3; i++) q[i] = a[i] + ab[i] * v + ac[i] * w;
+}
+
+double ff_surface_closest(const ff_surface *s, const double p[3], double q[3], int *tri) {
+  double best = HUGE_VAL;
+  if (tri) *tri = -1;
+  for (int t = 0; t < s->ntri; t++) {
+    double c[3];
+    ffm_closest_on_tri(p, s->x + 3 * s->tri[3 * t], s->x + 3 * s->tri[3 * t + 1], s->x + 3 * s->tri[3 * t + 2], c);
+    double d2 = (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]) + (c[2] - p[2]) * (c[2] - p[2]);
+    if (d2 < best) {
+      best = d2;
+      if (q) q[0] = c[0], q[1] = c[1], q[2] = c[2];
+      if (tri) *tri = t;
+    }
+  }
+  return sqrt(best);
+}
+
 /* ---- weld ---- */
 
 typedef struct {
