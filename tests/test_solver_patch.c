@@ -1,7 +1,7 @@
 /* Patch test: a distorted 2x2x2 cube whose boundary nodes follow a homogeneous deformation
  * x = F X must reproduce it exactly at the interior node, with the same stress in every element,
  * in a linear analysis (small F - I) and a large-deformation analysis (30 % stretch with shear
- * and rotation), for each law and both hex formulations.
+ * and rotation), for each law (the fat pad included) and both hex formulations.
  * ctest-label: verification */
 #include "ff_test_model.h"
 
@@ -91,11 +91,14 @@ int main(void) {
       Fl[3 * i + j] = 0;
       for (int k = 0; k < 3; k++) Fl[3 * i + j] += R[3 * i + k] * U[3 * k + j];
     }
-  const char *laws[][2] = {{"neo_hookean", "E=100, nu=0.45"}, {"svk", "E=100, nu=0.3"}, {"linear_elastic", "E=100, nu=0.3"}};
-  for (int l = 0; l < 3; l++)
+  const char *laws[][2] = {{"neo_hookean", "E=100, nu=0.45"},
+                           {"svk", "E=100, nu=0.3"},
+                           {"fat_pad", "a=0.006, b=10.1, nu=0.49"},
+                           {"linear_elastic", "E=100, nu=0.3"}};
+  for (int l = 0; l < 4; l++)
     for (int form = 0; form < 2; form++) {
       run(laws[l][0], laws[l][1], 0, form, Fs, 1e-9);
-      if (l < 2) run(laws[l][0], laws[l][1], 1, form, Fl, 1e-8);
+      if (l < 3) run(laws[l][0], laws[l][1], 1, form, Fl, 1e-8);
     }
   return 0;
 }
