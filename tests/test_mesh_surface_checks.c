@@ -157,6 +157,21 @@ int main(void) {
     ff_surface_free(&a);
     ff_surface_free(&b);
   }
+  /* a fine sphere inside a box of 12 large triangles: no crossing, two components (and the
+   * grid must not blow up on the large triangles) */
+  {
+    ff_surface fine, box, s;
+    const double lo[3] = {-50, -50, -50}, hi[3] = {50, 50, 50};
+    ff_surface_make_sphere(&fine, c0, 20.0, 5, &ctx);
+    ff_surface_make_box(&box, lo, hi, &ctx);
+    if (merge(&fine, &box, "nested", &s, &ctx)) FAIL("merge: %s", ctx.err_msg);
+    if (ff_surface_check(&s, &r, &ctx)) FAIL("check: %s", ctx.err_msg);
+    if (r.nself_intersections != 0 || r.ncomponents != 2 || r.nboundary_edges != 0)
+      FAIL("nested shells: %d crossings, %d components", r.nself_intersections, r.ncomponents);
+    ff_surface_free(&fine);
+    ff_surface_free(&box);
+    ff_surface_free(&s);
+  }
   /* two bones: overlapping and apart */
   {
     ff_surface two[2];

@@ -346,22 +346,28 @@ static int grid_pairs(trirec *recs, int n, int self, int *count, double *first_a
     sumlen += d;
   }
   double cell = 2.0 * sumlen / n;
+  if (cell <= 0.0) cell = 1.0;
   int dim[3];
-  for (int i = 0; i < 3; i++) {
-    double ext = hi[i] - lo[i];
-    if (cell <= 0.0) cell = 1.0;
-    dim[i] = (int)(ext / cell) + 1;
-    if (dim[i] > 200) dim[i] = 200;
-  }
   double inv[3];
-  for (int i = 0; i < 3; i++) inv[i] = (hi[i] > lo[i]) ? dim[i] / (hi[i] - lo[i]) : 0.0;
 #define CELLIDX(r, i, side) \
   ((int)fmin(dim[i] - 1, fmax(0.0, floor(((side ? recs[r].hi[i] : recs[r].lo[i]) - lo[i]) * inv[i]))))
   size_t total = 0;
-  for (int r = 0; r < n; r++) {
-    size_t c = 1;
-    for (int i = 0; i < 3; i++) c *= (size_t)(CELLIDX(r, i, 1) - CELLIDX(r, i, 0) + 1);
-    total += c;
+  /* A few triangles much larger than the mean would fill many cells: coarsen until the
+   * triangle-cell pairs stay within a small multiple of the triangles. */
+  for (;;) {
+    for (int i = 0; i < 3; i++) {
+      dim[i] = (int)((hi[i] - lo[i]) / cell) + 1;
+      if (dim[i] > 200) dim[i] = 200;
+      inv[i] = (hi[i] > lo[i]) ? dim[i] / (hi[i] - lo[i]) : 0.0;
+    }
+    total = 0;
+    for (int r = 0; r < n; r++) {
+      size_t c = 1;
+      for (int i = 0; i < 3; i++) c *= (size_t)(CELLIDX(r, i, 1) - CELLIDX(r, i, 0) + 1);
+      total += c;
+    }
+    if (total <= 32 * (size_t)n + 4096 || (dim[0] == 1 && dim[1] == 1 && dim[2] == 1)) break;
+    cell *= 2.0;
   }
   FF_CALLOC(ctx, cellrec, 2 * total);
   size_t k = 0;
