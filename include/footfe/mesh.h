@@ -206,7 +206,8 @@ typedef struct ff_hexmesh_stats {
   int project_moved;         /* bone boundary nodes moved towards their surface */
   int project_partial;       /* of which not all the way (the last step accepted was 1/2 or 1/4) */
   int project_rejected;      /* never moved (every step would have degraded an element) */
-  double time_voxelise, time_cartilage, time_fatpad, time_extract, time_smooth, time_total; /* s */
+  /* wall-clock seconds per stage (time_smooth includes the projection) and in all */
+  double time_voxelise, time_cartilage, time_fatpad, time_extract, time_smooth, time_total;
   size_t peak_rss;           /* bytes, at the end of the run */
 } ff_hexmesh_stats;
 
