@@ -4,7 +4,8 @@
  * error is bounded by sum_i h/L_i). The mesh has no inverted element after smoothing, reports
  * a positive minimum scaled Jacobian, and is one bone in one piece; smoothing and projection
  * cut the RMS distance of the skin nodes from the sphere to under 0.4 of the voxel staircase's
- * and keep the volume of the smoothed elements within the same tolerance.
+ * and keep the volume of the smoothed elements within the same tolerance. A tilted 3 mm plate
+ * stays valid, in one piece, with its volume within 8 %.
  * ctest-label: verification */
 #include "footfe/mesh.h"
 
@@ -66,6 +67,26 @@ int main(void) {
     ff_hexmesh_free(&m);
   }
   ff_surface_free(&s);
+  /* a thin plate (3 mm at h = 2 mm) turned 30 degrees about x and 20 about z: the hardest case
+   * for the smoothing guard (every element on the surface); it must stay valid and one piece */
+  {
+    const double lo[3] = {0, 0, 0}, hi[3] = {40, 25, 3};
+    if (ff_surface_make_box(&s, lo, hi, &ctx)) FAIL("%s", ctx.err_msg);
+    const double ca = cos(M_PI / 6), sa = sin(M_PI / 6), cb = cos(M_PI / 9), sb = sin(M_PI / 9);
+    /* R = Rz(20) Rx(30) */
+    const double T[12] = {cb, -sb * ca, sb * sa, 5.0, sb, cb * ca, -cb * sa, -3.0, 0, sa, ca, 12.0};
+    ff_surface_transform(&s, 1.0, T);
+    ff_mesh_input in = {.nbone = 1, .bone = &s};
+    ff_mesh_opts o;
+    ff_mesh_opts_default(&o);
+    ff_hexmesh m;
+    if (ff_hexmesh_build(&in, &o, &m, &ctx)) FAIL("plate: %s", ctx.err_msg);
+    if (check_mesh(&m, "plate")) return 1;
+    double v = m.stats.bone_volume_mesh[0], vex = 40.0 * 25.0 * 3.0;
+    if (fabs(v - vex) > 0.08 * vex) FAIL("plate: meshed volume %g, exact %g (8 %% allowed at h/t = 2/3)", v, vex);
+    ff_hexmesh_free(&m);
+    ff_surface_free(&s);
+  }
   /* off-grid box */
   {
     const double lo[3] = {1.3, -4.7, 7.9}, hi[3] = {31.1, 18.2, 27.4};
