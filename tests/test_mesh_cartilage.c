@@ -119,6 +119,15 @@ int main(void) {
       if (m.tissue[e] == FF_TISSUE_BONE && m.owner[e] == 0 && kfat != klow - 1)
         FAIL("column (%d, %d): pad top at %d, bone 0 starts at %d", i, j, kfat, klow);
     }
+  /* nearest bone-surface node of bone 1 to a point on its far side lies on bone 1's surface */
+  {
+    const double p[3] = {32.5, 0.0, 15.0};
+    double d;
+    int n = ff_hexmesh_nearest_node(&m, 1, FF_NODE_BONE_SURFACE, p, &d);
+    if (n < 0 || m.node_bone[n] != 1 || !(m.node_flags[n] & FF_NODE_BONE_SURFACE) || d > 0.5 * o.h + 0.5)
+      FAIL("nearest node %d at distance %g", n, d);
+    if (ff_hexmesh_nearest_node(&m, 1, FF_NODE_GROUND, p, NULL) != -1) FAIL("a bone node flagged as ground");
+  }
   /* the text report names the bones and says the body is one piece */
   char rep[4096];
   int len = ff_hexmesh_summary(&m, names, rep, sizeof(rep));

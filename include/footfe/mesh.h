@@ -253,6 +253,10 @@ int ff_hexmesh_quality(ff_hexmesh *m, ff_ctx *ctx);
  * connectivity problems named, times, memory) into buf (always NUL-terminated). bone_name may be
  * NULL (then "bone <i>"). Returns the length it needed, like snprintf. */
 int ff_hexmesh_summary(const ff_hexmesh *m, const char *const *bone_name, char *buf, size_t size);
+/* The node nearest to p (smoothed coordinates) among those with node_bone == bone (any node if
+ * bone < 0) whose flags contain all bits of mask (e.g. FF_NODE_BONE_SURFACE for an attachment
+ * point on a bone); -1 if none. *dist (may be NULL) gets the distance. O(nnode). */
+int ff_hexmesh_nearest_node(const ff_hexmesh *m, int bone, unsigned mask, const double p[3], double *dist);
 /* Copy nodes and hexes into a model (initialised with ff_model_init): x (smoothed), node_id and
  * hex_id 1-based, hex_mat -1 (materials are the caller's), hex_form FF_HEX_DEFAULT. */
 int ff_hexmesh_to_model(const ff_hexmesh *m, ff_model *model, ff_ctx *ctx);

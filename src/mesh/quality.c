@@ -169,3 +169,16 @@ int ff_hexmesh_summary(const ff_hexmesh *m, const char *const *bone_name, char *
             s->peak_rss / 1048576.0);
   return (int)b.len;
 }
+
+int ff_hexmesh_nearest_node(const ff_hexmesh *m, int bone, unsigned mask, const double p[3], double *dist) {
+  int best = -1;
+  double d2min = HUGE_VAL;
+  for (int n = 0; n < m->nnode; n++) {
+    if ((bone >= 0 && m->node_bone[n] != bone) || (m->node_flags[n] & mask) != mask) continue;
+    const double *x = m->x + 3 * n;
+    double d2 = (x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) + (x[2] - p[2]) * (x[2] - p[2]);
+    if (d2 < d2min) d2min = d2, best = n; /* ties: the lower index, as n increases */
+  }
+  if (dist) *dist = best >= 0 ? sqrt(d2min) : HUGE_VAL;
+  return best;
+}
