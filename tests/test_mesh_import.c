@@ -39,7 +39,7 @@ static int write_files(void) {
   fclose(f);
   f = fopen("cube_binary.stl", "wb");
   if (!f) return 1;
-  char hdr[80] = "binary cube";
+  char hdr[80] = "solid cube (a binary STL whose header starts like an ascii one)";
   fwrite(hdr, 1, 80, f);
   uint32_t n = 12;
   fwrite(&n, 4, 1, f);
