@@ -1,6 +1,6 @@
-/* Cartilage and fat pad on two spheres (radius 10 mm, 2 mm apart, 5 mm above the ground) at the
- * default h: the articulation gives one connected cartilage layer that shares a face with each
- * bone; no two bones share a face or even a node; every bone is one piece and the whole is one
+/* Cartilage and fat pad on two spheres (radius 10 mm, 2 mm apart, 5 mm above the ground) at
+ * h = 1.5, 2 (default) and 2.5 mm: the articulation gives one connected cartilage layer that
+ * shares a face with each bone; no two bones share a face or even a node; every bone is one piece and the whole is one
  * body; the fat pad reaches the ground plane, its ground nodes stay exactly on z = 0 after
  * smoothing, and it is bonded to the bone by faces; no element is inverted. Also: an
  * articulation between far-apart bones, and one listed twice, are FF_ERR_INPUT naming them.
@@ -31,112 +31,117 @@ int main(void) {
   const char *names[2] = {"talus", "navicular"};
   ff_mesh_input in = {.nbone = 2, .bone = b, .bone_name = names, .nart = 1, .art = art, .nfat = 2, .fat = fp};
   ff_mesh_opts o;
-  ff_mesh_opts_default(&o);
   ff_hexmesh m;
-  if (ff_hexmesh_build(&in, &o, &m, &ctx)) FAIL("build: %s", ctx.err_msg);
-  const ff_hexmesh_stats *s = &m.stats;
-  if (s->nhex_art[0] <= 0 || s->art_components[0] != 1)
-    FAIL("cartilage: %d elements in %d components", s->nhex_art[0], s->art_components[0]);
-  if (s->bone_components[0] != 1 || s->bone_components[1] != 1 || s->nbody_components != 1)
-    FAIL("components: bones %d %d, body %d", s->bone_components[0], s->bone_components[1], s->nbody_components);
-  if (s->nsj_negative || s->min_scaled_jacobian <= 0.0) FAIL("inverted elements (min SJ %g)", s->min_scaled_jacobian);
-  if (s->nhex_tissue[FF_TISSUE_FAT_PAD] <= 0) FAIL("no fat pad");
+  /* the joint space (2 mm) against h = 1.5, 2 (default) and 2.5 mm */
+  const double hs[3] = {1.5, FF_MESH_DEFAULT_H, 2.5};
+  for (int ih = 0; ih < 3; ih++) {
+    ff_mesh_opts_default(&o);
+    o.h = hs[ih];
+    if (ff_hexmesh_build(&in, &o, &m, &ctx)) FAIL("build at h = %g: %s", o.h, ctx.err_msg);
+    const ff_hexmesh_stats *s = &m.stats;
+    if (s->nhex_art[0] <= 0 || s->art_components[0] != 1)
+      FAIL("cartilage: %d elements in %d components", s->nhex_art[0], s->art_components[0]);
+    if (s->bone_components[0] != 1 || s->bone_components[1] != 1 || s->nbody_components != 1)
+      FAIL("components: bones %d %d, body %d", s->bone_components[0], s->bone_components[1], s->nbody_components);
+    if (s->nsj_negative || s->min_scaled_jacobian <= 0.0) FAIL("inverted elements (min SJ %g)", s->min_scaled_jacobian);
+    if (s->nhex_tissue[FF_TISSUE_FAT_PAD] <= 0) FAIL("no fat pad");
 
-  size_t nvox = (size_t)m.dims[0] * m.dims[1] * m.dims[2];
-  int *vox = malloc(nvox * sizeof(int)), *nbone = malloc((size_t)m.nnode * sizeof(int));
-  for (size_t v = 0; v < nvox; v++) vox[v] = -1;
-  for (int e = 0; e < m.nhex; e++) vox[((size_t)m.ijk[3 * e + 2] * m.dims[1] + m.ijk[3 * e + 1]) * m.dims[0] + m.ijk[3 * e]] = e;
-  /* no node shared by two bones; node_bone agrees */
-  for (int n = 0; n < m.nnode; n++) nbone[n] = -1;
-  for (int e = 0; e < m.nhex; e++) {
-    if (m.tissue[e] != FF_TISSUE_BONE) continue;
-    for (int c = 0; c < 8; c++) {
-      int n = m.hex[8 * e + c];
-      if (nbone[n] >= 0 && nbone[n] != m.owner[e]) FAIL("node %d is shared by bones %d and %d", n, nbone[n], m.owner[e]);
-      nbone[n] = m.owner[e];
-    }
-  }
-  for (int n = 0; n < m.nnode; n++)
-    if (nbone[n] != m.node_bone[n]) FAIL("node_bone[%d] = %d, expected %d", n, m.node_bone[n], nbone[n]);
-  /* faces: cartilage against both bones, fat pad against bone, never bone against bone */
-  int cart_touch[2] = {0, 0}, fat_bone = 0;
-  for (int e = 0; e < m.nhex; e++) {
-    const int f6[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
-    for (int f = 0; f < 6; f++) {
-      int w = elem_at(&m, vox, m.ijk[3 * e] + f6[f][0], m.ijk[3 * e + 1] + f6[f][1], m.ijk[3 * e + 2] + f6[f][2]);
-      if (w < 0) continue;
-      if (m.tissue[e] == FF_TISSUE_BONE && m.tissue[w] == FF_TISSUE_BONE && m.owner[e] != m.owner[w])
-        FAIL("bones %d and %d share a face", m.owner[e], m.owner[w]);
-      if (m.tissue[e] == FF_TISSUE_CARTILAGE && m.tissue[w] == FF_TISSUE_BONE) cart_touch[m.owner[w]] = 1;
-      if (m.tissue[e] == FF_TISSUE_FAT_PAD && m.tissue[w] == FF_TISSUE_BONE) fat_bone = 1;
-    }
-  }
-  /* the layer lies in the joint space: near the segment between the spheres' closest points
-   * (x = 10 .. 12 on the axis y = 0, z = 15), not wrapped around either bone */
-  for (int e = 0; e < m.nhex; e++) {
-    if (m.tissue[e] != FF_TISSUE_CARTILAGE) continue;
-    double c[3];
-    for (int d = 0; d < 3; d++) c[d] = m.origin[d] + (m.ijk[3 * e + d] + 0.5) * m.h;
-    if (c[0] < 10.0 - 2.0 * o.h || c[0] > 12.0 + 2.0 * o.h || fabs(c[1]) > 7.0 || fabs(c[2] - 15.0) > 7.0)
-      FAIL("cartilage element at (%g, %g, %g), outside the joint space", c[0], c[1], c[2]);
-  }
-  if (!cart_touch[0] || !cart_touch[1]) FAIL("cartilage does not share a face with both bones (%d %d)", cart_touch[0], cart_touch[1]);
-  if (!fat_bone) FAIL("fat pad not bonded to a bone");
-  /* ground */
-  int nground = 0;
-  double zmin = 1e30;
-  for (int n = 0; n < m.nnode; n++) {
-    if (m.x[3 * n + 2] < zmin) zmin = m.x[3 * n + 2];
-    if (m.node_flags[n] & FF_NODE_GROUND) {
-      nground++;
-      if (m.x[3 * n + 2] != 0.0) FAIL("ground node %d moved to z = %g", n, m.x[3 * n + 2]);
-    }
-  }
-  if (nground == 0 || zmin != 0.0) FAIL("%d ground nodes, lowest z %g", nground, zmin);
-  /* the pad stays within its footprint dilated by fatpad_margin: none under 10 + 4 + h < x < 28 - 4 - h */
-  int nfat_far = 0;
-  for (int e = 0; e < m.nhex; e++) {
-    if (m.tissue[e] != FF_TISSUE_FAT_PAD) continue;
-    if (m.owner[e] != -1) FAIL("fat-pad owner %d", m.owner[e]);
-    double xc = m.origin[0] + (m.ijk[3 * e] + 0.5) * m.h;
-    if (xc > 10.0 + o.fatpad_margin + o.h && xc < 28.0 - o.fatpad_margin - o.h)
-      FAIL("fat-pad element at x = %g, outside the footprint", xc);
-    nfat_far += xc > 28.0;
-  }
-  if (nfat_far == 0) FAIL("no fat pad under the anterior part of bone 1");
-  /* under bone 0 (wholly a fat-pad part) the pad fills each column from the ground up to the bone */
-  for (int j = 0; j < m.dims[1]; j++)
-    for (int i = 0; i < m.dims[0]; i++) {
-      int klow = -1, kfat = -1;
-      for (int k = 0; k < m.dims[2]; k++) {
-        int e = elem_at(&m, vox, i, j, k);
-        if (e < 0) continue;
-        if (m.tissue[e] == FF_TISSUE_FAT_PAD) kfat = k;
-        else if (klow < 0) klow = k;
+    size_t nvox = (size_t)m.dims[0] * m.dims[1] * m.dims[2];
+    int *vox = malloc(nvox * sizeof(int)), *nbone = malloc((size_t)m.nnode * sizeof(int));
+    for (size_t v = 0; v < nvox; v++) vox[v] = -1;
+    for (int e = 0; e < m.nhex; e++) vox[((size_t)m.ijk[3 * e + 2] * m.dims[1] + m.ijk[3 * e + 1]) * m.dims[0] + m.ijk[3 * e]] = e;
+    /* no node shared by two bones; node_bone agrees */
+    for (int n = 0; n < m.nnode; n++) nbone[n] = -1;
+    for (int e = 0; e < m.nhex; e++) {
+      if (m.tissue[e] != FF_TISSUE_BONE) continue;
+      for (int c = 0; c < 8; c++) {
+        int n = m.hex[8 * e + c];
+        if (nbone[n] >= 0 && nbone[n] != m.owner[e]) FAIL("node %d is shared by bones %d and %d", n, nbone[n], m.owner[e]);
+        nbone[n] = m.owner[e];
       }
-      if (klow < 0) continue;
-      int e = elem_at(&m, vox, i, j, klow);
-      if (m.tissue[e] == FF_TISSUE_BONE && m.owner[e] == 0 && kfat != klow - 1)
-        FAIL("column (%d, %d): pad top at %d, bone 0 starts at %d", i, j, kfat, klow);
     }
-  /* nearest bone-surface node of bone 1 to a point on its far side lies on bone 1's surface */
-  {
-    const double p[3] = {32.5, 0.0, 15.0};
-    double d;
-    int n = ff_hexmesh_nearest_node(&m, 1, FF_NODE_BONE_SURFACE, p, &d);
-    if (n < 0 || m.node_bone[n] != 1 || !(m.node_flags[n] & FF_NODE_BONE_SURFACE) || d > 0.5 * o.h + 0.5)
-      FAIL("nearest node %d at distance %g", n, d);
-    if (ff_hexmesh_nearest_node(&m, 1, FF_NODE_GROUND, p, NULL) != -1) FAIL("a bone node flagged as ground");
+    for (int n = 0; n < m.nnode; n++)
+      if (nbone[n] != m.node_bone[n]) FAIL("node_bone[%d] = %d, expected %d", n, m.node_bone[n], nbone[n]);
+    /* faces: cartilage against both bones, fat pad against bone, never bone against bone */
+    int cart_touch[2] = {0, 0}, fat_bone = 0;
+    for (int e = 0; e < m.nhex; e++) {
+      const int f6[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+      for (int f = 0; f < 6; f++) {
+        int w = elem_at(&m, vox, m.ijk[3 * e] + f6[f][0], m.ijk[3 * e + 1] + f6[f][1], m.ijk[3 * e + 2] + f6[f][2]);
+        if (w < 0) continue;
+        if (m.tissue[e] == FF_TISSUE_BONE && m.tissue[w] == FF_TISSUE_BONE && m.owner[e] != m.owner[w])
+          FAIL("bones %d and %d share a face", m.owner[e], m.owner[w]);
+        if (m.tissue[e] == FF_TISSUE_CARTILAGE && m.tissue[w] == FF_TISSUE_BONE) cart_touch[m.owner[w]] = 1;
+        if (m.tissue[e] == FF_TISSUE_FAT_PAD && m.tissue[w] == FF_TISSUE_BONE) fat_bone = 1;
+      }
+    }
+    /* the layer lies in the joint space: near the segment between the spheres' closest points
+     * (x = 10 .. 12 on the axis y = 0, z = 15), not wrapped around either bone */
+    for (int e = 0; e < m.nhex; e++) {
+      if (m.tissue[e] != FF_TISSUE_CARTILAGE) continue;
+      double c[3];
+      for (int d = 0; d < 3; d++) c[d] = m.origin[d] + (m.ijk[3 * e + d] + 0.5) * m.h;
+      if (c[0] < 10.0 - 2.0 * o.h || c[0] > 12.0 + 2.0 * o.h || fabs(c[1]) > 7.0 || fabs(c[2] - 15.0) > 7.0)
+        FAIL("cartilage element at (%g, %g, %g), outside the joint space", c[0], c[1], c[2]);
+    }
+    if (!cart_touch[0] || !cart_touch[1]) FAIL("cartilage does not share a face with both bones (%d %d)", cart_touch[0], cart_touch[1]);
+    if (!fat_bone) FAIL("fat pad not bonded to a bone");
+    /* ground */
+    int nground = 0;
+    double zmin = 1e30;
+    for (int n = 0; n < m.nnode; n++) {
+      if (m.x[3 * n + 2] < zmin) zmin = m.x[3 * n + 2];
+      if (m.node_flags[n] & FF_NODE_GROUND) {
+        nground++;
+        if (m.x[3 * n + 2] != 0.0) FAIL("ground node %d moved to z = %g", n, m.x[3 * n + 2]);
+      }
+    }
+    if (nground == 0 || zmin != 0.0) FAIL("%d ground nodes, lowest z %g", nground, zmin);
+    /* the pad stays within its footprint dilated by fatpad_margin: none under 10 + 4 + h < x < 28 - 4 - h */
+    int nfat_far = 0;
+    for (int e = 0; e < m.nhex; e++) {
+      if (m.tissue[e] != FF_TISSUE_FAT_PAD) continue;
+      if (m.owner[e] != -1) FAIL("fat-pad owner %d", m.owner[e]);
+      double xc = m.origin[0] + (m.ijk[3 * e] + 0.5) * m.h;
+      if (xc > 10.0 + o.fatpad_margin + o.h && xc < 28.0 - o.fatpad_margin - o.h)
+        FAIL("fat-pad element at x = %g, outside the footprint", xc);
+      nfat_far += xc > 28.0;
+    }
+    if (nfat_far == 0) FAIL("no fat pad under the anterior part of bone 1");
+    /* under bone 0 (wholly a fat-pad part) the pad fills each column from the ground up to the bone */
+    for (int j = 0; j < m.dims[1]; j++)
+      for (int i = 0; i < m.dims[0]; i++) {
+        int klow = -1, kfat = -1;
+        for (int k = 0; k < m.dims[2]; k++) {
+          int e = elem_at(&m, vox, i, j, k);
+          if (e < 0) continue;
+          if (m.tissue[e] == FF_TISSUE_FAT_PAD) kfat = k;
+          else if (klow < 0) klow = k;
+        }
+        if (klow < 0) continue;
+        int e = elem_at(&m, vox, i, j, klow);
+        if (m.tissue[e] == FF_TISSUE_BONE && m.owner[e] == 0 && kfat != klow - 1)
+          FAIL("column (%d, %d): pad top at %d, bone 0 starts at %d", i, j, kfat, klow);
+      }
+    /* nearest bone-surface node of bone 1 to a point on its far side lies on bone 1's surface */
+    {
+      const double p[3] = {32.5, 0.0, 15.0};
+      double d;
+      int n = ff_hexmesh_nearest_node(&m, 1, FF_NODE_BONE_SURFACE, p, &d);
+      if (n < 0 || m.node_bone[n] != 1 || !(m.node_flags[n] & FF_NODE_BONE_SURFACE) || d > 0.5 * o.h + 0.5)
+        FAIL("nearest node %d at distance %g", n, d);
+      if (ff_hexmesh_nearest_node(&m, 1, FF_NODE_GROUND, p, NULL) != -1) FAIL("a bone node flagged as ground");
+    }
+    /* the text report names the bones and says the body is one piece */
+    char rep[4096];
+    int len = ff_hexmesh_summary(&m, names, rep, sizeof(rep));
+    if (len <= 0 || len >= (int)sizeof(rep) || !strstr(rep, "navicular") || !strstr(rep, "1 connected body") ||
+        strstr(rep, "NOT ONE PIECE") || !strstr(rep, "min scaled Jacobian"))
+      FAIL("summary: %s", rep);
+    free(vox);
+    free(nbone);
+    ff_hexmesh_free(&m);
   }
-  /* the text report names the bones and says the body is one piece */
-  char rep[4096];
-  int len = ff_hexmesh_summary(&m, names, rep, sizeof(rep));
-  if (len <= 0 || len >= (int)sizeof(rep) || !strstr(rep, "navicular") || !strstr(rep, "1 connected body") ||
-      strstr(rep, "NOT ONE PIECE") || !strstr(rep, "min scaled Jacobian"))
-    FAIL("summary: %s", rep);
-  free(vox);
-  free(nbone);
-  ff_hexmesh_free(&m);
   /* an x range clips the pad */
   o.fatpad_xrange[0] = -5.0;
   o.fatpad_xrange[1] = 5.0;
