@@ -5,12 +5,14 @@
  * a positive minimum scaled Jacobian, and is one bone in one piece; smoothing and projection
  * cut the RMS distance of the skin nodes from the sphere to under 0.4 of the voxel staircase's
  * and keep the volume of the smoothed elements within the same tolerance. A tilted 3 mm plate
- * stays valid, in one piece, with its volume within 8 %.
+ * stays valid, in one piece, with its volume within 8 %. A bone thinner than h and an open bone
+ * surface are FF_ERR_INPUT naming the bone.
  * ctest-label: verification */
 #include "footfe/mesh.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define FAIL(...) do { fprintf(stderr, "test_mesh_voxel_volume: " __VA_ARGS__); fprintf(stderr, "\n"); return 1; } while (0)
@@ -85,6 +87,28 @@ int main(void) {
     double v = m.stats.bone_volume_mesh[0], vex = 40.0 * 25.0 * 3.0;
     if (fabs(v - vex) > 0.08 * vex) FAIL("plate: meshed volume %g, exact %g (8 %% allowed at h/t = 2/3)", v, vex);
     ff_hexmesh_free(&m);
+    ff_surface_free(&s);
+  }
+  /* input errors: a bone thinner than h, an open bone surface */
+  {
+    const double cc[3] = {0.3, 0.2, 0.7};
+    ff_surface_make_sphere(&s, cc, 0.4, 2, &ctx);
+    free(s.name);
+    ff_strdup("sesamoid", &s.name, &ctx);
+    ff_mesh_input in = {.nbone = 1, .bone = &s};
+    ff_mesh_opts o;
+    ff_mesh_opts_default(&o);
+    ff_hexmesh m;
+    int rc = ff_hexmesh_build(&in, &o, &m, &ctx);
+    if (rc != FF_ERR_INPUT || !strstr(ctx.err_msg, "bone 0 (sesamoid): no voxel centre lies inside it at h = 2 mm"))
+      FAIL("tiny bone: rc %d, %s", rc, ctx.err_msg);
+    ff_error_clear(&ctx);
+    s.ntri -= 2;
+    rc = ff_hexmesh_build(&in, &o, &m, &ctx);
+    if (rc != FF_ERR_INPUT || !strstr(ctx.err_msg, "sesamoid): surface is not closed"))
+      FAIL("open bone: rc %d, %s", rc, ctx.err_msg);
+    ff_error_clear(&ctx);
+    s.ntri += 2;
     ff_surface_free(&s);
   }
   /* off-grid box */
