@@ -1,0 +1,225 @@
+/* The foot pipeline: the model file (meshes/foot.yaml, format footfe-foot-1, docs/foot_model.md)
+ * and the tissue set (materials/tissues.yaml, docs/materials.md) read into plain structs, then
+ * turned into a labelled finite-element model: bones imported and placed, hex-meshed with their
+ * cartilage and fat pad, materials assigned, ligament bundles as rods, node and element sets
+ * for every named region (docs/pipeline.md). Units mm, N, MPa, s; foot frame x heel->toes,
+ * y medial, z up, ground z = 0. */
+#ifndef FOOTFE_FOOT_H
+#define FOOTFE_FOOT_H
+
+#include "footfe/core.h"
+#include "footfe/mesh.h"
+#include "footfe/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------------------------ */
+/* The model file                                                                             */
+
+/* One part of a region: the surface nodes of `bone` within `radius` of `at`. */
+typedef struct ff_foot_part {
+  int bone;          /* index into ff_foot.bone */
+  double at[3];      /* mm, foot frame */
+  double radius;     /* mm, > 0 */
+  double weight;     /* share of the region's force (load regions) or rods (ligaments); 1 if absent */
+  int line;          /* 1-based line of the part in the yaml, for messages */
+} ff_foot_part;
+
+/* A region: one part or a list of them. */
+typedef struct ff_foot_region {
+  char *name;        /* region name (load regions), NULL for ligament ends */
+  int npart;
+  ff_foot_part *part;
+} ff_foot_region;
+
+typedef struct ff_foot_bone {
+  char *name;
+  char *file;            /* resolved path (relative paths are taken from the yaml's directory) */
+  double scale;          /* file units to mm, default 1 */
+  int has_transform;
+  double transform[12];  /* {A | t} row-major 3x4 as in ff_surface_import */
+} ff_foot_bone;
+
+enum { FF_LAW_LIGAMENT = 0, FF_LAW_PLANTAR_FASCIA = 1 };
+
+typedef struct ff_foot_ligament {
+  char *name;
+  ff_foot_region from, to;
+  int rods;          /* rods in the bundle, >= 1 */
+  int law;           /* FF_LAW_* */
+  int fascia;        /* 1 for the plantar aponeurosis components */
+} ff_foot_ligament;
+
+enum { FF_ASPECT_PLANTAR = 0, FF_ASPECT_PLANTAR_HEAD = 1 };
+
+typedef struct ff_foot_cover {
+  int bone;
+  int aspect;        /* FF_ASPECT_PLANTAR (whole bone) or FF_ASPECT_PLANTAR_HEAD (distal quarter) */
+} ff_foot_cover;
+
+typedef struct ff_foot_fatpad {
+  int ncover;
+  ff_foot_cover *cover;
+  double ground_z;           /* default 0 */
+  int has_x_range;
+  double x_range[2];
+  double side_margin;        /* mm, default 10 */
+  double thickness_heel;     /* informative (0 if absent) */
+  int nthickness_mth;
+  double thickness_mth[5];   /* informative */
+} ff_foot_fatpad;
+
+typedef struct ff_foot_box {
+  char *name;
+  double x[2], y[2];         /* footprint box in the ground plane */
+} ff_foot_box;
+
+typedef struct ff_foot_axis {
+  int set;                   /* 1 if given */
+  double point[3];
+  double axis[3];            /* unit (normalised by the reader) */
+} ff_foot_axis;
+
+typedef struct ff_foot_positioning {
+  int nmtp;
+  int *mtp_toe;              /* nmtp bone indices */
+  ff_foot_axis *mtp;         /* nmtp MTP axes */
+  ff_foot_axis ankle, heel_pivot, forefoot_pivot;
+} ff_foot_positioning;
+
+typedef struct ff_foot {
+  char *path;                /* the yaml file */
+  char *format;              /* "footfe-foot-1" */
+  int nbone;
+  ff_foot_bone *bone;
+  int nart;
+  int *art;                  /* 2*nart bone indices */
+  ff_foot_fatpad fat;
+  int nlig;
+  ff_foot_ligament *lig;
+  int nregion;
+  ff_foot_region *region;    /* load regions (muscle insertions, AJL, pulleys) */
+  int nplantar;
+  ff_foot_box *plantar;      /* plantar footprint regions */
+  ff_foot_positioning pos;
+} ff_foot;
+
+void ff_foot_init(ff_foot *f);
+void ff_foot_free(ff_foot *f);
+/* Read a model file. Every error is FF_ERR_INPUT "file:line:col: ..." naming what was expected
+ * (unknown or missing key, wrong type, unknown bone, duplicate name, ...); a file that cannot
+ * be opened is FF_ERR_IO. */
+int ff_foot_read(const char *path, ff_foot *f, ff_ctx *ctx);
+/* Index of a bone by name (exact), -1 if absent. */
+int ff_foot_find_bone(const ff_foot *f, const char *name);
+/* Index of a load region by name, -1 if absent. */
+int ff_foot_find_region(const ff_foot *f, const char *name);
+/* Total rods of all ligament bundles. */
+int ff_foot_nrods(const ff_foot *f);
+
+/* ------------------------------------------------------------------------------------------ */
+/* The tissue set                                                                             */
+
+typedef struct ff_tissue {
+  char *name;
+  char *law;                 /* a registered solid or rod law */
+  ff_params params;          /* the law's parameters (scale excluded); params.where = where */
+  double scale;              /* rod force factor, default 1 */
+  char where[300];           /* "file:line:col" of the entry */
+} ff_tissue;
+
+typedef struct ff_tissues {
+  char *path;
+  int n;
+  ff_tissue *item;
+} ff_tissues;
+
+void ff_tissues_init(ff_tissues *t);
+void ff_tissues_free(ff_tissues *t);
+/* Read a tissue file (top-level key `materials:`, a list of {name, law, parameters..., scale}).
+ * Errors as ff_foot_read; an unknown law is FF_ERR_INPUT at its line. */
+int ff_tissues_read(const char *path, ff_tissues *t, ff_ctx *ctx);
+int ff_tissues_find(const ff_tissues *t, const char *name);
+/* Fill a model material from a tissue entry (law looked up, parameters created). */
+int ff_tissue_material(const ff_tissue *t, ff_material *mat, ff_ctx *ctx);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Building the FE model                                                                      */
+
+enum { FF_PIVOT_HEEL = 0, FF_PIVOT_ANKLE = 1, FF_PIVOT_FOREFOOT = 2 };
+
+typedef struct ff_foot_build_opts {
+  ff_mesh_opts mesh;         /* mesher options; h, fatpad_margin and fatpad_xrange are set from
+                                the file unless mesh_h etc. below override (see ff_foot_build) */
+  double incline_deg;        /* sagittal inclination of the whole foot (deg) about `pivot`'s axis
+                                (right-hand rule: + about the medial axis lifts the heel) */
+  int pivot;                 /* FF_PIVOT_* */
+  int toes_flat;             /* 1: each toe is turned by -incline_deg about its MTP axis first, so
+                                the toes keep their orientation to the ground */
+  double stand_load;         /* > 0: add a static NLGEOM step, plantar skin fixed, this many N
+                                downwards over the AJL (talar trochlea) region nodes */
+  /* Called after each stage with a short line (may be NULL); the library itself never prints. */
+  void (*progress)(void *data, const char *line);
+  void *progress_data;
+} ff_foot_build_opts;
+
+void ff_foot_build_opts_default(ff_foot_build_opts *o);
+
+/* Figures measured on the finished mesh (mm). */
+typedef struct ff_foot_dims {
+  double length;             /* heel to hallux: max x of toe_1 - min x of the whole mesh */
+  double forefoot_width;     /* y extent of the mesh across the metatarsal heads */
+  double heel_width;         /* y extent of the mesh over its posterior 30 mm */
+  double talar_dome;         /* max z of the talus */
+  double navicular_height;   /* min z of the navicular */
+  double pad_heel;           /* min z of the calcaneus - ground (the soft tissue under it) */
+  double pad_mth[5];         /* min z of the distal 15 mm of metatarsal i - ground */
+} ff_foot_dims;
+
+/* The built model with its labels. */
+typedef struct ff_foot_mesh {
+  ff_hexmesh hm;             /* the mesher's output (stats, tissues, owners, node flags) */
+  ff_model model;            /* nodes, hexes, rods, materials, sets (and the stand step) */
+  int nbone;
+  int *rod_bundle;           /* model.nrod: ligament index of each rod */
+  int *node_region;          /* model.nnode: load-region index of a node (first match), -1 */
+  unsigned *node_label;      /* model.nnode: FF_LABEL_* bits */
+  int *node_aspect;          /* model.nnode: FF_BONE_ASPECT_* of bone-surface nodes, -1 */
+  ff_foot_dims dims;
+  double time_import, time_mesh, time_label, time_total; /* s */
+  int nrod_fallback;         /* ligament ends that had to take nearest nodes beyond `radius` */
+} ff_foot_mesh;
+
+enum {
+  FF_LABEL_PLANTAR_SKIN = 1u,   /* fat-pad node on the ground plane */
+  FF_LABEL_LOAD_REGION = 2u,    /* in some load region */
+  FF_LABEL_LIGAMENT = 4u,       /* end of some rod */
+  FF_LABEL_PLANTAR_REGION = 8u  /* in some plantar footprint region */
+};
+
+/* Bone aspects (docs/pipeline.md: by the outward direction from the bone's centroid). */
+enum {
+  FF_BONE_ASPECT_DORSAL = 0, FF_BONE_ASPECT_PLANTAR = 1, FF_BONE_ASPECT_MEDIAL = 2,
+  FF_BONE_ASPECT_LATERAL = 3, FF_BONE_ASPECT_ANTERIOR = 4, FF_BONE_ASPECT_POSTERIOR = 5,
+  FF_NBONE_ASPECT = 6
+};
+extern const char *const ff_bone_aspect_name[FF_NBONE_ASPECT];
+
+void ff_foot_mesh_init(ff_foot_mesh *fm);
+void ff_foot_mesh_free(ff_foot_mesh *fm);
+
+/* Place the bones (import with scale/transform, validate, positioning) into surf[f->nbone]
+ * (initialised here; the caller frees each with ff_surface_free). The same rigid motions are
+ * applied to xform[12*nbone] (may be NULL): {A | t} per bone, used for the regions' points. */
+int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surface *surf, double *xform,
+                        ff_ctx *ctx);
+/* The whole pipeline: place, mesh, fill fm->model (materials from tissues, sets, rods, step). */
+int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opts *o, ff_foot_mesh *fm,
+                  ff_ctx *ctx);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

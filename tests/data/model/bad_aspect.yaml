@@ -1,0 +1,8 @@
+# expect: 8:25: unknown aspect 'dorsal' (expected plantar or plantar_head)
+format: footfe-foot-1
+bones:
+  - {name: a, file: a.obj}
+articulations: []
+fat_pad:
+  covers:
+    - {bone: a, aspect: dorsal}

@@ -1,0 +1,3 @@
+# expect: 2:1: missing key 'bones' in the foot model file
+format: footfe-foot-1
+articulations: []

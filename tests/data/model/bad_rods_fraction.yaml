@@ -1,0 +1,11 @@
+# expect: 11:11: expected 'rods' (an integer >= 1), found '2.5'
+format: footfe-foot-1
+bones:
+  - {name: a, file: a.obj}
+  - {name: b, file: b.obj}
+articulations: []
+ligaments:
+  - name: l1
+    from: {bone: a, at: [0, 0, 0], radius: 3}
+    to: {bone: b, at: [1, 0, 0], radius: 3}
+    rods: 2.5
