@@ -496,7 +496,7 @@ int ff_surface_check(const ff_surface *s, ff_surface_report *rep, ff_ctx *ctx) {
       if ((h0 & 1) == (h1 & 1)) {
         if (rep->ninconsistent_edges++ == 0) memcpy(rep->inconsistent_at, mid, sizeof(mid));
       }
-      int t0 = (h0 >> 1) / 3, k0 = (h0 >> 1) % 3, t1 = (h1 >> 1) / 3, k1 = (h1 >> 1) % 3;
+      int t0 = (h0 >> 1) / 3, t1 = (h1 >> 1) / 3;
       uf_union(tpar, t0, t1);
       /* join the corners of each end vertex across the edge (fan connectivity) */
       for (int end = 0; end < 2; end++) {
@@ -505,7 +505,6 @@ int ff_surface_check(const ff_surface *s, ff_surface_report *rep, ff_ctx *ctx) {
           if (s->tri[3 * t0 + q] == v) c0 = 3 * t0 + q;
           if (s->tri[3 * t1 + q] == v) c1 = 3 * t1 + q;
         }
-        (void)k0, (void)k1;
         if (c0 >= 0 && c1 >= 0) uf_union(cpar, c0, c1);
       }
     }

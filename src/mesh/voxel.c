@@ -215,6 +215,38 @@ cleanup:
   return err;
 }
 
+/* Face-connected pieces of each bone: fragments[b] = their number; all but the largest are
+ * emptied unless keep; *missing = the first bone left without any voxel, or -1. */
+static int keep_largest_pieces(grid *g, int nb, int keep, int *fragments, int *missing, ff_ctx *ctx) {
+  int err = FF_OK;
+  int *comp = NULL, *csize = NULL, *best = NULL, *cbone = NULL, ncomp = 0;
+  FF_CALLOC(ctx, comp, g->nvox);
+  FF_TRY(label_components(g, g->lab, 0, nb - 1, comp, &csize, &ncomp, ctx));
+  FF_CALLOC(ctx, best, nb);
+  FF_CALLOC(ctx, cbone, (size_t)ncomp + 1);
+  for (int b = 0; b < nb; b++) best[b] = -1;
+  for (int c = 0; c < ncomp; c++) cbone[c] = -1;
+  for (size_t v = 0; v < g->nvox; v++) /* the first voxel of each component tells its bone */
+    if (comp[v] >= 0 && cbone[comp[v]] < 0) cbone[comp[v]] = g->lab[v];
+  for (int c = 0; c < ncomp; c++) { /* ties: the first in scan order */
+    int b = cbone[c];
+    fragments[b]++;
+    if (best[b] < 0 || csize[c] > csize[best[b]]) best[b] = c;
+  }
+  *missing = -1;
+  for (int b = 0; b < nb && *missing < 0; b++)
+    if (best[b] < 0) *missing = b;
+  if (!keep)
+    for (size_t v = 0; v < g->nvox; v++)
+      if (comp[v] >= 0 && comp[v] != best[g->lab[v]]) g->lab[v] = FFM_EMPTY;
+cleanup:
+  free(comp);
+  free(csize);
+  free(best);
+  free(cbone);
+  return err;
+}
+
 /* ---- separation: bones of different index never share a node ---- */
 
 static int separate_bones(grid *g, int nbone, int *demoted, ff_ctx *ctx) {
@@ -559,7 +591,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   ff_mesh_opts o;
   grid g;
   memset(&g, 0, sizeof(g));
-  int *comp = NULL, *csize = NULL, *node_of = NULL, (*blo)[3] = NULL, (*bhi)[3] = NULL;
+  int *node_of = NULL, (*blo)[3] = NULL, (*bhi)[3] = NULL;
   ff_hexmesh m;
   ff_hexmesh_init(&m);
   ff_hexmesh_init(out);
@@ -645,41 +677,12 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
     if (g.lab[v] >= 0) m.stats.bone_volume_voxel[g.lab[v]] += o.h * o.h * o.h;
   FF_TRY(separate_bones(&g, nb, m.stats.bone_demoted, ctx));
   /* every bone one piece: drop what is not in its largest component */
-  FF_CALLOC(ctx, comp, g.nvox);
-  int ncomp = 0;
-  FF_TRY(label_components(&g, g.lab, 0, nb - 1, comp, &csize, &ncomp, ctx));
-  {
-    int *best = NULL;
-    FF_CALLOC(ctx, best, nb);
-    for (int b = 0; b < nb; b++) best[b] = -1;
-    /* the first voxel of each component tells its bone */
-    int *cbone = NULL;
-    cbone = calloc((size_t)ncomp + 1, sizeof(int));
-    if (!cbone) {
-      free(best);
-      FF_RAISE(ctx, FF_ERR_MEMORY, "out of memory (components)");
-    }
-    for (int c = 0; c < ncomp; c++) cbone[c] = -1;
-    for (size_t v = 0; v < g.nvox; v++)
-      if (comp[v] >= 0 && cbone[comp[v]] < 0) cbone[comp[v]] = g.lab[v];
-    for (int c = 0; c < ncomp; c++) {
-      int b = cbone[c];
-      m.stats.bone_fragments[b]++;
-      if (best[b] < 0 || csize[c] > csize[best[b]]) best[b] = c;
-    }
-    int missing = -1;
-    for (int b = 0; b < nb; b++)
-      if (best[b] < 0 && missing < 0) missing = b;
-    if (!o.keep_fragments)
-      for (size_t v = 0; v < g.nvox; v++)
-        if (comp[v] >= 0 && comp[v] != best[g.lab[v]]) g.lab[v] = FFM_EMPTY;
-    free(best);
-    free(cbone);
-    FF_CHECK(ctx, missing < 0, FF_ERR_INPUT,
-             "bone %d (%s): no voxel centre lies inside it at h = %g mm (thinner than the resolution, or hidden by "
-             "overlapping bones); use a smaller h",
-             missing, bone_name(in, missing), o.h);
-  }
+  int missing = -1;
+  FF_TRY(keep_largest_pieces(&g, nb, o.keep_fragments, m.stats.bone_fragments, &missing, ctx));
+  FF_CHECK(ctx, missing < 0, FF_ERR_INPUT,
+           "bone %d (%s): no voxel centre lies inside it at h = %g mm (thinner than the resolution, or hidden by "
+           "overlapping bones); use a smaller h",
+           missing, bone_name(in, missing), o.h);
   m.stats.time_voxelise = ff_wtime() - t;
 
   /* 2. cartilage */
@@ -809,8 +812,6 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
 cleanup:
   ff_hexmesh_free(&m);
   free(g.lab);
-  free(comp);
-  free(csize);
   free(node_of);
   free(blo);
   free(bhi);
