@@ -7,8 +7,9 @@
  * on footfe's own assembled tangent of each case (analysis once, then factorisations) and
  * compares footfe's factorisation rate with it. This prints figures; it asserts nothing.
  *
- * usage: ffbench [--quick] [--threads N] [--footfe PATH] [--keep DIR]
- *   --quick   small cases only (seconds), to check the benchmark itself runs */
+ * usage: ffbench [--quick] [--only TEXT] [--threads N] [--footfe PATH] [--keep DIR]
+ *   --quick   small cases only (seconds), to check the benchmark itself runs
+ *   --only    only the cases whose name contains TEXT */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -155,15 +156,16 @@ typedef struct bcase {
 } bcase;
 
 int main(int argc, char **argv) {
-  const char *footfe = NULL, *keep = NULL, *threads = "2";
+  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL;
   int quick = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
     else if (!strcmp(argv[i], "--threads") && i + 1 < argc) threads = argv[++i];
     else if (!strcmp(argv[i], "--footfe") && i + 1 < argc) footfe = argv[++i];
     else if (!strcmp(argv[i], "--keep") && i + 1 < argc) keep = argv[++i];
+    else if (!strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
     else {
-      fprintf(stderr, "usage: ffbench [--quick] [--threads N] [--footfe PATH] [--keep DIR]\n");
+      fprintf(stderr, "usage: ffbench [--quick] [--only TEXT] [--threads N] [--footfe PATH] [--keep DIR]\n");
       return 1;
     }
   }
@@ -213,6 +215,7 @@ int main(int argc, char **argv) {
          "MiB", "iters", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s", "ratio");
   for (int c = 0; c < ncase; c++) {
     const box_deck *b = &cases[c].b;
+    if (only && !strstr(cases[c].name, only)) continue;
     char deck[1024], job[64], out[1024], log[1024], path[2048];
     snprintf(job, sizeof(job), "case%d", c);
     snprintf(deck, sizeof(deck), "%s/%s.inp", dir, job);
