@@ -37,9 +37,12 @@ static int write_pvd(solve_job *job) {
 
 static int increment_done(void *data, const ff_model *m, const ff_result *r, int last_of_step) {
   solve_job *job = data;
-  if (!job->series) return FF_OK;
   double t0 = ff_wtime();
   int err = FF_OK;
+  /* Print requests are written at the end of every step (and, for a step that fails, with the
+   * last converged state after the solve). */
+  if (last_of_step) FF_TRY(ff_csv_write_requests(job->outdir, m, r->step, r, job->ctx));
+  if (!job->series) goto cleanup;
   if (job->nfiles >= job->cap) {
     int cap = job->cap ? 2 * job->cap : 32;
     char **f = realloc(job->files, sizeof(char *) * (size_t)cap);
@@ -60,7 +63,6 @@ static int increment_done(void *data, const ff_model *m, const ff_result *r, int
   job->times[job->nfiles] = r->step + r->time / period;
   job->nfiles++;
   FF_TRY(write_pvd(job));
-  (void)last_of_step;
 cleanup:
   job->t_output += ff_wtime() - t0;
   return err;
@@ -199,7 +201,7 @@ int ff_cli_solve(int argc, char **argv) {
   FF_TRY(ff_csv_write_nodes(path, &m, &r, &ctx));
   snprintf(path, sizeof(path), "%s/elements.csv", outdir);
   FF_TRY(ff_csv_write_elements(path, &m, &r, &ctx));
-  FF_TRY(ff_csv_write_requests(outdir, &m, r.step, &r, &ctx));
+  if (!st.converged) FF_TRY(ff_csv_write_requests(outdir, &m, r.step, &r, &ctx));
   job.t_output += ff_wtime() - t1;
   snprintf(path, sizeof(path), "%s/summary.json", outdir);
   FF_TRY(write_summary(path, &m, &st, job.t_output, t_read, &ctx));

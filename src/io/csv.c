@@ -107,14 +107,17 @@ cleanup:
 /* The file name of request q of step s: node_print_<SET>.csv or el_print_<SET>.csv, SET being the
  * set's name ("ALL" for all nodes or elements) with characters other than letters, digits, '-',
  * '_' and '.' replaced by '_'. A second request on the same set in the step gets "_<q+1>"
- * appended (q the 0-based request index) so that no request overwrites another. */
+ * appended (q the 0-based request index) so that no request overwrites another. In a model of
+ * several steps the name starts with "step<k>_" (k = 1, 2, ...), one file per step. */
 static void request_name(const ff_model *m, const ff_step *st, int q, char *out, size_t size) {
   const ff_output_request *rq = &st->req[q];
   const char *set = rq->set < 0 ? "ALL" : (rq->elements ? m->elset[rq->set].name : m->nset[rq->set].name);
   int dup = 0;
   for (int k = 0; k < q; k++)
     if (st->req[k].elements == rq->elements && st->req[k].set == rq->set) dup = 1;
-  int len = snprintf(out, size, "%s_", rq->elements ? "el_print" : "node_print");
+  int len = 0;
+  if (m->nstep > 1) len = snprintf(out, size, "step%d_", (int)(st - m->step) + 1);
+  len += snprintf(out + len, size - (size_t)len, "%s_", rq->elements ? "el_print" : "node_print");
   for (const char *c = set; *c && (size_t)len + 1 < size; c++) {
     int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
              *c == '-' || *c == '_' || *c == '.';
