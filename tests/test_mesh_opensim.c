@@ -1,7 +1,7 @@
 /* The 26 real bones of the OpenSim gait2392 right foot (../shared/anatomy, not in the repo):
  * every file imports; the checks report what is wrong without crashing (every rejection is
- * FF_ERR_INPUT naming the file); the bones that are closed and consistently oriented (at least
- * 22 of them) are meshed with their articulations and a fat pad, giving every bone in one
+ * FF_ERR_INPUT naming the file); the bones that are closed with every edge used as often both
+ * ways (at least 25; all 26 today) are meshed with their articulations and a fat pad, giving every bone in one
  * piece, every cartilage layer in one piece, one body, no inverted element. Skipped (77) when
  * the folder is absent. Frame of the files: +x anterior, +y up, +z lateral, mm; turned here
  * into footfe's (x anterior, y medial, z up).
@@ -63,9 +63,9 @@ int main(void) {
       if (rc != FF_ERR_INPUT || !strstr(ctx.err_msg, B[i])) FAIL("%s: rejected with %d: %s", B[i], rc, ctx.err_msg);
       if (getenv("FF_VERBOSE")) printf("  rejected: %s\n", ctx.err_msg);
     }
-    /* closed and consistent suffices for the voxeliser (its winding rule tolerates a few
-     * self-crossings) */
-    if (r.nboundary_edges || r.nnonmanifold_edges || r.ninconsistent_edges || r.volume <= 0.0) {
+    /* closed with every edge used as often both ways suffices for the voxeliser: its winding
+     * number tolerates a few self-crossings and pieces that touch along edges */
+    if (r.nboundary_edges || r.nunbalanced_edges || r.volume <= 0.0) {
       map[i] = -1;
       ff_surface_free(&t);
       continue;
@@ -89,7 +89,7 @@ int main(void) {
                  ov.ncrossing ? ov.crossing_at[1] : ov.vert_at[1], ov.ncrossing ? ov.crossing_at[2] : ov.vert_at[2]);
       }
     }
-  if (nb < 22) FAIL("only %d of 26 bones are closed", nb);
+  if (nb < 25) FAIL("only %d of 26 bones are closed", nb);
   int art[2 * 28], na = 0;
   for (int a = 0; a < 28; a++)
     if (map[A[a][0]] >= 0 && map[A[a][1]] >= 0) {

@@ -112,6 +112,7 @@ int main(void) {
     int q = s.tri[1];
     s.tri[1] = s.tri[2], s.tri[2] = q;
     if (expect_input_error(&s, "flipped triangle", "inconsistently oriented", "3 edges")) return 1;
+    if (ff_surface_check(&s, &r, &ctx) || r.nunbalanced_edges != 3) FAIL("flipped triangle: %d unbalanced edges", r.nunbalanced_edges);
     ff_surface_free(&s);
   }
   /* all reversed: accepted and flipped */
@@ -145,6 +146,7 @@ int main(void) {
     ff_surface_make_box(&b, mid, hi, &ctx);
     if (merge(&a, &b, "pinch", &s, &ctx)) FAIL("merge: %s", ctx.err_msg);
     if (expect_input_error(&s, "pinched vertex", "not manifold", "(10.000, 10.000, 10.000)")) return 1;
+    if (ff_surface_check(&s, &r, &ctx) || r.nunbalanced_edges != 0) FAIL("pinch: %d unbalanced edges", r.nunbalanced_edges);
     ff_surface_free(&s);
     /* two overlapping cubes in one surface: self-intersection */
     const double lo2[3] = {5, 5, 5}, hi2[3] = {15, 15.5, 16};

@@ -84,6 +84,11 @@ typedef struct ff_surface_report {
   int nnonmanifold_verts;    /* vertices whose triangle fan is not a single disc/fan */
   double nonmanifold_vert_at[3];
   int ninconsistent_edges;   /* two-triangle edges traversed in the same direction by both */
+  int nunbalanced_edges;     /* edges not traversed as often a->b as b->a (boundary edges
+                                included): 0 means a closed oriented 2-cycle, for which the
+                                winding number (and so the voxeliser) is well defined even if
+                                the surface is not manifold */
+  double unbalanced_at[3];
   double inconsistent_at[3];
   int ndegenerate;           /* triangles with a repeated vertex or (near) zero area */
   double degenerate_at[3];   /* centroid of the first */

@@ -485,6 +485,10 @@ int ff_surface_check(const ff_surface *s, ff_surface_report *rep, ff_ctx *ctx) {
     int m = j - i;
     double mid[3];
     for (int d = 0; d < 3; d++) mid[d] = 0.5 * (s->x[3 * edge[3 * i] + d] + s->x[3 * edge[3 * i + 1] + d]);
+    int fwd = 0;
+    for (int q = i; q < j; q++) fwd += (edge[3 * q + 2] & 1) == 0;
+    if (edge[3 * i] != edge[3 * i + 1] && 2 * fwd != m && rep->nunbalanced_edges++ == 0)
+      memcpy(rep->unbalanced_at, mid, sizeof(mid));
     if (edge[3 * i] == edge[3 * i + 1]) {
       /* an edge from a vertex to itself: counted as a degenerate face below */
     } else if (m == 1) {

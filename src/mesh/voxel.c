@@ -627,17 +627,17 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
     if (o.check_surfaces) {
       ff_surface_report r;
       FF_TRY(ff_surface_check(s, &r, ctx));
-      FF_CHECK(ctx, r.nboundary_edges == 0 && r.nnonmanifold_edges == 0, FF_ERR_INPUT,
-               "bone %d (%s): surface is not closed (%d boundary and %d non-manifold edges, first at (%.3f, %.3f, "
-               "%.3f)); it cannot be voxelised",
-               b, bone_name(in, b), r.nboundary_edges, r.nnonmanifold_edges,
-               r.nboundary_edges ? r.boundary_at[0] : r.nonmanifold_at[0],
-               r.nboundary_edges ? r.boundary_at[1] : r.nonmanifold_at[1],
-               r.nboundary_edges ? r.boundary_at[2] : r.nonmanifold_at[2]);
-      FF_CHECK(ctx, r.ninconsistent_edges == 0 && r.volume > 0.0, FF_ERR_INPUT,
-               "bone %d (%s): surface is not consistently outward (%d inconsistent edges, signed volume %.6g mm^3); "
-               "run ff_surface_validate first",
-               b, bone_name(in, b), r.ninconsistent_edges, r.volume);
+      /* The voxeliser needs a well-defined winding number: every edge used as often in each
+       * direction (non-manifold but closed surfaces, e.g. pieces touching along an edge, pass). */
+      FF_CHECK(ctx, r.nboundary_edges == 0, FF_ERR_INPUT,
+               "bone %d (%s): surface is not closed (%d boundary edges, the first at (%.3f, %.3f, %.3f)); it cannot "
+               "be voxelised",
+               b, bone_name(in, b), r.nboundary_edges, r.boundary_at[0], r.boundary_at[1], r.boundary_at[2]);
+      FF_CHECK(ctx, r.nunbalanced_edges == 0 && r.volume > 0.0, FF_ERR_INPUT,
+               "bone %d (%s): surface is not consistently outward (%d edges traversed unevenly, the first at (%.3f, "
+               "%.3f, %.3f); signed volume %.6g mm^3); run ff_surface_validate first",
+               b, bone_name(in, b), r.nunbalanced_edges, r.unbalanced_at[0], r.unbalanced_at[1], r.unbalanced_at[2],
+               r.volume);
     }
     m.stats.bone_volume_surface[b] = ff_surface_volume(s);
   }
