@@ -9,7 +9,8 @@
  *
  * usage: ffbench [--quick] [--only TEXT] [--threads N] [--footfe PATH] [--keep DIR]
  *   --quick   small cases only (seconds), to check the benchmark itself runs
- *   --only    only the cases whose name contains TEXT */
+ *   --only    only the cases whose name contains TEXT
+ *   --tol R E footfe's Newton tolerances (--tol-force R --tol-energy E; default footfe's own) */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -156,7 +157,7 @@ typedef struct bcase {
 } bcase;
 
 int main(int argc, char **argv) {
-  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL;
+  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL;
   int quick = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
@@ -164,8 +165,12 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--footfe") && i + 1 < argc) footfe = argv[++i];
     else if (!strcmp(argv[i], "--keep") && i + 1 < argc) keep = argv[++i];
     else if (!strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!strcmp(argv[i], "--tol") && i + 2 < argc) {
+      tolf = argv[++i];
+      tole = argv[++i];
+    }
     else {
-      fprintf(stderr, "usage: ffbench [--quick] [--only TEXT] [--threads N] [--footfe PATH] [--keep DIR]\n");
+      fprintf(stderr, "usage: ffbench [--quick] [--only TEXT] [--tol R E] [--threads N] [--footfe PATH] [--keep DIR]\n");
       return 1;
     }
   }
@@ -210,7 +215,8 @@ int main(int argc, char **argv) {
   int ncase = quick ? (int)(sizeof(small) / sizeof(small[0])) : (int)(sizeof(full) / sizeof(full[0]));
 
   fflush(stdout);
-  printf("footfe vs CalculiX (%s), %s threads, decks in %s\n", have_ccx ? "ccx found" : "ccx NOT found", threads, dir);
+  printf("footfe vs CalculiX (%s), %s threads, footfe tolerances %s %s, decks in %s\n",
+         have_ccx ? "ccx found" : "ccx NOT found", threads, tolf ? tolf : "default", tole ? tole : "", dir);
   printf("%-22s %7s %7s | %8s %7s %5s | %8s %7s %5s | %7s %9s | %9s %9s %6s\n", "case", "hex8", "dofs", "footfe s",
          "MiB", "iters", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s", "ratio");
   for (int c = 0; c < ncase; c++) {
@@ -225,7 +231,8 @@ int main(int argc, char **argv) {
     }
     snprintf(out, sizeof(out), "%s/%s.footfe", dir, job);
     snprintf(log, sizeof(log), "%s/%s.footfe.log", dir, job);
-    char *fargv[] = {(char *)footfe, "solve", deck, "-o", out, "--quiet", "--no-series", "--threads", (char *)threads, NULL};
+    char *fargv[] = {(char *)footfe, "solve", deck, "-o", out, "--quiet", "--no-series", "--threads", (char *)threads,
+                     tolf ? "--tol-force" : NULL, (char *)tolf, "--tol-energy", (char *)tole, NULL};
     fflush(stdout);
     run_stat rf = run_child(dir, fargv, log, threads);
     double iters = -1, dofs = -1, tfac = 0, flops = 0, nfac = 0;

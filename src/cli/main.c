@@ -11,9 +11,11 @@ static void usage(FILE *f) {
           "footfe %s - nonlinear finite-element solver of the human foot (units: mm, N, MPa, s)\n"
           "\n"
           "usage:\n"
-          "  footfe solve DECK.inp -o DIR [--threads N] [--quiet] [--no-series]\n"
+          "  footfe solve DECK.inp -o DIR [--threads N] [--quiet] [--no-series] [--tol-force R] [--tol-energy E]\n"
           "      Solve an Abaqus/CalculiX deck; write result.vtu, result.pvd, nodes.csv, elements.csv,\n"
           "      summary.json (and the deck's *NODE PRINT / *EL PRINT requests as CSV) into DIR.\n"
+          "      Newton converges when ||R|| <= R * max(||f_ext||, ||reactions||) + 1e-9 N (R default 1e-6)\n"
+          "      and |du . R| <= E * (the first iteration's) (E default 1e-10).\n"
           "  footfe --help | --version\n"
           "\n"
           "exit codes: 0 converged, 1 bad input, 2 did not converge, 3 internal error\n",

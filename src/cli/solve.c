@@ -134,6 +134,7 @@ cleanup:
 int ff_cli_solve(int argc, char **argv) {
   const char *deck = NULL, *outdir = NULL;
   int nthreads = 0, quiet = 0, series = 1;
+  double tol_force = -1, tol_energy = -1;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "-o") && i + 1 < argc) outdir = argv[++i];
     else if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
@@ -144,6 +145,16 @@ int ff_cli_solve(int argc, char **argv) {
         return FF_EXIT_INPUT;
       }
       nthreads = (int)v;
+    } else if ((!strcmp(argv[i], "--tol-force") || !strcmp(argv[i], "--tol-energy")) && i + 1 < argc) {
+      char *end;
+      double v = strtod(argv[i + 1], &end);
+      if (*end || !(v > 0 && v < 1)) {
+        fprintf(stderr, "footfe: error: %s expects a number in (0, 1), got '%s'\n", argv[i], argv[i + 1]);
+        return FF_EXIT_INPUT;
+      }
+      if (!strcmp(argv[i], "--tol-force")) tol_force = v;
+      else tol_energy = v;
+      i++;
     } else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) quiet = 1;
     else if (!strcmp(argv[i], "--no-series")) series = 0;
     else if (argv[i][0] == '-') {
@@ -156,7 +167,8 @@ int ff_cli_solve(int argc, char **argv) {
     }
   }
   if (!deck || !outdir) {
-    fprintf(stderr, "footfe: error: usage: footfe solve DECK.inp -o DIR [--threads N] [--quiet]\n");
+    fprintf(stderr, "footfe: error: usage: footfe solve DECK.inp -o DIR [--threads N] [--quiet] [--no-series] "
+                    "[--tol-force R] [--tol-energy E]\n");
     return FF_EXIT_INPUT;
   }
   ff_ctx ctx;
@@ -188,6 +200,8 @@ int ff_cli_solve(int argc, char **argv) {
   ff_solver_options opt;
   ff_solver_options_default(&opt);
   opt.nthreads = nthreads;
+  if (tol_force > 0) opt.tol_force = tol_force;
+  if (tol_energy > 0) opt.tol_energy = tol_energy;
   opt.progress = progress;
   opt.progress_data = &job;
   opt.increment_done = increment_done;
