@@ -16,6 +16,11 @@ static void usage(FILE *f) {
           "      summary.json (and the deck's *NODE PRINT / *EL PRINT requests as CSV) into DIR.\n"
           "      Newton converges when ||R|| <= R * max(||f_ext||, ||reactions||) + 1e-9 N (R default 1e-6)\n"
           "      and |du . R| <= E * (the first iteration's) (E default 1e-10).\n"
+          "  footfe mesh MODEL.yaml -o DIR [--h H] [--threads N] [--stand N] [--tissues FILE]\n"
+          "              [--incline DEG [--pivot heel|ankle|forefoot] [--toes-flat]] [--quiet]\n"
+          "      Mesh a foot model file (bones, cartilage, fat pad, ligament rods, labelled regions); write\n"
+          "      mesh.vtu, mesh.inp (with --stand: a standing step, N newtons on the talar trochlea) and\n"
+          "      mesh_report.json into DIR.\n"
           "  footfe --help | --version\n"
           "\n"
           "exit codes: 0 converged, 1 bad input, 2 did not converge, 3 internal error\n",
@@ -36,6 +41,7 @@ int main(int argc, char **argv) {
     return FF_EXIT_OK;
   }
   if (!strcmp(argv[1], "solve")) return ff_cli_solve(argc - 1, argv + 1);
+  if (!strcmp(argv[1], "mesh")) return ff_cli_mesh(argc - 1, argv + 1);
   fprintf(stderr, "footfe: unknown command '%s' (try footfe --help)\n", argv[1]);
   return FF_EXIT_INPUT;
 }

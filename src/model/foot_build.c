@@ -1,0 +1,721 @@
+/* From a read model file to a labelled FE model (docs/pipeline.md): bones imported and placed
+ * (scale, transform, optional sagittal positioning), hex-meshed with cartilage and fat pad,
+ * materials from the tissue set, ligament bundles as T3D2 rods between surface nodes of their
+ * regions, and the node / element sets every later stage refers to by name. */
+#include "footfe/foot.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *const ff_bone_aspect_name[FF_NBONE_ASPECT] = {"dorsal", "plantar", "medial", "lateral", "anterior",
+                                                          "posterior"};
+
+void ff_foot_build_opts_default(ff_foot_build_opts *o) {
+  memset(o, 0, sizeof(*o));
+  ff_mesh_opts_default(&o->mesh);
+  o->pivot = FF_PIVOT_HEEL;
+}
+
+void ff_foot_mesh_init(ff_foot_mesh *fm) {
+  memset(fm, 0, sizeof(*fm));
+  ff_hexmesh_init(&fm->hm);
+  ff_model_init(&fm->model);
+}
+
+void ff_foot_mesh_free(ff_foot_mesh *fm) {
+  if (!fm) return;
+  ff_hexmesh_free(&fm->hm);
+  ff_model_free(&fm->model);
+  free(fm->rod_bundle);
+  free(fm->node_region);
+  free(fm->node_label);
+  free(fm->node_aspect);
+  memset(fm, 0, sizeof(*fm));
+}
+
+static void say(const ff_foot_build_opts *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void say(const ff_foot_build_opts *o, const char *fmt, ...) {
+  if (!o->progress) return;
+  char line[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof(line), fmt, ap);
+  va_end(ap);
+  o->progress(o->progress_data, line);
+}
+
+/* ------------------------------------------------------------------------------------------ */
+/* Rigid motions as {A | t} (x' = A x + t, row-major 3x4, as ff_surface_transform takes them)   */
+
+static void xf_identity(double *m) {
+  memset(m, 0, 12 * sizeof(double));
+  m[0] = m[5] = m[10] = 1.0;
+}
+
+/* Rotation by deg about the axis (unit) through point: Rodrigues' formula
+ * R = cos q I + sin q [a]x + (1 - cos q) a a^T, then t = p - R p. */
+static void xf_rotation(const double *point, const double *axis, double deg, double *m) {
+  double q = deg * M_PI / 180.0, c = cos(q), s = sin(q), a[3] = {axis[0], axis[1], axis[2]};
+  double R[9] = {c + (1 - c) * a[0] * a[0],        (1 - c) * a[0] * a[1] - s * a[2], (1 - c) * a[0] * a[2] + s * a[1],
+                 (1 - c) * a[1] * a[0] + s * a[2], c + (1 - c) * a[1] * a[1],        (1 - c) * a[1] * a[2] - s * a[0],
+                 (1 - c) * a[2] * a[0] - s * a[1], (1 - c) * a[2] * a[1] + s * a[0], c + (1 - c) * a[2] * a[2]};
+  for (int i = 0; i < 3; i++) {
+    double rp = 0;
+    for (int j = 0; j < 3; j++) {
+      m[4 * i + j] = R[3 * i + j];
+      rp += R[3 * i + j] * point[j];
+    }
+    m[4 * i + 3] = point[i] - rp;
+  }
+}
+
+/* m = b o a (a applied first). */
+static void xf_compose(const double *b, const double *a, double *m) {
+  double r[12];
+  for (int i = 0; i < 3; i++) {
+    for (int j = 0; j < 3; j++) r[4 * i + j] = b[4 * i] * a[j] + b[4 * i + 1] * a[4 + j] + b[4 * i + 2] * a[8 + j];
+    r[4 * i + 3] = b[4 * i] * a[3] + b[4 * i + 1] * a[7] + b[4 * i + 2] * a[11] + b[4 * i + 3];
+  }
+  memcpy(m, r, sizeof(r));
+}
+
+static void xf_apply(const double *m, const double *p, double *q) {
+  double r[3];
+  for (int i = 0; i < 3; i++) r[i] = m[4 * i] * p[0] + m[4 * i + 1] * p[1] + m[4 * i + 2] * p[2] + m[4 * i + 3];
+  memcpy(q, r, sizeof(r));
+}
+
+int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surface *surf, double *xform,
+                        ff_ctx *ctx) {
+  int err = FF_OK;
+  double *xf = NULL;
+  for (int b = 0; b < f->nbone; b++) ff_surface_init(&surf[b]);
+  FF_CALLOC(ctx, xf, 12 * (size_t)f->nbone);
+  for (int b = 0; b < f->nbone; b++) {
+    const ff_foot_bone *B = &f->bone[b];
+    FF_TRY(ff_surface_import(B->file, B->scale, B->has_transform ? B->transform : NULL, &surf[b], ctx));
+    xf_identity(xf + 12 * b);
+  }
+  if (o->incline_deg != 0.0) {
+    const ff_foot_axis *pv = o->pivot == FF_PIVOT_ANKLE      ? &f->pos.ankle
+                             : o->pivot == FF_PIVOT_FOREFOOT ? &f->pos.forefoot_pivot
+                                                             : &f->pos.heel_pivot;
+    static const char *const pname[] = {"heel_pivot", "ankle", "forefoot_pivot"};
+    FF_CHECK(ctx, pv->set, FF_ERR_INPUT, "%s: positioning needs 'positioning: %s:' in the model file", f->path,
+             pname[o->pivot]);
+    /* Toes first, about their own MTP axes in the unmoved foot, by the opposite angle: the
+     * whole-foot turn then brings them back to their orientation to the ground. */
+    if (o->toes_flat)
+      for (int k = 0; k < f->pos.nmtp; k++) {
+        double r[12];
+        xf_rotation(f->pos.mtp[k].point, f->pos.mtp[k].axis, -o->incline_deg, r);
+        double *m = xf + 12 * f->pos.mtp_toe[k];
+        xf_compose(r, m, m);
+      }
+    double r[12];
+    xf_rotation(pv->point, pv->axis, o->incline_deg, r);
+    for (int b = 0; b < f->nbone; b++) xf_compose(r, xf + 12 * b, xf + 12 * b);
+    for (int b = 0; b < f->nbone; b++) ff_surface_transform(&surf[b], 1.0, xf + 12 * b);
+  }
+  /* Every bone closed and outward, no two overlapping (after positioning: a toe turned into its
+   * metatarsal is caught here). */
+  FF_TRY(ff_surfaces_validate(f->nbone, surf, ctx));
+  for (int b = 0; b < f->nbone; b++) {
+    double bb[6];
+    ff_surface_bbox(&surf[b], bb);
+    FF_CHECK(ctx, bb[2] > f->fat.ground_z, FF_ERR_INPUT,
+             "%s: bone '%s' reaches z = %.2f mm, below the ground z = %g (after positioning by %g deg)", f->path,
+             f->bone[b].name, bb[2], f->fat.ground_z, o->incline_deg);
+  }
+  if (xform) memcpy(xform, xf, 12 * sizeof(double) * (size_t)f->nbone);
+cleanup:
+  free(xf);
+  if (err)
+    for (int b = 0; b < f->nbone; b++) ff_surface_free(&surf[b]);
+  return err;
+}
+
+/* ------------------------------------------------------------------------------------------ */
+/* Sets                                                                                        */
+
+static int add_set(ff_set **sets, int *n, const char *name, int count, const int *items, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_set *t = NULL, *s = realloc(*sets, sizeof(ff_set) * (size_t)(*n + 1));
+  FF_CHECK(ctx, s != NULL, FF_ERR_MEMORY, "out of memory (sets)");
+  *sets = s;
+  t = &s[*n];
+  memset(t, 0, sizeof(*t));
+  FF_TRY(ff_strdup(name, &t->name, ctx));
+  FF_CALLOC(ctx, t->item, count);
+  if (count) memcpy(t->item, items, sizeof(int) * (size_t)count);
+  t->n = count;
+  (*n)++;
+cleanup:
+  if (err && t) {
+    free(t->name);
+    t->name = NULL;
+  }
+  return err;
+}
+
+/* ------------------------------------------------------------------------------------------ */
+/* Region nodes                                                                               */
+
+typedef struct cand {
+  double d;
+  int node;
+} cand;
+
+static int cand_cmp(const void *a, const void *b) {
+  const cand *p = a, *q = b;
+  if (p->d != q->d) return p->d < q->d ? -1 : 1;
+  return p->node - q->node;
+}
+
+static double dist3(const double *a, const double *b) {
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* Surface nodes of each bone, CSR: sn[so[b] .. so[b+1]). */
+typedef struct surf_nodes {
+  int *so, *sn;
+} surf_nodes;
+
+/* The surface nodes of bone within radius of p sorted by distance (then index) into c; *n the
+ * count. If fewer than need lie within radius, the need nearest ones instead (*fallback = 1).
+ * FF_ERR_INPUT if the nearest is farther than radius + 2h (the point is not on that bone). */
+static int region_nodes(const ff_foot_mesh *fm, const surf_nodes *S, const ff_foot *f, const ff_foot_part *pt,
+                        const double *p, int need, cand *c, int *n, int *fallback, const char *what, ff_ctx *ctx) {
+  int err = FF_OK, b = pt->bone, nb = S->so[b + 1] - S->so[b];
+  const double *x = fm->model.x;
+  FF_CHECK(ctx, nb >= need && nb > 0, FF_ERR_INPUT, "%s:%d: %s: bone '%s' has %d surface nodes, %d needed", f->path,
+           pt->line, what, f->bone[b].name, nb, need);
+  for (int i = 0; i < nb; i++) {
+    int v = S->sn[S->so[b] + i];
+    c[i].d = dist3(x + 3 * v, p);
+    c[i].node = v;
+  }
+  qsort(c, (size_t)nb, sizeof(cand), cand_cmp);
+  FF_CHECK(ctx, c[0].d <= pt->radius + 2.0 * fm->hm.h, FF_ERR_INPUT,
+           "%s:%d: %s: the nearest surface node of '%s' is %.2f mm from 'at' (%.2f, %.2f, %.2f), more than radius %g + 2h",
+           f->path, pt->line, what, f->bone[b].name, c[0].d, p[0], p[1], p[2], pt->radius);
+  int k = 0;
+  while (k < nb && c[k].d <= pt->radius) k++;
+  *fallback = k < need;
+  *n = k < need ? need : k;
+cleanup:
+  return err;
+}
+
+/* Farthest-point sampling of m of the n candidates c (sorted by distance from 'at'): the nearest
+ * first, then repeatedly the candidate farthest from those chosen (ties: the earlier one). */
+static void fps(const double *x, const cand *c, int n, int m, int *out, double *mind) {
+  for (int i = 0; i < n; i++) mind[i] = DBL_MAX;
+  int cur = 0;
+  for (int k = 0; k < m; k++) {
+    out[k] = c[cur].node;
+    mind[cur] = -1.0;
+    int best = -1;
+    for (int i = 0; i < n; i++) {
+      if (mind[i] < 0) continue;
+      double d = dist3(x + 3 * c[i].node, x + 3 * c[cur].node);
+      if (d < mind[i]) mind[i] = d;
+      if (best < 0 || mind[i] > mind[best]) best = i;
+    }
+    if (best < 0) break;
+    cur = best;
+  }
+}
+
+/* Split n rods over the parts by weight: one each, the rest by largest remainder. */
+static void split_rods(const ff_foot_region *g, int n, int *cnt) {
+  double W = 0;
+  for (int k = 0; k < g->npart; k++) W += g->part[k].weight, cnt[k] = 1;
+  int rest = n - g->npart, given = 0;
+  double rem[64];
+  for (int k = 0; k < g->npart && k < 64; k++) {
+    double share = rest * g->part[k].weight / W;
+    cnt[k] += (int)floor(share);
+    given += (int)floor(share);
+    rem[k] = share - floor(share);
+  }
+  for (; given < rest; given++) {
+    int best = 0;
+    for (int k = 1; k < g->npart && k < 64; k++)
+      if (rem[k] > rem[best]) best = k;
+    cnt[best]++;
+    rem[best] = -1.0;
+  }
+}
+
+/* n end nodes of a ligament (the parts of region g). */
+static int ligament_end(ff_foot_mesh *fm, const surf_nodes *S, const ff_foot *f, const double *xform,
+                        const ff_foot_region *g, int n, const char *what, int *out, cand *c, double *mind,
+                        ff_ctx *ctx) {
+  int err = FF_OK, cnt[64], done = 0;
+  FF_CHECK(ctx, g->npart <= 64, FF_ERR_INPUT, "%s: %s: more than 64 parts", f->path, what);
+  split_rods(g, n, cnt);
+  for (int k = 0; k < g->npart; k++) {
+    const ff_foot_part *pt = &g->part[k];
+    double p[3];
+    xf_apply(xform + 12 * pt->bone, pt->at, p);
+    int nc, fb;
+    FF_TRY(region_nodes(fm, S, f, pt, p, cnt[k], c, &nc, &fb, what, ctx));
+    fm->nrod_fallback += fb;
+    fps(fm->model.x, c, nc, cnt[k], out + done, mind);
+    done += cnt[k];
+  }
+cleanup:
+  return err;
+}
+
+/* ------------------------------------------------------------------------------------------ */
+/* Aspects: principal long axis (if within 45 deg of x, else x), the vertical made orthogonal
+ * to it (dorsal), and their cross product (medial); a surface node goes to the direction of
+ * the largest |(p - c) . e_k| / s_k, s_k the bone nodes' standard deviation along e_k. */
+
+static void principal_axis(const double C[9], double e[3]) {
+  /* Power iteration on the covariance (largest eigenvalue), started on x. */
+  double v[3] = {1, 0, 0};
+  for (int it = 0; it < 200; it++) {
+    double w[3] = {C[0] * v[0] + C[1] * v[1] + C[2] * v[2], C[3] * v[0] + C[4] * v[1] + C[5] * v[2],
+                   C[6] * v[0] + C[7] * v[1] + C[8] * v[2]};
+    double l = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    if (!(l > 0)) break;
+    for (int i = 0; i < 3; i++) v[i] = w[i] / l;
+  }
+  memcpy(e, v, sizeof(v));
+}
+
+static void bone_frames(const ff_foot_mesh *fm, int nbone, double *cen, double *E, double *sd) {
+  const double *x = fm->model.x;
+  const int *nb = fm->hm.node_bone;
+  int N = fm->model.nnode;
+  for (int b = 0; b < nbone; b++) {
+    double c[3] = {0, 0, 0}, C[9] = {0};
+    int cntn = 0;
+    for (int v = 0; v < N; v++)
+      if (nb[v] == b) {
+        for (int i = 0; i < 3; i++) c[i] += x[3 * v + i];
+        cntn++;
+      }
+    for (int i = 0; i < 3; i++) c[i] /= cntn ? cntn : 1;
+    for (int v = 0; v < N; v++)
+      if (nb[v] == b)
+        for (int i = 0; i < 3; i++)
+          for (int j = 0; j < 3; j++) C[3 * i + j] += (x[3 * v + i] - c[i]) * (x[3 * v + j] - c[j]);
+    double e1[3];
+    principal_axis(C, e1);
+    if (e1[0] < 0) e1[0] = -e1[0], e1[1] = -e1[1], e1[2] = -e1[2];
+    if (e1[0] < cos(M_PI / 4)) e1[0] = 1, e1[1] = 0, e1[2] = 0;
+    double e3[3] = {-e1[2] * e1[0], -e1[2] * e1[1], 1.0 - e1[2] * e1[2]};
+    double l3 = sqrt(e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2]);
+    for (int i = 0; i < 3; i++) e3[i] /= l3;
+    double e2[3] = {e3[1] * e1[2] - e3[2] * e1[1], e3[2] * e1[0] - e3[0] * e1[2], e3[0] * e1[1] - e3[1] * e1[0]};
+    double *Eb = E + 9 * b;
+    memcpy(Eb, e1, sizeof(e1));
+    memcpy(Eb + 3, e2, sizeof(e2));
+    memcpy(Eb + 6, e3, sizeof(e3));
+    memcpy(cen + 3 * b, c, sizeof(c));
+    for (int k = 0; k < 3; k++) {
+      double s = 0;
+      for (int v = 0; v < N; v++)
+        if (nb[v] == b) {
+          double d = 0;
+          for (int i = 0; i < 3; i++) d += (x[3 * v + i] - c[i]) * Eb[3 * k + i];
+          s += d * d;
+        }
+      sd[3 * b + k] = sqrt(s / (cntn ? cntn : 1));
+      if (!(sd[3 * b + k] > 0)) sd[3 * b + k] = 1.0;
+    }
+  }
+}
+
+/* ------------------------------------------------------------------------------------------ */
+/* Dimensions                                                                                 */
+
+static void measure(const ff_foot *f, ff_foot_mesh *fm) {
+  const double *x = fm->model.x;
+  const int *nb = fm->hm.node_bone;
+  int N = fm->model.nnode;
+  ff_foot_dims *d = &fm->dims;
+  double g = f->fat.ground_z;
+  int calc = ff_foot_find_bone(f, "calcaneus"), talus = ff_foot_find_bone(f, "talus"),
+      nav = ff_foot_find_bone(f, "navicular"), hallux = ff_foot_find_bone(f, "toe_1"), mt[5];
+  char name[32];
+  for (int i = 0; i < 5; i++) {
+    snprintf(name, sizeof(name), "metatarsal_%d", i + 1);
+    mt[i] = ff_foot_find_bone(f, name);
+  }
+  double xmin = DBL_MAX, bmax[64], bmin_z[64], bmax_z[64];
+  int nbn = f->nbone < 64 ? f->nbone : 64;
+  for (int b = 0; b < nbn; b++) bmax[b] = -DBL_MAX, bmin_z[b] = DBL_MAX, bmax_z[b] = -DBL_MAX;
+  for (int v = 0; v < N; v++) {
+    if (x[3 * v] < xmin) xmin = x[3 * v];
+    int b = nb[v];
+    if (b >= 0 && b < nbn) {
+      if (x[3 * v] > bmax[b]) bmax[b] = x[3 * v];
+      if (x[3 * v + 2] < bmin_z[b]) bmin_z[b] = x[3 * v + 2];
+      if (x[3 * v + 2] > bmax_z[b]) bmax_z[b] = x[3 * v + 2];
+    }
+  }
+  d->length = hallux >= 0 && hallux < nbn ? bmax[hallux] - xmin : NAN;
+  d->talar_dome = talus >= 0 && talus < nbn ? bmax_z[talus] : NAN;
+  d->navicular_height = nav >= 0 && nav < nbn ? bmin_z[nav] : NAN;
+  d->pad_heel = calc >= 0 && calc < nbn ? bmin_z[calc] - g : NAN;
+  /* Metatarsal heads: the distal 15 mm of each metatarsal. */
+  double h0 = DBL_MAX, h1 = -DBL_MAX;
+  for (int i = 0; i < 5; i++) {
+    d->pad_mth[i] = NAN;
+    if (mt[i] < 0 || mt[i] >= nbn) continue;
+    double zmin = DBL_MAX;
+    for (int v = 0; v < N; v++)
+      if (nb[v] == mt[i] && x[3 * v] >= bmax[mt[i]] - 15.0 && x[3 * v + 2] < zmin) zmin = x[3 * v + 2];
+    d->pad_mth[i] = zmin - g;
+    if (bmax[mt[i]] - 15.0 < h0) h0 = bmax[mt[i]] - 15.0;
+    if (bmax[mt[i]] > h1) h1 = bmax[mt[i]];
+  }
+  double y0 = DBL_MAX, y1 = -DBL_MAX, w0 = DBL_MAX, w1 = -DBL_MAX;
+  for (int v = 0; v < N; v++) {
+    double px = x[3 * v], py = x[3 * v + 1];
+    if (px >= h0 && px <= h1) y0 = fmin(y0, py), y1 = fmax(y1, py);
+    if (px <= xmin + 30.0) w0 = fmin(w0, py), w1 = fmax(w1, py);
+  }
+  d->forefoot_width = h1 > h0 && y1 > y0 ? y1 - y0 : NAN;
+  d->heel_width = w1 - w0;
+}
+
+/* ------------------------------------------------------------------------------------------ */
+
+static int material_from(const ff_tissues *t, const char *name, const char *need_for, ff_model *m, ff_ctx *ctx) {
+  int err = FF_OK, k = ff_tissues_find(t, name);
+  FF_CHECK(ctx, k >= 0, FF_ERR_INPUT, "%s: no material '%s' (needed for %s)", t->path ? t->path : "tissues", name,
+           need_for);
+  ff_material *mm = &m->mat[m->nmat];
+  FF_TRY(ff_tissue_material(&t->item[k], mm, ctx));
+  FF_TRY(ff_strdup(name, &mm->name, ctx));
+  m->nmat++;
+cleanup:
+  return err;
+}
+
+int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opts *o, ff_foot_mesh *fm,
+                  ff_ctx *ctx) {
+  int err = FF_OK;
+  double t0 = ff_wtime(), t1;
+  ff_surface *surf = NULL;
+  double *xform = NULL, *mind = NULL, *cen = NULL, *E = NULL, *sd = NULL;
+  ff_fatpad_part *fat = NULL;
+  const char **names = NULL;
+  surf_nodes S = {NULL, NULL};
+  cand *c = NULL;
+  int *buf = NULL, *ends = NULL, *used = NULL;
+  char sname[256];
+  ff_foot_mesh_init(fm);
+  ff_model *m = &fm->model;
+  const int nb = f->nbone;
+
+  /* 1. Bones. */
+  FF_CALLOC(ctx, surf, nb);
+  FF_CALLOC(ctx, xform, 12 * (size_t)nb);
+  FF_CALLOC(ctx, names, nb);
+  for (int b = 0; b < nb; b++) names[b] = f->bone[b].name;
+  FF_TRY(ff_foot_place_bones(f, o, surf, xform, ctx));
+  int ntri = 0;
+  for (int b = 0; b < nb; b++) ntri += surf[b].ntri;
+  t1 = ff_wtime();
+  fm->time_import = t1 - t0;
+  say(o, "bones read: %d surfaces, %d triangles, checked closed, outward and apart (%.2f s)%s", nb, ntri,
+      fm->time_import, o->incline_deg != 0.0 ? " and positioned" : "");
+
+  /* 2. Mesh. */
+  FF_CALLOC(ctx, fat, f->fat.ncover);
+  for (int k = 0; k < f->fat.ncover; k++) {
+    fat[k].bone = f->fat.cover[k].bone;
+    /* plantar: the whole bone's underside; plantar_head: its distal quarter (docs/mesher.md 3.4) */
+    fat[k].from = f->fat.cover[k].aspect == FF_ASPECT_PLANTAR_HEAD ? 0.75 : 0.0;
+    fat[k].to = 1.0;
+  }
+  ff_mesh_opts mo = o->mesh;
+  mo.z_ground = f->fat.ground_z;
+  mo.fatpad_margin = f->fat.side_margin;
+  if (f->fat.has_x_range) mo.fatpad_xrange[0] = f->fat.x_range[0], mo.fatpad_xrange[1] = f->fat.x_range[1];
+  ff_mesh_input in = {.nbone = nb, .bone = surf, .bone_name = names, .nart = f->nart, .art = f->art,
+                      .nfat = f->fat.ncover, .fat = fat};
+  FF_TRY(ff_hexmesh_build(&in, &mo, &fm->hm, ctx));
+  fm->nbone = nb;
+  const ff_hexmesh_stats *q = &fm->hm.stats;
+  fm->time_mesh = ff_wtime() - t1;
+  say(o, "voxelised: h = %g mm, %d bone hex8 (%.2f s)", fm->hm.h, q->nhex_tissue[FF_TISSUE_BONE], q->time_voxelise);
+  say(o, "cartilage: %d hex8 in %d layers (%.2f s)", q->nhex_tissue[FF_TISSUE_CARTILAGE], f->nart, q->time_cartilage);
+  say(o, "fat pad: %d hex8 (%.2f s)", q->nhex_tissue[FF_TISSUE_FAT_PAD], q->time_fatpad);
+  say(o, "smoothing: %d moves (%d undone), %d bone nodes projected; min scaled Jacobian %.3f, %d inverted (%.2f s)",
+      q->smooth_moved, q->smooth_rejected, q->project_moved, q->min_scaled_jacobian, q->nsj_negative, q->time_smooth);
+  t1 = ff_wtime();
+
+  /* 3. Model: nodes, hexes, materials. */
+  FF_TRY(ff_hexmesh_to_model(&fm->hm, m, ctx));
+  FF_TRY(ff_strdup(f->path, &m->source, ctx));
+  FF_TRY(ff_strdup("footfe foot model", &m->heading, ctx));
+  FF_CALLOC(ctx, m->mat, 5);
+  FF_TRY(material_from(t, "bone", "bone elements", m, ctx));
+  FF_TRY(material_from(t, "cartilage", "cartilage elements", m, ctx));
+  FF_TRY(material_from(t, "fat_pad", "the fat pad", m, ctx));
+  int mat_lig = -1, mat_pf = -1;
+  for (int i = 0; i < f->nlig; i++) {
+    if (f->lig[i].law == FF_LAW_LIGAMENT && mat_lig < 0) {
+      mat_lig = m->nmat;
+      FF_TRY(material_from(t, "ligament", f->lig[i].name, m, ctx));
+    }
+    if (f->lig[i].law == FF_LAW_PLANTAR_FASCIA && mat_pf < 0) {
+      mat_pf = m->nmat;
+      FF_TRY(material_from(t, "plantar_fascia", f->lig[i].name, m, ctx));
+    }
+  }
+  for (int k = 0; k < 3; k++) FF_CHECK(ctx, m->mat[k].solid, FF_ERR_INPUT, "%s: material '%s' needs a solid law", t->path, m->mat[k].name);
+  if (mat_lig >= 0) FF_CHECK(ctx, m->mat[mat_lig].rod, FF_ERR_INPUT, "%s: material 'ligament' needs a rod law", t->path);
+  if (mat_pf >= 0) FF_CHECK(ctx, m->mat[mat_pf].rod, FF_ERR_INPUT, "%s: material 'plantar_fascia' needs a rod law", t->path);
+  for (int e = 0; e < m->nhex; e++) m->hex_mat[e] = fm->hm.tissue[e]; /* bone 0, cartilage 1, fat pad 2 */
+
+  /* Element sets: per bone, per tissue, per articulation. */
+  int nmax = m->nhex + ff_foot_nrods(f) + 1;
+  FF_CALLOC(ctx, buf, nmax > m->nnode ? nmax : m->nnode);
+  for (int b = 0; b < nb; b++) {
+    int n = 0;
+    for (int e = 0; e < m->nhex; e++)
+      if (fm->hm.tissue[e] == FF_TISSUE_BONE && fm->hm.owner[e] == b) buf[n++] = e;
+    snprintf(sname, sizeof(sname), "BONE_%s", f->bone[b].name);
+    FF_TRY(add_set(&m->elset, &m->nelset, sname, n, buf, ctx));
+  }
+  static const char *const tname[FF_NTISSUE] = {"BONE", "CARTILAGE", "FAT_PAD"};
+  for (int k = 0; k < FF_NTISSUE; k++) {
+    int n = 0;
+    for (int e = 0; e < m->nhex; e++)
+      if (fm->hm.tissue[e] == k) buf[n++] = e;
+    FF_TRY(add_set(&m->elset, &m->nelset, tname[k], n, buf, ctx));
+  }
+  for (int a = 0; a < f->nart; a++) {
+    int n = 0;
+    for (int e = 0; e < m->nhex; e++)
+      if (fm->hm.tissue[e] == FF_TISSUE_CARTILAGE && fm->hm.owner[e] == a) buf[n++] = e;
+    snprintf(sname, sizeof(sname), "CART_%s_%s", f->bone[f->art[2 * a]].name, f->bone[f->art[2 * a + 1]].name);
+    FF_TRY(add_set(&m->elset, &m->nelset, sname, n, buf, ctx));
+  }
+
+  /* 4. Surface nodes per bone (CSR). */
+  FF_CALLOC(ctx, S.so, nb + 1);
+  for (int v = 0; v < m->nnode; v++)
+    if (fm->hm.node_bone[v] >= 0 && (fm->hm.node_flags[v] & FF_NODE_BONE_SURFACE)) S.so[fm->hm.node_bone[v] + 1]++;
+  for (int b = 0; b < nb; b++) S.so[b + 1] += S.so[b];
+  FF_CALLOC(ctx, S.sn, S.so[nb]);
+  {
+    int *fill = buf;
+    for (int b = 0; b < nb; b++) fill[b] = S.so[b];
+    for (int v = 0; v < m->nnode; v++)
+      if (fm->hm.node_bone[v] >= 0 && (fm->hm.node_flags[v] & FF_NODE_BONE_SURFACE)) S.sn[fill[fm->hm.node_bone[v]]++] = v;
+  }
+  FF_CALLOC(ctx, c, S.so[nb] + 1);
+  FF_CALLOC(ctx, mind, S.so[nb] + 1);
+  FF_CALLOC(ctx, fm->node_label, m->nnode);
+  FF_CALLOC(ctx, fm->node_region, m->nnode);
+  FF_CALLOC(ctx, fm->node_aspect, m->nnode);
+  for (int v = 0; v < m->nnode; v++) fm->node_region[v] = -1, fm->node_aspect[v] = -1;
+
+  /* 5. Ligament rods. */
+  int nrod = ff_foot_nrods(f);
+  FF_CALLOC(ctx, m->rod, 2 * (size_t)nrod);
+  FF_CALLOC(ctx, m->rod_id, nrod);
+  FF_CALLOC(ctx, m->rod_mat, nrod);
+  FF_CALLOC(ctx, m->rod_area, nrod);
+  FF_CALLOC(ctx, m->rod_share, nrod);
+  FF_CALLOC(ctx, fm->rod_bundle, nrod);
+  int maxrods = 1;
+  for (int i = 0; i < f->nlig; i++)
+    if (f->lig[i].rods > maxrods) maxrods = f->lig[i].rods;
+  FF_CALLOC(ctx, ends, 2 * maxrods);
+  FF_CALLOC(ctx, used, maxrods);
+  for (int i = 0; i < f->nlig; i++) {
+    const ff_foot_ligament *L = &f->lig[i];
+    int n = L->rods, *o_end = ends, *i_end = ends + maxrods;
+    char what[200];
+    snprintf(what, sizeof(what), "ligament '%s' (from)", L->name);
+    FF_TRY(ligament_end(fm, &S, f, xform, &L->from, n, what, o_end, c, mind, ctx));
+    snprintf(what, sizeof(what), "ligament '%s' (to)", L->name);
+    FF_TRY(ligament_end(fm, &S, f, xform, &L->to, n, what, i_end, c, mind, ctx));
+    /* Pair by relative position about each end's centroid, greedily in origin order: the rods of
+     * a bundle then run side by side instead of crossing. */
+    double co[3] = {0, 0, 0}, ci[3] = {0, 0, 0};
+    for (int k = 0; k < n; k++)
+      for (int j = 0; j < 3; j++) co[j] += m->x[3 * o_end[k] + j] / n, ci[j] += m->x[3 * i_end[k] + j] / n;
+    for (int k = 0; k < n; k++) used[k] = 0;
+    int first = m->nrod;
+    for (int k = 0; k < n; k++) {
+      int best = -1;
+      double bd = DBL_MAX;
+      for (int j = 0; j < n; j++) {
+        if (used[j]) continue;
+        double d = 0;
+        for (int a = 0; a < 3; a++) {
+          double r = (m->x[3 * o_end[k] + a] - co[a]) - (m->x[3 * i_end[j] + a] - ci[a]);
+          d += r * r;
+        }
+        if (d < bd) bd = d, best = j;
+      }
+      used[best] = 1;
+      int r = m->nrod++;
+      m->rod[2 * r] = o_end[k];
+      m->rod[2 * r + 1] = i_end[best];
+      FF_CHECK(ctx, o_end[k] != i_end[best] && dist3(m->x + 3 * o_end[k], m->x + 3 * i_end[best]) > 1e-6,
+               FF_ERR_INPUT, "%s: ligament '%s': a rod of zero length (its two ends share a node)", f->path, L->name);
+      m->rod_id[r] = m->nhex + r + 1;
+      m->rod_mat[r] = L->law == FF_LAW_PLANTAR_FASCIA ? mat_pf : mat_lig;
+      m->rod_area[r] = 1.0; /* nominal: the laws are bundle force-elongation curves (no area) */
+      m->rod_share[r] = 1.0 / n;
+      fm->rod_bundle[r] = i;
+      fm->node_label[o_end[k]] |= FF_LABEL_LIGAMENT;
+      fm->node_label[i_end[best]] |= FF_LABEL_LIGAMENT;
+    }
+    int k = 0;
+    for (int r = first; r < m->nrod; r++) buf[k++] = m->nhex + r;
+    snprintf(sname, sizeof(sname), "LIG_%s", L->name);
+    FF_TRY(add_set(&m->elset, &m->nelset, sname, k, buf, ctx));
+  }
+  {
+    int k = 0, kf = 0;
+    for (int r = 0; r < m->nrod; r++) buf[k++] = m->nhex + r;
+    FF_TRY(add_set(&m->elset, &m->nelset, "LIGAMENTS", k, buf, ctx));
+    for (int r = 0; r < m->nrod; r++)
+      if (f->lig[fm->rod_bundle[r]].fascia) buf[kf++] = m->nhex + r;
+    FF_TRY(add_set(&m->elset, &m->nelset, "FASCIA", kf, buf, ctx));
+  }
+  say(o, "rods: %d in %d ligament bundles%s", m->nrod, f->nlig,
+      fm->nrod_fallback ? " (some ends took the nearest nodes beyond their radius)" : "");
+
+  /* 6. Node sets. Plantar skin: fat-pad nodes kept on the ground plane. */
+  int nskin = 0;
+  for (int v = 0; v < m->nnode; v++)
+    if (fm->hm.node_flags[v] & FF_NODE_GROUND) buf[nskin++] = v, fm->node_label[v] |= FF_LABEL_PLANTAR_SKIN;
+  FF_TRY(add_set(&m->nset, &m->nnset, "PLANTAR_SKIN", nskin, buf, ctx));
+  /* Load regions: the surface nodes of the part's bone within radius of 'at' (the nearest node
+   * if none lies within radius), REG_<name> for the union and REG_<name>_<k> per part. */
+  for (int g = 0; g < f->nregion; g++) {
+    const ff_foot_region *R = &f->region[g];
+    int n = 0;
+    for (int k = 0; k < R->npart; k++) {
+      const ff_foot_part *pt = &R->part[k];
+      double p[3];
+      xf_apply(xform + 12 * pt->bone, pt->at, p);
+      int nc, fb;
+      char what[200];
+      snprintf(what, sizeof(what), "region '%s'", R->name);
+      FF_TRY(region_nodes(fm, &S, f, pt, p, 1, c, &nc, &fb, what, ctx));
+      int *part = buf + m->nnode / 2; /* scratch: region sets are far smaller than half the nodes */
+      FF_CHECK(ctx, n + nc < m->nnode / 2, FF_ERR_INPUT, "%s: region '%s' covers too much of the mesh", f->path, R->name);
+      for (int j = 0; j < nc; j++) {
+        part[j] = c[j].node;
+        int dup = 0;
+        for (int l = 0; l < n && !dup; l++) dup = buf[l] == c[j].node;
+        if (!dup) buf[n++] = c[j].node;
+        if (fm->node_region[c[j].node] < 0) fm->node_region[c[j].node] = g;
+        fm->node_label[c[j].node] |= FF_LABEL_LOAD_REGION;
+      }
+      if (R->npart > 1) {
+        snprintf(sname, sizeof(sname), "REG_%s_%d", R->name, k + 1);
+        FF_TRY(add_set(&m->nset, &m->nnset, sname, nc, part, ctx));
+      }
+    }
+    snprintf(sname, sizeof(sname), "REG_%s", R->name);
+    FF_TRY(add_set(&m->nset, &m->nnset, sname, n, buf, ctx));
+  }
+  /* Plantar footprint regions: plantar skin nodes whose (x, y) lie in the box. */
+  for (int p = 0; p < f->nplantar; p++) {
+    const ff_foot_box *B = &f->plantar[p];
+    int n = 0;
+    for (int v = 0; v < m->nnode; v++) {
+      if (!(fm->hm.node_flags[v] & FF_NODE_GROUND)) continue;
+      double px = m->x[3 * v], py = m->x[3 * v + 1];
+      if (px >= B->x[0] && px <= B->x[1] && py >= B->y[0] && py <= B->y[1])
+        buf[n++] = v, fm->node_label[v] |= FF_LABEL_PLANTAR_REGION;
+    }
+    snprintf(sname, sizeof(sname), "PLANTAR_%s", B->name);
+    FF_TRY(add_set(&m->nset, &m->nnset, sname, n, buf, ctx));
+  }
+  /* Bone aspects. */
+  FF_CALLOC(ctx, cen, 3 * (size_t)nb);
+  FF_CALLOC(ctx, E, 9 * (size_t)nb);
+  FF_CALLOC(ctx, sd, 3 * (size_t)nb);
+  bone_frames(fm, nb, cen, E, sd);
+  for (int b = 0; b < nb; b++) {
+    for (int i = S.so[b]; i < S.so[b + 1]; i++) {
+      int v = S.sn[i], best = 0;
+      double bq = 0, qk[3];
+      for (int k = 0; k < 3; k++) {
+        double d = 0;
+        for (int j = 0; j < 3; j++) d += (m->x[3 * v + j] - cen[3 * b + j]) * E[9 * b + 3 * k + j];
+        qk[k] = d / sd[3 * b + k];
+        if (fabs(qk[k]) > bq) bq = fabs(qk[k]), best = k;
+      }
+      /* k = 0 long axis (anterior +), 1 medial (+), 2 dorsal (+) */
+      static const int pos_a[3] = {FF_BONE_ASPECT_ANTERIOR, FF_BONE_ASPECT_MEDIAL, FF_BONE_ASPECT_DORSAL};
+      static const int neg_a[3] = {FF_BONE_ASPECT_POSTERIOR, FF_BONE_ASPECT_LATERAL, FF_BONE_ASPECT_PLANTAR};
+      fm->node_aspect[v] = qk[best] >= 0 ? pos_a[best] : neg_a[best];
+    }
+    for (int a = 0; a < FF_NBONE_ASPECT; a++) {
+      int n = 0;
+      for (int i = S.so[b]; i < S.so[b + 1]; i++)
+        if (fm->node_aspect[S.sn[i]] == a) buf[n++] = S.sn[i];
+      snprintf(sname, sizeof(sname), "ASPECT_%s_%s", f->bone[b].name, ff_bone_aspect_name[a]);
+      FF_TRY(add_set(&m->nset, &m->nnset, sname, n, buf, ctx));
+    }
+  }
+
+  /* 7. Standing: plantar skin fixed, the load down over the talar trochlea (AJL) nodes. */
+  if (o->stand_load > 0) {
+    int ajl = ff_model_find_nset(m, "REG_AJL");
+    FF_CHECK(ctx, ajl >= 0, FF_ERR_INPUT, "%s: standing needs the region 'AJL' (talar trochlea)", f->path);
+    FF_CHECK(ctx, nskin > 0, FF_ERR_INPUT, "%s: standing needs a fat pad on the ground (no plantar skin nodes)", f->path);
+    FF_CALLOC(ctx, m->step, 1);
+    ff_step *s = &m->step[0];
+    m->nstep = 1;
+    FF_TRY(ff_strdup("stand", &s->name, ctx));
+    s->nlgeom = 1;
+    s->dt0 = 0.1;
+    s->period = 1.0;
+    s->dtmin = 1e-4;
+    s->dtmax = 0.25;
+    s->max_inc = 100;
+    s->max_iter = 25;
+    FF_CALLOC(ctx, s->bc, 3 * (size_t)nskin);
+    for (int k = 0; k < nskin; k++)
+      for (int d = 0; d < 3; d++) s->bc[s->nbc++] = (ff_dof_value){m->nset[0].item[k], d, 0.0};
+    const ff_set *A = &m->nset[ajl];
+    FF_CALLOC(ctx, s->load, A->n);
+    for (int k = 0; k < A->n; k++) s->load[s->nload++] = (ff_dof_value){A->item[k], 2, -o->stand_load / A->n};
+  }
+  measure(f, fm);
+  fm->time_label = ff_wtime() - t1;
+  fm->time_total = ff_wtime() - t0;
+  say(o, "labelled: %d element sets, %d node sets (%.2f s)", m->nelset, m->nnset, fm->time_label);
+cleanup:
+  if (surf)
+    for (int b = 0; b < nb; b++) ff_surface_free(&surf[b]);
+  free(surf);
+  free(xform);
+  free(names);
+  free(fat);
+  free(S.so);
+  free(S.sn);
+  free(c);
+  free(mind);
+  free(buf);
+  free(ends);
+  free(used);
+  free(cen);
+  free(E);
+  free(sd);
+  if (err) ff_foot_mesh_free(fm);
+  return err;
+}
