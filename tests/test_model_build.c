@@ -11,7 +11,8 @@
  *    bone with dorsal above plantar, medial beside lateral, anterior ahead of posterior (means);
  *  - the standing step: every plantar-skin dof fixed, loads summing to -600 N in z (1e-12 rel);
  *  - measured dimensions within the ranges of docs/foot_model.md (+ the meshed soft tissue);
- *  - the deck written and read back with the same counts and sets;
+ *  - the deck written and read back with the same counts and sets; ccx (if on PATH) reads the
+ *    model data of the deck without an error;
  *  - positioning: -10 deg (toes up) about the heel pivot with toes flat turns the calcaneus rigidly and
  *    only translates toe_1 (its MTP axis is parallel to the pivot's), 1e-9 mm;
  *  - a region whose point is on another bone is FF_ERR_INPUT naming the region. */
@@ -256,6 +257,35 @@ static void check_deck(const ff_model *m) {
   }
   ff_model_free(&back);
   remove(path);
+  /* CalculiX reads the model data (its own keywords; the footfe extensions only warn) and, with
+   * no step, stops cleanly. (The fat-pad and ligament laws exist in footfe only, so ccx cannot
+   * run the standing step itself.) */
+  if (system("command -v ccx > /dev/null 2>&1") != 0) return;
+  char dir[] = "/tmp/footfe_model_build_XXXXXX";
+  if (!mkdtemp(dir)) return;
+  ff_model nostep = *m;
+  nostep.nstep = 0;
+  snprintf(path, sizeof(path), "%s/job.inp", dir);
+  err = ff_inp_write(path, &nostep, &ctx);
+  CHECK(err == FF_OK, "ff_inp_write (no step): %s", ctx.err_msg);
+  char cmd[512], logp[300];
+  snprintf(cmd, sizeof(cmd), "cd %s && OMP_NUM_THREADS=1 CCX_NPROC_STIFFNESS=1 ccx -i job > ccx.log 2>&1", dir);
+  int rc = system(cmd);
+  snprintf(logp, sizeof(logp), "%s/ccx.log", dir);
+  FILE *fp = fopen(logp, "r");
+  int finished = 0, errors = 0;
+  char line[512];
+  while (fp && fgets(line, sizeof(line), fp)) {
+    if (strstr(line, "Job finished")) finished = 1;
+    if (strstr(line, "*ERROR")) errors++;
+  }
+  if (fp) fclose(fp);
+  CHECK(rc == 0 && finished && errors == 0, "ccx on the model data: status %d, finished %d, %d errors (see %s)", rc,
+        finished, errors, logp);
+  if (rc == 0 && finished && errors == 0) {
+    snprintf(cmd, sizeof(cmd), "rm -rf %s", dir);
+    if (system(cmd) != 0) fprintf(stderr, "test_model_build: could not remove %s\n", dir);
+  }
 }
 
 static void check_positioning(const ff_foot *f) {
