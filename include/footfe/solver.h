@@ -47,6 +47,8 @@ typedef struct ff_solver_options {
   double grow;          /* increment growth after an easy increment (default 1.5) */
   int easy_iter;        /* an increment needing at most this many iterations is easy (default 5) */
   double cutback;       /* increment factor on failure (default 0.25) */
+  int extrapolate;      /* 1: start each increment after a step's first from the linear extrapolation of the
+                           last one, when that is closer to equilibrium than the tangent predictor (default) */
   int nthreads;         /* assembly threads (<= 0: runtime default) */
   /* Called after every Newton iteration (may be NULL). */
   void (*progress)(void *data, const ff_progress *p);
@@ -83,6 +85,7 @@ typedef struct ff_solve_stats {
   int nthreads;
   int used_ldl;            /* an LDL' fallback was used at least once */
   int nldl;                /* iterations that used the LDL' factorisation */
+  int nextrapolated;       /* increments started from the extrapolated state */
   int overstretched_rods;  /* rods past the law's validity at the last converged state */
 } ff_solve_stats;
 

@@ -112,6 +112,7 @@ static int write_summary(const char *path, const ff_model *m, const ff_solve_sta
   cJSON_AddStringToObject(root, "ordering", st->ordering ? st->ordering : "");
   cJSON_AddBoolToObject(root, "ldlt_fallback_used", st->used_ldl);
   cJSON_AddNumberToObject(root, "ldlt_factorisations", st->nldl);
+  cJSON_AddNumberToObject(root, "extrapolated_increments", st->nextrapolated);
   cJSON_AddNumberToObject(root, "overstretched_rods", st->overstretched_rods);
   cJSON_AddNumberToObject(root, "threads", st->nthreads);
   cJSON_AddNumberToObject(root, "peak_memory_bytes", (double)ff_peak_rss());

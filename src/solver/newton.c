@@ -42,6 +42,7 @@ void ff_solver_options_default(ff_solver_options *o) {
   o->grow = 1.5;
   o->easy_iter = 5;
   o->cutback = 0.25;
+  o->extrapolate = 1;
 }
 
 void ff_solve_stats_free(ff_solve_stats *s) {
@@ -64,6 +65,7 @@ typedef struct solver_state {
   ff_linsol ls;
   int n;
   double *u, *u_n, *fint, *fext, *R, *du, *du_presc, *utrial;
+  double *u_prev, *extrap; /* state before the last converged increment; extrapolated change */
   unsigned char *fixed;
   double *ubar0, *ubar1; /* prescribed values at start and end of the step (fixed dofs) */
   double *f0, *f1;       /* loads at start and end of the step */
@@ -141,8 +143,12 @@ static const char *node_label(const ff_model *m, int node, char *buf, size_t len
 }
 
 /* One increment from the converged state s->u to load factor lam1 (and lam0 at its start). */
+/* extrap (may be NULL): the predicted change of the free dofs over this increment (the last
+ * increment's change scaled to this increment's length). When given, the iteration starts from
+ * u + extrap with the prescribed dofs at their new values; if that state cannot be evaluated, or
+ * is further from equilibrium than the tangent predictor, the tangent predictor is used. */
 static attempt_result newton_increment(solver_state *s, int step, int incr, double lam1, int nlgeom, int max_iter,
-                                       int *iters, int *err) {
+                                       const double *extrap, int *iters, int *err) {
   const ff_solver_options *o = s->opt;
   const int n = s->n;
   double energy, fref;
@@ -155,9 +161,30 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
   }
   int rc = assemble(s, s->u, nlgeom, 1, s->du_presc, NULL, &energy);
   if (rc != FF_OK) return ATT_INVERTED;
-  for (int d = 0; d < n; d++)
-    if (s->fixed[d]) s->u[d] += s->du_presc[d];
   double rnorm = residual(s, &fref);
+  if (extrap) {
+    /* Compare with the extrapolated start; keep whichever is closer to equilibrium. */
+    for (int d = 0; d < n; d++) s->utrial[d] = s->u[d] + (s->fixed[d] ? s->du_presc[d] : extrap[d]);
+    double r_tangent = rnorm;
+    memcpy(s->du, s->fint, sizeof(double) * (size_t)n); /* keep the predictor's force */
+    rc = assemble(s, s->utrial, nlgeom, 1, NULL, NULL, &energy);
+    double r_extrap = rc == FF_OK ? residual(s, &fref) : INFINITY;
+    if (rc == FF_OK && r_extrap < r_tangent) {
+      memcpy(s->u, s->utrial, sizeof(double) * (size_t)n);
+      rnorm = r_extrap;
+      s->st->nextrapolated++;
+    } else {
+      /* Back to the tangent predictor: its force and tangent (the tangent at u). */
+      rc = assemble(s, s->u, nlgeom, 1, s->du_presc, NULL, &energy);
+      if (rc != FF_OK) return ATT_INVERTED;
+      rnorm = residual(s, &fref);
+      for (int d = 0; d < n; d++)
+        if (s->fixed[d]) s->u[d] += s->du_presc[d];
+    }
+  } else {
+    for (int d = 0; d < n; d++)
+      if (s->fixed[d]) s->u[d] += s->du_presc[d];
+  }
   double e_first = 0;
 
   for (int it = 1; it <= max_iter; it++) {
@@ -375,6 +402,8 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   FF_CALLOC(ctx, s.du, s.n);
   FF_CALLOC(ctx, s.du_presc, s.n);
   FF_CALLOC(ctx, s.utrial, s.n);
+  FF_CALLOC(ctx, s.u_prev, s.n);
+  FF_CALLOC(ctx, s.extrap, s.n);
   FF_CALLOC(ctx, s.fixed, s.n);
   FF_CALLOC(ctx, s.ubar0, s.n);
   FF_CALLOC(ctx, s.ubar1, s.n);
@@ -453,6 +482,7 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
     int max_inc = sp->max_inc > 0 ? sp->max_inc : 100;
     double tcur = 0;
     int ninc = 0, cut_here = 0;
+    double dt_prev = 0;
     while (tcur < period * (1 - 1e-12)) {
       if (ninc >= max_inc) {
         st->reason = FF_REASON_INCREMENT_LIMIT;
@@ -462,13 +492,20 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
       if (dt > period - tcur) dt = period - tcur;
       double lam1 = (tcur + dt) / period;
       memcpy(s.u_n, s.u, sizeof(double) * (size_t)s.n);
+      /* Linear extrapolation of the last increment of this step (Abaqus' default). */
+      int use_extrap = nlgeom && opt_in->extrapolate && ninc > 0 && dt_prev > 0;
+      if (use_extrap)
+        for (int d = 0; d < s.n; d++) s.extrap[d] = (dt / dt_prev) * (s.u[d] - s.u_prev[d]);
       int iters, aerr;
-      attempt_result ar = newton_increment(&s, step, ninc + 1, lam1, nlgeom, max_iter, &iters, &aerr);
+      attempt_result ar = newton_increment(&s, step, ninc + 1, lam1, nlgeom, max_iter, use_extrap ? s.extrap : NULL,
+                                           &iters, &aerr);
       if (aerr && aerr != FF_ERR_NUMERIC) {
         err = aerr;
         goto cleanup;
       }
       if (ar == ATT_OK) {
+        memcpy(s.u_prev, s.u_n, sizeof(double) * (size_t)s.n);
+        dt_prev = dt;
         tcur += dt;
         ninc++;
         if (st->nincrements >= cap_inc) {
@@ -552,6 +589,8 @@ cleanup:
   free(s.du);
   free(s.du_presc);
   free(s.utrial);
+  free(s.u_prev);
+  free(s.extrap);
   free(s.fixed);
   free(s.ubar0);
   free(s.ubar1);
