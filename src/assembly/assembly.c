@@ -264,9 +264,23 @@ int ff_system_assemble(ff_system *S, const ff_model *m, const ff_assembly_args *
     return FF_ERR_NUMERIC;
   }
   *bad_elem = -1;
-  if (args->want_K)
+  if (args->want_K) {
+    double dfix = args->diag_fixed;
+    if (!(dfix > 0)) { /* the mean positive diagonal of the free dofs */
+      double sum = 0;
+      long cnt = 0;
+      for (int d = 0; d < S->n; d++) {
+        double v = S->val[S->colptr[d + 1] - 1];
+        if (!args->fixed[d] && v > 0) {
+          sum += v;
+          cnt++;
+        }
+      }
+      dfix = cnt ? sum / (double)cnt : 1.0;
+    }
     for (int d = 0; d < S->n; d++)
-      if (args->fixed[d]) S->val[S->colptr[d + 1] - 1] = args->diag_fixed;
+      if (args->fixed[d]) S->val[S->colptr[d + 1] - 1] = dfix;
+  }
   double sum = 0;
   for (int e = 0; e < ne; e++) sum += S->elem_energy[e];
   *energy = sum;

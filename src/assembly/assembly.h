@@ -36,7 +36,7 @@ typedef struct ff_assembly_args {
   int nlgeom;
   int want_K;               /* assemble the tangent into S->val (fixed dofs get identity rows) */
   const unsigned char *fixed; /* 3*nnode: 1 where the dof is prescribed */
-  double diag_fixed;        /* diagonal value for fixed dofs */
+  double diag_fixed;        /* diagonal value for fixed dofs; <= 0: the mean diagonal of the free dofs */
   const double *du_presc;   /* optional 3*nnode: prescribed-dof increment; adds K * du_presc to fint */
   double *fint;             /* out: 3*nnode internal force (N) */
   ff_result *post;          /* optional: element stresses, strains, rod forces written here */

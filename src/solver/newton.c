@@ -232,7 +232,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     int ok = 0, tries = 0, have_K = 0;
     for (;;) {
       for (int d = 0; d < n; d++) s->utrial[d] = s->u[d] + eta * s->du[d];
-      have_K = tries == 0;
+      have_K = tries == 0 && nlgeom; /* a linear step's tangent does not change */
       rc = assemble(s, s->utrial, nlgeom, have_K, NULL, NULL, &energy);
       if (rc != FF_OK) {
         if (++tries > 8) break;
@@ -254,7 +254,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       eta = next;
       tries++;
     }
-    if (ok && !have_K) {
+    if (ok && !have_K && nlgeom) {
       rc = assemble(s, s->utrial, nlgeom, 1, NULL, NULL, &energy);
       if (rc != FF_OK) ok = 0;
     }
@@ -427,9 +427,9 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   for (int e = 0; e < 8 * m->nhex; e++) orphan[m->hex[e]] = 0;
   for (int e = 0; e < 2 * m->nrod; e++) orphan[m->rod[e]] = 0;
 
-  /* Scale of the identity rows of fixed dofs: the mean tangent diagonal at the reference state
-   * keeps the matrix well conditioned. Estimated from a reference assembly below. */
-  s.diag_fixed = 1.0;
+  /* Fixed dofs get identity rows scaled by the mean diagonal of the free dofs (diag_fixed <= 0
+   * asks the assembly to compute it), which keeps the matrix well conditioned. */
+  s.diag_fixed = 0.0;
 
   st->reason = FF_REASON_CONVERGED;
   for (int step = 0; step < m->nstep && st->reason == FF_REASON_CONVERGED; step++) {
@@ -449,27 +449,6 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
     for (int q = 0; q < sp->nload; q++) s.f1[3 * sp->load[q].node + sp->load[q].dof] += sp->load[q].value;
     FF_TRY(check_rigid_modes(&s, ctx));
 
-    /* Identity-row scale from the diagonal of the tangent at the current state. */
-    {
-      double energy, sum = 0;
-      int cnt = 0;
-      unsigned char *save = s.fixed;
-      unsigned char *none = NULL;
-      FF_CALLOC(ctx, none, s.n);
-      s.fixed = none;
-      int rc = assemble(&s, s.u, nlgeom, 1, NULL, NULL, &energy);
-      s.fixed = save;
-      if (rc == FF_OK)
-        for (int d = 0; d < s.n; d++) {
-          double v = s.S.val[s.S.colptr[d + 1] - 1];
-          if (v > 0) {
-            sum += v;
-            cnt++;
-          }
-        }
-      free(none);
-      s.diag_fixed = cnt ? sum / cnt : 1.0;
-    }
     st->nfree = 0;
     for (int d = 0; d < s.n; d++) st->nfree += !s.fixed[d];
 
