@@ -7,6 +7,7 @@
 #include "footfe/element.h"
 #include "footfe/io.h"
 #include "footfe/material.h"
+#include "footfe/mesh.h"
 #include "footfe/model.h"
 #include "footfe/result.h"
 #include "footfe/solver.h"
