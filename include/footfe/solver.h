@@ -39,9 +39,9 @@ typedef struct ff_progress {
 } ff_progress;
 
 typedef struct ff_solver_options {
-  double tol_force;     /* relative residual: ||R_free||_2 <= tol_force * F_ref (default 1e-6) */
+  double tol_force;     /* relative residual: ||R_free||_2 <= tol_force * F_ref (default 1e-4: 50 times stricter than the 5e-3 of Abaqus and CalculiX) */
   double atol_force;    /* absolute residual in N (default 1e-9) */
-  double tol_energy;    /* relative energy: |du . R| <= tol_energy * |du_0 . R_0| (default 1e-12) */
+  double tol_energy;    /* relative energy: |du . R| <= tol_energy * |du_0 . R_0| (default 1e-6; FEBio uses 1e-2) */
   int line_search;      /* 1: line search on (default); 0: full Newton steps */
   double ls_tol;        /* line search when |du . R(u + du)| > ls_tol |du . R(u)| (default 0.9) */
   double grow;          /* increment growth after an easy increment (default 1.5) */

@@ -34,9 +34,9 @@ const char *ff_reason_name(ff_reason r) {
 
 void ff_solver_options_default(ff_solver_options *o) {
   memset(o, 0, sizeof(*o));
-  o->tol_force = 1e-6;
+  o->tol_force = 1e-4;
   o->atol_force = 1e-9;
-  o->tol_energy = 1e-10;
+  o->tol_energy = 1e-6;
   o->line_search = 1;
   o->ls_tol = 0.9;
   o->grow = 1.5;
