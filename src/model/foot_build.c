@@ -682,11 +682,13 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
     m->nstep = 1;
     FF_TRY(ff_strdup("stand", &s->name, ctx));
     s->nlgeom = 1;
-    s->dt0 = 0.1;
+    /* Small first increments: the fat pad's tangent at rest (a b = 0.06 MPa) is 5-30 times softer
+     * than at standing strains, so a large first step overshoots far into the exponential. */
+    s->dt0 = 0.02;
     s->period = 1.0;
-    s->dtmin = 1e-4;
-    s->dtmax = 0.25;
-    s->max_inc = 100;
+    s->dtmin = 1e-5;
+    s->dtmax = 0.1;
+    s->max_inc = 200;
     s->max_iter = 25;
     FF_CALLOC(ctx, s->bc, 3 * (size_t)nskin);
     for (int k = 0; k < nskin; k++)
