@@ -55,7 +55,7 @@ static int reads_back(const char *s, double x) {
  * exactly. Candidates: %g, %e and plain decimal notation, each with a compact exponent; the
  * forms without the leading zero of "0.x" only when nothing else fits a field. */
 static int best_at(double x, int p, char *out) {
-  char c[8][64];
+  char c[8][400]; /* %.*g of a double with p <= 17 needs far less; sized for the compiler's bound */
   int nc = 0;
   /* Plain decimals first: on a tie in length "200" reads better than "2e2". */
   double ax = fabs(x);
