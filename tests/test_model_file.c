@@ -143,7 +143,7 @@ static void check_bad(const char *dir) {
     }
     fclose(fp);
     line[strcspn(line, "\r\n")] = '\0';
-    char want[2300];
+    char want[2800];
     snprintf(want, sizeof(want), "%s:%s", path, line + 10);
     ff_ctx ctx;
     ff_ctx_init(&ctx);

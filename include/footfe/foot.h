@@ -158,6 +158,8 @@ typedef struct ff_foot_build_opts {
   int pivot;                 /* FF_PIVOT_* */
   int toes_flat;             /* 1: each toe is turned by -incline_deg about its MTP axis first, so
                                 the toes keep their orientation to the ground */
+  int tolerate_self_crossing; /* 1: a bone surface crossing itself is a warning, not an error (the
+                                other checks stay); default 0 (ff_surfaces_validate) */
   double stand_load;         /* > 0: add a static NLGEOM step, plantar skin fixed, this many N
                                 downwards over the AJL (talar trochlea) region nodes */
   /* Called after each stage with a short line (may be NULL); the library itself never prints. */

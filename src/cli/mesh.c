@@ -241,6 +241,7 @@ int ff_cli_mesh(int argc, char **argv) {
         return FF_EXIT_INPUT;
       }
     } else if (!strcmp(a, "--toes-flat")) o.toes_flat = 1;
+    else if (!strcmp(a, "--tolerate-self-crossing")) o.tolerate_self_crossing = 1;
     else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
     else if (a[0] == '-') {
       fprintf(stderr, "footfe: error: unknown option '%s' for mesh (try footfe --help)\n", a);

@@ -122,7 +122,35 @@ int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surfac
   }
   /* Every bone closed and outward, no two overlapping (after positioning: a toe turned into its
    * metatarsal is caught here). */
-  FF_TRY(ff_surfaces_validate(f->nbone, surf, ctx));
+  if (!o->tolerate_self_crossing) {
+    FF_TRY(ff_surfaces_validate(f->nbone, surf, ctx));
+  } else {
+    /* The same checks, except that a surface crossing itself is only a warning: the mesher's
+     * winding-number rule voxelises it fine (docs/mesher.md), and segmented scans (the OpenSim
+     * cuboid) often have a fold. */
+    for (int b = 0; b < f->nbone; b++) {
+      ff_surface_report rep;
+      FF_TRY(ff_surface_check(&surf[b], &rep, ctx));
+      int topo = rep.nboundary_edges || rep.nnonmanifold_edges || rep.nnonmanifold_verts || rep.ndegenerate ||
+                 rep.ninconsistent_edges || rep.ntri == 0;
+      if (topo) FF_TRY(ff_surface_validate(&surf[b], NULL, ctx));
+      if (rep.reversed) ff_surface_flip(&surf[b]);
+      if (rep.nself_intersections)
+        ff_log(ctx, FF_LOG_WARN, "bone '%s' (%s) crosses itself (%d triangle pairs, the first at (%.3f, %.3f, %.3f)); tolerated",
+               f->bone[b].name, f->bone[b].file, rep.nself_intersections, rep.self_intersection_at[0],
+               rep.self_intersection_at[1], rep.self_intersection_at[2]);
+    }
+    for (int a = 0; a < f->nbone; a++)
+      for (int b = a + 1; b < f->nbone; b++) {
+        ff_overlap_report ov;
+        FF_TRY(ff_surface_overlap(&surf[a], &surf[b], &ov, ctx));
+        FF_CHECK(ctx, ov.nverts_inside == 0 && ov.ncrossing == 0, FF_ERR_INPUT,
+                 "bones '%s' and '%s' overlap (%d vertices inside, %d crossing triangle pairs, near (%.3f, %.3f, %.3f))",
+                 f->bone[a].name, f->bone[b].name, ov.nverts_inside, ov.ncrossing,
+                 ov.nverts_inside ? ov.vert_at[0] : ov.crossing_at[0], ov.nverts_inside ? ov.vert_at[1] : ov.crossing_at[1],
+                 ov.nverts_inside ? ov.vert_at[2] : ov.crossing_at[2]);
+      }
+  }
   for (int b = 0; b < f->nbone; b++) {
     double bb[6];
     ff_surface_bbox(&surf[b], bb);
