@@ -712,7 +712,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
     s->nlgeom = 1;
     /* Small first increments: the fat pad's tangent at rest (a b = 0.06 MPa) is 5-30 times softer
      * than at standing strains, so a large first step overshoots far into the exponential. */
-    s->dt0 = 0.02;
+    s->dt0 = 0.005;
     s->period = 1.0;
     s->dtmin = 1e-5;
     s->dtmax = 0.1;
