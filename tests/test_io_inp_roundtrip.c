@@ -135,7 +135,8 @@ static void check_format(void) {
   CHECK(exact > n / 2, "only %d of %d exact", exact, n);
 }
 
-/* A law the writer does not know: ff_inp_write must refuse it and leave no file. */
+/* A law that cannot write its parameters (no params entry): ff_inp_write must refuse it and
+ * leave no file. */
 static int mystery_create(const ff_params *p, void *params, ff_ctx *ctx) {
   double v = 1.0;
   ff_params_find(p, "q", &v);
@@ -144,7 +145,7 @@ static int mystery_create(const ff_params *p, void *params, ff_ctx *ctx) {
 }
 
 static void check_unknown_law(ff_model *a) {
-  static const ff_solid_ops mystery = {"mystery", sizeof(double), 0, mystery_create, NULL, NULL, NULL};
+  static const ff_solid_ops mystery = {"mystery", sizeof(double), 0, mystery_create, NULL, NULL, NULL, NULL};
   const ff_solid_ops *saved = a->mat[1].solid;
   void *saved_params = a->mat[1].solid_params;
   double block = 4.0;

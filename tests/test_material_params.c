@@ -2,6 +2,8 @@
 /* Material registry and parameter parsing: lookups are case-insensitive, lists are complete and
  * NULL-terminated, ops tables are consistent (split laws have volumetric), and missing, unknown
  * or out-of-range parameters are FF_ERR_INPUT with a message naming p->where. */
+#include <stdlib.h>
+
 #include "test_material_util.h"
 
 static int failures = 0;
@@ -81,6 +83,53 @@ int main(void) {
     if (err != FF_ERR_INPUT || !strstr(ctx.err_msg, "deck.inp:42"))
       FAIL("%s: bad set %zu gave %d, message '%s'", bad[i].law, i, err, ctx.err_msg);
   }
+  /* params is the inverse of create for every registered law: create(params(block)) rebuilds
+   * the block byte for byte (the deck writer relies on it). */
+  struct {
+    const char *law;
+    int rod;
+    const char *spec[3];
+    double values[3];
+    int n;
+  } inv[] = {
+      {"linear_elastic", 0, {"E", "nu"}, {7300, 0.3}, 2},
+      {"svk", 0, {"E", "nu"}, {1.5, 0.1}, 2},
+      {"neo_hookean", 0, {"E", "nu"}, {7300, 0.3}, 2},
+      {"neo_hookean", 0, {"C10", "D1"}, {0.17, 0.03}, 2},
+      {"fat_pad", 0, {"a", "b", "nu"}, {0.007, 9.0, 0.49}, 3},
+      {"linear", 1, {"E"}, {250}, 1},
+      {"linear", 1, {"k"}, {12.5}, 1},
+      {"tension_only_linear", 1, {"k"}, {3.0}, 1},
+      {"ligament_cubic", 1, {"a", "b", "c"}, {-4.0, 5.0, 0.3}, 3},
+  };
+  int covered_solid = 0, covered_rod = 0;
+  for (size_t i = 0; i < sizeof(inv) / sizeof(inv[0]); i++) {
+    ff_params p = {0}, q = {0};
+    p.where = "inverse";
+    for (int k = 0; k < inv[i].n; k++) ff_params_set(&p, inv[i].spec[k], inv[i].values[k], &ctx);
+    const ff_solid_ops *so = inv[i].rod ? NULL : ff_solid_find(inv[i].law);
+    const ff_rod_ops *ro = inv[i].rod ? ff_rod_find(inv[i].law) : NULL;
+    size_t size = so ? so->param_size : ro ? ro->param_size : 0;
+    if (!size || !(so ? so->params != NULL : ro->params != NULL)) {
+      FAIL("%s: not registered or no params entry", inv[i].law);
+      continue;
+    }
+    unsigned char *b1 = calloc(1, size), *b2 = calloc(1, size);
+    int e1 = so ? so->create(&p, b1, &ctx) : ro->create(&p, b1, &ctx);
+    if (so) so->params(b1, &q);
+    else ro->params(b1, &q);
+    q.where = "inverse";
+    int e2 = so ? so->create(&q, b2, &ctx) : ro->create(&q, b2, &ctx);
+    if (e1 || e2 || memcmp(b1, b2, size) != 0) FAIL("%s: create(params(block)) differs from the block", inv[i].law);
+    free(b1);
+    free(b2);
+    covered_solid += so != NULL;
+    covered_rod += ro != NULL;
+  }
+  int nsolid = 0, nrod = 0;
+  for (const ff_solid_ops *const *l = ff_solid_list(); *l; l++) nsolid++;
+  for (const ff_rod_ops *const *l = ff_rod_list(); *l; l++) nrod++;
+  if (nsolid != 4 || nrod != 3) FAIL("registry has %d solid and %d rod laws: update the inverse table", nsolid, nrod);
   if (failures) fprintf(stderr, "%d failure(s)\n", failures);
   return failures ? 1 : 0;
 }

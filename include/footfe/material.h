@@ -34,6 +34,9 @@ typedef struct ff_solid_ops {
   void (*volumetric)(const void *params, int Q, const double *J, double *U, double *dU, double *d2U);
   /* Small-strain shear and bulk moduli at F = I (MPa). */
   void (*moduli)(const void *params, double *mu, double *kappa);
+  /* The inverse of create: the law's parameters by name, such that create(out) rebuilds the
+   * same block (used to write decks). */
+  void (*params)(const void *params, ff_params *out);
 } ff_solid_ops;
 
 /* Rod flags reported by a rod law. */
@@ -50,6 +53,8 @@ typedef struct ff_rod_ops {
    * FF_ROD_* bits per rod. Laws are continuous in lambda. */
   void (*force)(const void *params, int n, const double *lambda, const double *area,
                 const double *length, double *N, double *dN, unsigned *flags);
+  /* The inverse of create (see ff_solid_ops.params). */
+  void (*params)(const void *params, ff_params *out);
 } ff_rod_ops;
 
 /* Registry lookups by name (case-insensitive); NULL if unknown. */

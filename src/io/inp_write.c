@@ -9,11 +9,9 @@
  * - Sections, hex formulations and rod shares are per element in the model but per element set
  *   in a deck: the writer covers each group of equal values with existing element sets that
  *   hold only that value, and adds a set FF_<WHAT>_<n> for the elements no set covers.
- * - Materials: the parameter blocks are opaque (footfe/material.h has no parameter getter), so
- *   the writer recovers the deck parameters of each known law by probing create: it finds the
- *   slot of each parameter in the block by changing that parameter alone, reads the values
- *   there, creates the block again from them and accepts them only if the new block is
- *   byte-for-byte the block of the model. A law not in the table below cannot be written.
+ * - Materials: each law writes back its own parameters (the params entry of its ops table, the
+ *   inverse of create); *ELASTIC and *HYPERELASTIC where CalculiX has the law, footfe's
+ *   extension keywords otherwise. A law without a params entry cannot be written.
  * - Steps: every step writes its full boundary and load lists with OP=NEW, so reading them back
  *   gives the same lists in the same order whatever the original deck's inheritance was. */
 #include "footfe/io.h"
@@ -165,128 +163,55 @@ static int check_name(writer *w, const char *what, const char *name) {
 }
 
 /* ---------------------------------------------------------------------------------------------
- * Law parameters recovered from the opaque blocks (see the file comment). */
-enum { LAW_MAXP = 4 };
-typedef struct law_form {
-  const char *law;
-  int rod;
-  int np;
-  const char *name[LAW_MAXP];
-  double base[LAW_MAXP]; /* valid values around which create is probed */
-} law_form;
+ * Materials: each law writes back its own parameters (ff_solid_ops.params, ff_rod_ops.params). */
 
-static const law_form law_forms[] = {
-    {"svk", 0, 2, {"E", "nu"}, {1000.0, 0.3}},
-    {"linear_elastic", 0, 2, {"E", "nu"}, {1000.0, 0.3}},
-    {"neo_hookean", 0, 2, {"C10", "D1"}, {1.0, 0.1}},
-    {"neo_hookean", 0, 2, {"E", "nu"}, {1000.0, 0.3}},
-    {"fat_pad", 0, 3, {"a", "b", "nu"}, {0.006, 10.1, 0.49}},
-    {"linear", 1, 1, {"E"}, {100.0}},
-    {"linear", 1, 1, {"k"}, {10.0}},
-    {"tension_only_linear", 1, 1, {"E"}, {100.0}},
-    {"tension_only_linear", 1, 1, {"k"}, {10.0}},
-    {"ligament_cubic", 1, 3, {"a", "b", "c"}, {-4.09, 5.388, 0.287}},
-};
-
-typedef int (*create_fn)(const ff_params *p, void *params, ff_ctx *ctx);
-
-static int make_block(create_fn create, const law_form *f, const double *v, void *blk, size_t size) {
-  ff_ctx quiet;
-  ff_ctx_init(&quiet);
-  ff_params p;
-  memset(&p, 0, sizeof(p));
-  p.where = "ff_inp_write";
-  for (int i = 0; i < f->np; i++)
-    if (ff_params_set(&p, f->name[i], v[i], &quiet)) return 1;
-  memset(blk, 0, size);
-  return create(&p, blk, &quiet) != FF_OK;
+static void write_pairs(writer *w, const ff_params *p) {
+  char ring[1][32];
+  for (int i = 0; i < p->n; i++)
+    fprintf(w->fp, "%s%s=%s%s", i ? ", " : "", p->item[i].name, num(w, p->item[i].value, ring, 0),
+            i + 1 == p->n ? "\n" : "");
 }
 
-/* Try form f on block blk: 1 and the values in v if it reproduces blk exactly. */
-static int try_form(create_fn create, size_t size, const law_form *f, const void *blk, double *v, void *w0, void *w1) {
-  size_t nd = size / sizeof(double);
-  double base[LAW_MAXP];
-  memcpy(base, f->base, sizeof(base));
-  if (make_block(create, f, base, w0, size)) return 0;
-  for (int i = 0; i < f->np; i++) {
-    double probe[LAW_MAXP];
-    memcpy(probe, base, sizeof(probe));
-    probe[i] = base[i] * (1.0 + 1.0 / 64.0);
-    if (make_block(create, f, probe, w1, size)) return 0;
-    size_t slot = nd;
-    for (size_t k = 0; k < nd && slot == nd; k++) {
-      double a, b;
-      memcpy(&a, (const char *)w0 + k * sizeof(double), sizeof(double));
-      memcpy(&b, (const char *)w1 + k * sizeof(double), sizeof(double));
-      if (a == base[i] && b == probe[i]) slot = k;
-    }
-    if (slot == nd) return 0;
-    memcpy(&v[i], (const char *)blk + slot * sizeof(double), sizeof(double));
-    if (!isfinite(v[i])) return 0;
-  }
-  if (make_block(create, f, v, w0, size)) return 0;
-  return memcmp(w0, blk, size) == 0;
-}
-
-/* The deck parameters of a law: *form and values v, or FF_ERR_INPUT if they cannot be recovered. */
-static int law_params(writer *w, const char *mat, int rod, const char *law, create_fn create, size_t size,
-                      const void *blk, const law_form **form, double *v) {
-  int err = FF_OK;
-  unsigned char *w0 = NULL, *w1 = NULL; /* scratch blocks (create gets zeroed bytes, material.h) */
-  *form = NULL;
-  FF_CALLOC(w->ctx, w0, size + 1);
-  FF_CALLOC(w->ctx, w1, size + 1);
-  for (size_t i = 0; i < sizeof(law_forms) / sizeof(law_forms[0]) && !*form; i++) {
-    const law_form *f = &law_forms[i];
-    if (f->rod != rod || ff_strcasecmp(f->law, law) != 0) continue;
-    if (try_form(create, size, f, blk, v, w0, w1)) *form = f;
-  }
-  FF_CHECK(w->ctx, *form, FF_ERR_INPUT,
-           "ff_inp_write: material '%s': cannot recover the parameters of %s law '%s' for the deck (the law is not in "
-           "the writer's table, or its parameter block is not reproduced by them)",
-           mat, rod ? "rod" : "solid", law);
-cleanup:
-  free(w0);
-  free(w1);
-  return err;
-}
-
-static void write_pairs(writer *w, const law_form *f, const double *v) {
-  char ring[LAW_MAXP][32];
-  for (int i = 0; i < f->np; i++)
-    fprintf(w->fp, "%s%s=%s%s", i ? ", " : "", f->name[i], num(w, v[i], ring, i), i + 1 == f->np ? "\n" : "");
+/* Value of parameter name in p, or NaN. */
+static double param_value(const ff_params *p, const char *name) {
+  double v;
+  return ff_params_find(p, name, &v) ? v : NAN;
 }
 
 static int write_material(writer *w, const ff_material *mat) {
   int err = FF_OK;
   char ring[2][32];
-  const law_form *sf = NULL, *rf = NULL;
-  double sv[LAW_MAXP], rv[LAW_MAXP];
+  ff_params sp = {0}, rp = {0};
   FF_TRY(check_name(w, "material", mat->name));
-  if (mat->solid)
-    FF_TRY(law_params(w, mat->name, 0, mat->solid->name, mat->solid->create, mat->solid->param_size,
-                      mat->solid_params, &sf, sv));
-  if (mat->rod)
-    FF_TRY(law_params(w, mat->name, 1, mat->rod->name, mat->rod->create, mat->rod->param_size, mat->rod_params,
-                      &rf, rv));
+  FF_CHECK(w->ctx, !mat->solid || mat->solid->params, FF_ERR_INPUT,
+           "ff_inp_write: material '%s': solid law '%s' cannot write its parameters (no params entry)", mat->name,
+           mat->solid->name);
+  FF_CHECK(w->ctx, !mat->rod || mat->rod->params, FF_ERR_INPUT,
+           "ff_inp_write: material '%s': rod law '%s' cannot write its parameters (no params entry)", mat->name,
+           mat->rod->name);
+  if (mat->solid) mat->solid->params(mat->solid_params, &sp);
+  if (mat->rod) mat->rod->params(mat->rod_params, &rp);
   fprintf(w->fp, "*MATERIAL, NAME=%s\n", mat->name);
   int rod_done = 0;
-  if (sf && strcmp(sf->law, "svk") == 0) {
-    fprintf(w->fp, "*ELASTIC\n%s, %s\n", num(w, sv[0], ring, 0), num(w, sv[1], ring, 1));
+  const char *sl = mat->solid ? mat->solid->name : "";
+  if (mat->solid && strcmp(sl, "svk") == 0) {
+    double E = param_value(&sp, "E");
+    fprintf(w->fp, "*ELASTIC\n%s, %s\n", num(w, E, ring, 0), num(w, param_value(&sp, "nu"), ring, 1));
     /* *ELASTIC also gives the rod law linear with the same E (ff_inp_read). */
-    rod_done = rf && strcmp(rf->law, "linear") == 0 && strcmp(rf->name[0], "E") == 0 && rv[0] == sv[0] &&
+    rod_done = mat->rod && strcmp(mat->rod->name, "linear") == 0 && param_value(&rp, "E") == E &&
                mat->rod_scale == 1.0;
-  } else if (sf && strcmp(sf->law, "neo_hookean") == 0 && strcmp(sf->name[0], "C10") == 0) {
-    fprintf(w->fp, "*HYPERELASTIC, NEO HOOKE\n%s, %s\n", num(w, sv[0], ring, 0), num(w, sv[1], ring, 1));
-  } else if (sf) {
-    fprintf(w->fp, "*FOOTFE LAW, NAME=%s\n", sf->law);
-    write_pairs(w, sf, sv);
+  } else if (mat->solid && strcmp(sl, "neo_hookean") == 0) {
+    fprintf(w->fp, "*HYPERELASTIC, NEO HOOKE\n%s, %s\n", num(w, param_value(&sp, "C10"), ring, 0),
+            num(w, param_value(&sp, "D1"), ring, 1));
+  } else if (mat->solid) {
+    fprintf(w->fp, "*FOOTFE LAW, NAME=%s\n", sl);
+    write_pairs(w, &sp);
   }
-  if (rf && !rod_done) {
-    fprintf(w->fp, "*FOOTFE ROD LAW, NAME=%s", rf->law);
+  if (mat->rod && !rod_done) {
+    fprintf(w->fp, "*FOOTFE ROD LAW, NAME=%s", mat->rod->name);
     if (mat->rod_scale != 1.0) fprintf(w->fp, ", SCALE=%s", num(w, mat->rod_scale, ring, 0));
     fprintf(w->fp, "\n");
-    write_pairs(w, rf, rv);
+    if (rp.n) write_pairs(w, &rp);
   }
 cleanup:
   return err;

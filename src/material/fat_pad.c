@@ -301,5 +301,12 @@ static void fp_moduli(const void *params, double *mu, double *kappa) {
   *kappa = q->kappa;
 }
 
+static void fp_params_out(const void *params, ff_params *out) {
+  const fat_pad_params *q = params;
+  ff_params_put(out, "a", q->a);
+  ff_params_put(out, "b", q->b);
+  ff_params_put(out, "nu", q->nu);
+}
+
 const ff_solid_ops ff_solid_fat_pad = {"fat_pad", sizeof(fat_pad_params), 1, fp_create, fp_stress,
-                                       fp_volumetric, fp_moduli};
+                                       fp_volumetric, fp_moduli, fp_params_out};

@@ -85,4 +85,12 @@ static void lc_force(const void *params, int n, const double *lambda, const doub
   }
 }
 
-const ff_rod_ops ff_rod_ligament_cubic = {"ligament_cubic", sizeof(ligament_cubic_params), lc_create, lc_force};
+static void lc_params_out(const void *params, ff_params *out) {
+  const ligament_cubic_params *q = params;
+  ff_params_put(out, "a", q->a);
+  ff_params_put(out, "b", q->b);
+  ff_params_put(out, "c", q->c);
+}
+
+const ff_rod_ops ff_rod_ligament_cubic = {"ligament_cubic", sizeof(ligament_cubic_params), lc_create, lc_force,
+                                        lc_params_out};

@@ -67,5 +67,11 @@ static void le_moduli(const void *params, double *mu, double *kappa) {
   *kappa = q->kappa;
 }
 
+static void le_params_out(const void *params, ff_params *out) {
+  const linear_elastic_params *q = params;
+  ff_params_put(out, "E", q->E);
+  ff_params_put(out, "nu", q->nu);
+}
+
 const ff_solid_ops ff_solid_linear_elastic = {"linear_elastic", sizeof(linear_elastic_params), 1, le_create,
-                                              le_stress, le_volumetric, le_moduli};
+                                              le_stress, le_volumetric, le_moduli, le_params_out};

@@ -6,6 +6,8 @@
 
 #include "footfe/material.h"
 
+#include <stdio.h>
+
 /* C = A B */
 static inline void ff_m3_mul(const double *A, const double *B, double *C) {
   for (int i = 0; i < 3; i++)
@@ -68,5 +70,13 @@ extern const ff_solid_ops ff_solid_fat_pad;
 extern const ff_rod_ops ff_rod_linear;
 extern const ff_rod_ops ff_rod_tension_only_linear;
 extern const ff_rod_ops ff_rod_ligament_cubic;
+
+/* Append name = value to a parameter list being written by a law's params function (the list
+ * holds at most a handful of names, far below its capacity). */
+static inline void ff_params_put(ff_params *out, const char *name, double v) {
+  if (out->n >= (int)(sizeof(out->item) / sizeof(out->item[0]))) return;
+  snprintf(out->item[out->n].name, sizeof(out->item[0].name), "%s", name);
+  out->item[out->n++].value = v;
+}
 
 #endif

@@ -60,6 +60,12 @@ static void tension_force(const void *params, int n, const double *lambda, const
   force_common(params, 1, n, lambda, area, length, N, dN, flags);
 }
 
-const ff_rod_ops ff_rod_linear = {"linear", sizeof(rod_linear_params), linear_create, linear_force};
+static void rl_params_out(const void *params, ff_params *out) {
+  const rod_linear_params *q = params;
+  if (q->k != 0.0) ff_params_put(out, "k", q->k);
+  else ff_params_put(out, "E", q->E);
+}
+
+const ff_rod_ops ff_rod_linear = {"linear", sizeof(rod_linear_params), linear_create, linear_force, rl_params_out};
 const ff_rod_ops ff_rod_tension_only_linear = {"tension_only_linear", sizeof(rod_linear_params), tension_create,
-                                               tension_force};
+                                               tension_force, rl_params_out};

@@ -62,4 +62,11 @@ static void svk_moduli(const void *params, double *mu, double *kappa) {
   *kappa = q->kappa;
 }
 
-const ff_solid_ops ff_solid_svk = {"svk", sizeof(svk_params), 0, svk_create, svk_stress, NULL, svk_moduli};
+static void svk_params_out(const void *params, ff_params *out) {
+  const svk_params *q = params;
+  ff_params_put(out, "E", q->E);
+  ff_params_put(out, "nu", q->nu);
+}
+
+const ff_solid_ops ff_solid_svk = {"svk", sizeof(svk_params), 0, svk_create, svk_stress, NULL, svk_moduli,
+                                   svk_params_out};
