@@ -47,8 +47,8 @@ typedef struct ff_solver_options {
   double grow;          /* increment growth after an easy increment (default 1.5) */
   int easy_iter;        /* an increment needing at most this many iterations is easy (default 5) */
   double cutback;       /* increment factor on failure (default 0.25) */
-  int extrapolate;      /* 1: start each increment after a step's first from the linear extrapolation of the
-                           last one, when that is closer to equilibrium than the tangent predictor (default) */
+  int extrapolate;      /* 1 (default): start each increment after a step's first from the linear
+                           extrapolation of the last one; 0: from the tangent predictor */
   int nthreads;         /* assembly threads (<= 0: runtime default) */
   /* Called after every Newton iteration (may be NULL). */
   void (*progress)(void *data, const ff_progress *p);

@@ -145,8 +145,8 @@ static const char *node_label(const ff_model *m, int node, char *buf, size_t len
 /* One increment from the converged state s->u to load factor lam1 (and lam0 at its start). */
 /* extrap (may be NULL): the predicted change of the free dofs over this increment (the last
  * increment's change scaled to this increment's length). When given, the iteration starts from
- * u + extrap with the prescribed dofs at their new values; if that state cannot be evaluated, or
- * is further from equilibrium than the tangent predictor, the tangent predictor is used. */
+ * u + extrap with the prescribed dofs at their new values; if that state cannot be evaluated
+ * (an inverted element), the tangent predictor is used. */
 static attempt_result newton_increment(solver_state *s, int step, int incr, double lam1, int nlgeom, int max_iter,
                                        const double *extrap, int *iters, int *err) {
   const ff_solver_options *o = s->opt;
@@ -159,29 +159,24 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     s->fext[d] = s->f0[d] + lam1 * (s->f1[d] - s->f0[d]);
     s->du_presc[d] = s->fixed[d] ? (s->ubar0[d] + lam1 * (s->ubar1[d] - s->ubar0[d])) - s->u[d] : 0.0;
   }
-  int rc = assemble(s, s->u, nlgeom, 1, s->du_presc, NULL, &energy);
-  if (rc != FF_OK) return ATT_INVERTED;
-  double rnorm = residual(s, &fref);
+  int rc = FF_ERR_NUMERIC;
+  double rnorm = 0;
   if (extrap) {
-    /* Compare with the extrapolated start; keep whichever is closer to equilibrium. */
+    /* Start from the extrapolated state (Abaqus' default); if it cannot be evaluated, fall back
+     * to the tangent predictor. */
     for (int d = 0; d < n; d++) s->utrial[d] = s->u[d] + (s->fixed[d] ? s->du_presc[d] : extrap[d]);
-    double r_tangent = rnorm;
-    memcpy(s->du, s->fint, sizeof(double) * (size_t)n); /* keep the predictor's force */
     rc = assemble(s, s->utrial, nlgeom, 1, NULL, NULL, &energy);
-    double r_extrap = rc == FF_OK ? residual(s, &fref) : INFINITY;
-    if (rc == FF_OK && r_extrap < r_tangent) {
+    if (rc == FF_OK) {
       memcpy(s->u, s->utrial, sizeof(double) * (size_t)n);
-      rnorm = r_extrap;
-      s->st->nextrapolated++;
-    } else {
-      /* Back to the tangent predictor: its force and tangent (the tangent at u). */
-      rc = assemble(s, s->u, nlgeom, 1, s->du_presc, NULL, &energy);
-      if (rc != FF_OK) return ATT_INVERTED;
       rnorm = residual(s, &fref);
-      for (int d = 0; d < n; d++)
-        if (s->fixed[d]) s->u[d] += s->du_presc[d];
+      s->st->nextrapolated++;
     }
-  } else {
+  }
+  if (rc != FF_OK) {
+    /* Tangent predictor: R(u) + K du_presc, then the prescribed dofs take their new values. */
+    rc = assemble(s, s->u, nlgeom, 1, s->du_presc, NULL, &energy);
+    if (rc != FF_OK) return ATT_INVERTED;
+    rnorm = residual(s, &fref);
     for (int d = 0; d < n; d++)
       if (s->fixed[d]) s->u[d] += s->du_presc[d];
   }
