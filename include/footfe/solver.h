@@ -49,6 +49,8 @@ typedef struct ff_solver_options {
   double cutback;       /* increment factor on failure (default 0.25) */
   int extrapolate;      /* 1 (default): start each increment after a step's first from the linear
                            extrapolation of the last one; 0: from the tangent predictor */
+  int damped_fallback;  /* 1 (default): an indefinite tangent after the first iteration of an increment is
+                           factorised as K + beta diag(K) by Cholesky; 0: always LDL' */
   int nthreads;         /* assembly threads (<= 0: runtime default) */
   /* Called after every Newton iteration (may be NULL). */
   void (*progress)(void *data, const ff_progress *p);
@@ -85,6 +87,7 @@ typedef struct ff_solve_stats {
   int nthreads;
   int used_ldl;            /* an LDL' fallback was used at least once */
   int nldl;                /* iterations that used the LDL' factorisation */
+  int ndamped;             /* iterations that used the damped Cholesky factorisation */
   int nextrapolated;       /* increments started from the extrapolated state */
   int overstretched_rods;  /* rods past the law's validity at the last converged state */
 } ff_solve_stats;

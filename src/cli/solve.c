@@ -112,6 +112,7 @@ static int write_summary(const char *path, const ff_model *m, const ff_solve_sta
   cJSON_AddStringToObject(root, "ordering", st->ordering ? st->ordering : "");
   cJSON_AddBoolToObject(root, "ldlt_fallback_used", st->used_ldl);
   cJSON_AddNumberToObject(root, "ldlt_factorisations", st->nldl);
+  cJSON_AddNumberToObject(root, "damped_factorisations", st->ndamped);
   cJSON_AddNumberToObject(root, "extrapolated_increments", st->nextrapolated);
   cJSON_AddNumberToObject(root, "overstretched_rods", st->overstretched_rods);
   cJSON_AddNumberToObject(root, "threads", st->nthreads);
@@ -203,6 +204,7 @@ int ff_cli_solve(int argc, char **argv) {
   opt.nthreads = nthreads;
   if (tol_force > 0) opt.tol_force = tol_force;
   if (tol_energy > 0) opt.tol_energy = tol_energy;
+  if (getenv("FF_NO_DAMPED")) opt.damped_fallback = 0;
   opt.progress = progress;
   opt.progress_data = &job;
   opt.increment_done = increment_done;

@@ -13,6 +13,9 @@ struct ff_linsol_private {
   cholmod_factor *L;    /* supernodal LL' */
   cholmod_factor *Ldl;  /* simplicial LDL' fallback, analysed on first need */
   int use_ldl;          /* the last factorisation is Ldl */
+  int damped;           /* the last factorisation is of S (A + beta diag A) S, S = diag(A)^-1/2 */
+  double *scale;        /* n: S */
+  double *sval;         /* nnz: values of S A S */
   cholmod_dense *B, *X; /* work vectors */
   int n;
   ff_linsol_stats st;
@@ -72,10 +75,47 @@ cleanup:
   return err;
 }
 
-int ff_linsol_factor(ff_linsol ls, const double *val, ff_linsol_status *status, int *bad_dof, ff_ctx *ctx) {
+/* Supernodal Cholesky of A + beta diag(A) through the symmetric scaling S A S + beta I. */
+static int factor_damped(struct ff_linsol_private *ls, const double *val, double *beta_used, ff_ctx *ctx) {
+  const int n = ls->n;
+  const int *Ap = ls->A.p, *Ai = ls->A.i;
+  if (!ls->scale) {
+    ls->scale = malloc(sizeof(double) * (size_t)n);
+    ls->sval = malloc(sizeof(double) * (size_t)Ap[n]);
+    if (!ls->scale || !ls->sval)
+      return ff_error(ctx, FF_ERR_MEMORY, __FILE__, __LINE__, "out of memory (damped factorisation)");
+  }
+  double dmean = 0;
+  for (int j = 0; j < n; j++) dmean += fabs(val[Ap[j + 1] - 1]);
+  dmean = n ? dmean / n : 1.0;
+  for (int j = 0; j < n; j++) {
+    double d = fabs(val[Ap[j + 1] - 1]); /* the diagonal is the last entry of each column */
+    ls->scale[j] = 1.0 / sqrt(d > 1e-12 * dmean ? d : dmean);
+  }
+  for (int j = 0; j < n; j++)
+    for (int p = Ap[j]; p < Ap[j + 1]; p++) ls->sval[p] = val[p] * ls->scale[Ai[p]] * ls->scale[j];
+  ls->A.x = ls->sval;
+  for (double f = 1e-6; f <= 1.0; f *= 100) {
+    double beta[2] = {f, 0};
+    cholmod_factorize_p(&ls->A, beta, NULL, 0, ls->L, &ls->cm);
+    if (ls->cm.status == CHOLMOD_OK) {
+      ls->damped = 1;
+      *beta_used = f;
+      ls->A.x = (void *)val;
+      return FF_OK;
+    }
+  }
+  ls->A.x = (void *)val;
+  return FF_ERR_NUMERIC;
+}
+
+int ff_linsol_factor(ff_linsol ls, const double *val, int allow_damped, ff_linsol_status *status, int *bad_dof,
+                     double *beta_used, ff_ctx *ctx) {
   int err = FF_OK;
   *status = FF_LINSOL_OK;
   *bad_dof = -1;
+  *beta_used = 0;
+  ls->damped = 0;
   ls->A.x = (void *)val;
   ls->A.xtype = CHOLMOD_REAL;
   double t0 = ff_wtime();
@@ -89,6 +129,16 @@ int ff_linsol_factor(ff_linsol ls, const double *val, ff_linsol_status *status, 
       const int *perm = ls->L->Perm;
       size_t k = ls->L->minor;
       ls->st.minor = k < (size_t)ls->n ? (perm ? perm[k] : (int)k) : -1;
+    }
+    if (allow_damped) {
+      int rc = factor_damped(ls, val, beta_used, ctx);
+      if (rc == FF_OK) {
+        *status = FF_LINSOL_DAMPED;
+        ls->st.t_factor += ff_wtime() - t0;
+        ls->st.nfactor++;
+        return FF_OK;
+      }
+      if (rc != FF_ERR_NUMERIC) return rc;
     }
     /* Not positive definite: slack rods, a softening law or an instability. LDL' without
      * pivoting on the same fill-reducing ordering handles indefinite but nonsingular tangents. */
@@ -146,10 +196,20 @@ cleanup:
 int ff_linsol_solve(ff_linsol ls, const double *b, double *x, ff_ctx *ctx) {
   int err = FF_OK;
   double t0 = ff_wtime();
-  memcpy(ls->B->x, b, sizeof(double) * (size_t)ls->n);
+  double *bx = ls->B->x;
+  if (ls->damped)
+    for (int i = 0; i < ls->n; i++) bx[i] = ls->scale[i] * b[i];
+  else
+    memcpy(bx, b, sizeof(double) * (size_t)ls->n);
   cholmod_dense *X = cholmod_solve(CHOLMOD_A, ls->use_ldl ? ls->Ldl : ls->L, ls->B, &ls->cm);
   FF_CHECK(ctx, X != NULL, FF_ERR_MEMORY, "CHOLMOD solve failed (status %d)", ls->cm.status);
-  memcpy(x, X->x, sizeof(double) * (size_t)ls->n);
+  {
+    const double *xx = X->x;
+    if (ls->damped)
+      for (int i = 0; i < ls->n; i++) x[i] = ls->scale[i] * xx[i];
+    else
+      memcpy(x, xx, sizeof(double) * (size_t)ls->n);
+  }
   cholmod_free_dense(&X, &ls->cm);
   ls->st.t_solve += ff_wtime() - t0;
 cleanup:
@@ -164,6 +224,8 @@ void ff_linsol_destroy(ff_linsol *p) {
   if (ls->L) cholmod_free_factor(&ls->L, &ls->cm);
   if (ls->Ldl) cholmod_free_factor(&ls->Ldl, &ls->cm);
   if (ls->B) cholmod_free_dense(&ls->B, &ls->cm);
+  free(ls->scale);
+  free(ls->sval);
   cholmod_finish(&ls->cm);
   free(ls);
   *p = NULL;

@@ -13,7 +13,8 @@ typedef struct ff_linsol_private *ff_linsol;
 typedef enum {
   FF_LINSOL_OK = 0,        /* factorised by supernodal Cholesky */
   FF_LINSOL_INDEFINITE = 1,/* not positive definite: factorised by LDL' instead */
-  FF_LINSOL_SINGULAR = 2   /* singular (zero or tiny pivot at dof *bad_dof): no factor */
+  FF_LINSOL_SINGULAR = 2,  /* singular (zero or tiny pivot at dof *bad_dof): no factor */
+  FF_LINSOL_DAMPED = 3     /* not positive definite: A + beta diag(A) factorised by Cholesky instead */
 } ff_linsol_status;
 
 typedef struct ff_linsol_stats {
@@ -31,11 +32,13 @@ typedef struct ff_linsol_stats {
 /* n x n symmetric matrix given by its upper triangle in CSC (colptr[n+1], rowind sorted). The
  * arrays must stay alive as long as the solver; values are passed to each factorisation. */
 int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *ls, ff_ctx *ctx);
-/* Factorise A (values val): supernodal Cholesky, or the exact simplicial LDL' if A is not
- * positive definite. (A shifted Cholesky, A + beta I, was tried as a cheaper fallback and
- * dropped: in a model mixing bone and fat pad a scalar shift large enough to make the matrix
- * definite swamps the soft tissue's stiffness and Newton converges only linearly.) */
-int ff_linsol_factor(ff_linsol ls, const double *val, ff_linsol_status *status, int *bad_dof, ff_ctx *ctx);
+/* Factorise A (values val): supernodal Cholesky. If A is not positive definite and allow_damped
+ * is set, A + beta diag(A) is tried by supernodal Cholesky for beta = 1e-6, 1e-4, 1e-2, 1 (a
+ * Levenberg-Marquardt step, damped relative to each dof's own stiffness so soft tissue next to
+ * bone is not swamped, as a scalar shift would); otherwise, or if that fails, the exact but
+ * slower simplicial LDL'. *beta receives the damping used (0 if none). */
+int ff_linsol_factor(ff_linsol ls, const double *val, int allow_damped, ff_linsol_status *status, int *bad_dof,
+                     double *beta, ff_ctx *ctx);
 /* x = A^-1 b (x and b may alias). */
 int ff_linsol_solve(ff_linsol ls, const double *b, double *x, ff_ctx *ctx);
 const ff_linsol_stats *ff_linsol_get_stats(ff_linsol ls);

@@ -43,6 +43,7 @@ void ff_solver_options_default(ff_solver_options *o) {
   o->easy_iter = 5;
   o->cutback = 0.25;
   o->extrapolate = 1;
+  o->damped_fallback = 1;
 }
 
 void ff_solve_stats_free(ff_solve_stats *s) {
@@ -186,7 +187,11 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     *iters = it;
     ff_linsol_status lst;
     int bad;
-    *err = ff_linsol_factor(s->ls, s->S.val, &lst, &bad, s->ctx);
+    /* A tangent that is not positive definite at the first iteration (a converged state) is
+     * physical (an instability, slack rods) and gets the exact LDL' factorisation; at a transient
+     * iterate further from equilibrium a damped Cholesky step is enough and far cheaper. */
+    double beta;
+    *err = ff_linsol_factor(s->ls, s->S.val, it > 1 && o->damped_fallback, &lst, &bad, &beta, s->ctx);
     if (*err) return ATT_SINGULAR;
     if (lst == FF_LINSOL_SINGULAR) {
       char b[32];
@@ -198,6 +203,11 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       return ATT_SINGULAR;
     }
     if (lst == FF_LINSOL_INDEFINITE) s->st->nldl++;
+    if (lst == FF_LINSOL_DAMPED) {
+      s->st->ndamped++;
+      ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d iteration %d: damped Cholesky (beta %.0e)", step + 1, incr,
+             it, beta);
+    }
     if (lst == FF_LINSOL_INDEFINITE && !s->st->used_ldl) {
       const ff_linsol_stats *ls = ff_linsol_get_stats(s->ls);
       char b[32] = "?";
