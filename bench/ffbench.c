@@ -7,9 +7,10 @@
  * on footfe's own assembled tangent of each case (analysis once, then factorisations) and
  * compares footfe's factorisation rate with it. This prints figures; it asserts nothing.
  *
- * usage: ffbench [--quick] [--only TEXT] [--threads N] [--footfe PATH] [--keep DIR]
+ * usage: ffbench [--quick] [--all] [--only TEXT] [--threads N] [--footfe PATH] [--keep DIR]
  *   --quick   small cases only (seconds), to check the benchmark itself runs
  *   --only    only the cases whose name contains TEXT
+ *   --all     include the NLGEOM 64k-element block (ccx needs about 20 minutes for it here)
  *   --tol R E footfe's Newton tolerances (--tol-force R --tol-energy E; default footfe's own) */
 #include <errno.h>
 #include <math.h>
@@ -158,9 +159,10 @@ typedef struct bcase {
 
 int main(int argc, char **argv) {
   const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL;
-  int quick = 0;
+  int quick = 0, all = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
+    else if (!strcmp(argv[i], "--all")) all = 1;
     else if (!strcmp(argv[i], "--threads") && i + 1 < argc) threads = argv[++i];
     else if (!strcmp(argv[i], "--footfe") && i + 1 < argc) footfe = argv[++i];
     else if (!strcmp(argv[i], "--keep") && i + 1 < argc) keep = argv[++i];
@@ -170,7 +172,7 @@ int main(int argc, char **argv) {
       tole = argv[++i];
     }
     else {
-      fprintf(stderr, "usage: ffbench [--quick] [--only TEXT] [--tol R E] [--threads N] [--footfe PATH] [--keep DIR]\n");
+      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--tol R E] [--threads N] [--footfe PATH] [--keep DIR]\n");
       return 1;
     }
   }
@@ -204,6 +206,7 @@ int main(int argc, char **argv) {
       {"cantilever neo NL 1k", {0, 40, 5, 5, 200, 25, 25, 1, E, nu, 1, 4, 2000.0, 1}},
       {"cantilever neo NL 8k", {0, 80, 10, 10, 200, 25, 25, 1, E, nu, 1, 4, 2000.0, 1}},
       {"cantilever neo NL 27k", {0, 140, 14, 14, 200, 20, 20, 1, E, nu, 1, 4, 1000.0, 1}},
+      {"block neo NL 27k", {1, 30, 30, 30, 40, 40, 40, 1, 10, 0.45, 1, 4, 8.0, 1}},
       {"block neo NL 64k", {1, 40, 40, 40, 40, 40, 40, 1, 10, 0.45, 1, 4, 8.0, 1}},
   };
   bcase small[] = {
@@ -222,6 +225,7 @@ int main(int argc, char **argv) {
   for (int c = 0; c < ncase; c++) {
     const box_deck *b = &cases[c].b;
     if (only && !strstr(cases[c].name, only)) continue;
+    if (!quick && !all && !only && strstr(cases[c].name, "NL 64k")) continue;
     char deck[1024], job[64], out[1024], log[1024], path[2048];
     snprintf(job, sizeof(job), "case%d", c);
     snprintf(deck, sizeof(deck), "%s/%s.inp", dir, job);
