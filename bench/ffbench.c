@@ -101,8 +101,9 @@ static int json_int(const char *path, const char *key, double *out) {
 
 /* Bare CHOLMOD on footfe's tangent of the deck at the reference state: default CHOLMOD
  * settings (supernodal, its default ordering), one analysis, three factorisations; returns the
- * best factorisation time and the flop count. */
-static int bare_cholmod(const char *deck, double *t_best, double *flops, double *t_footfe_like) {
+ * first factorisation's time (which pays for the factor's memory, as a single solve does), the
+ * best of the three, and the flop count. */
+static int bare_cholmod(const char *deck, double *t_best, double *flops, double *t_first) {
   ff_ctx ctx;
   ff_ctx_init(&ctx);
   ff_model m;
@@ -139,11 +140,11 @@ static int bare_cholmod(const char *deck, double *t_best, double *flops, double 
     double t0 = ff_wtime();
     cholmod_factorize(&A, L, &cm);
     double t = ff_wtime() - t0;
+    if (k == 0) *t_first = t;
     if (t < *t_best) *t_best = t;
   }
   cholmod_free_factor(&L, &cm);
   cholmod_finish(&cm);
-  (void)t_footfe_like;
   ff_system_destroy(&S);
   ff_model_free(&m);
   free(u);
@@ -263,9 +264,11 @@ int main(int argc, char **argv) {
       snprintf(path, sizeof(path), "%s/%s.dat", dir, job);
       ac = b->cube ? box_ccx_sum_z(path, "forces (fx,fy,fz)", &n1) : box_ccx_tip_uz(path, &n1);
     }
-    double tb = 0, fb = 0, tl;
+    double tb = 0, fb = 0, tl = 0;
     bare_cholmod(deck, &tb, &fb, &tl);
-    double rate_ff = tfac > 0 ? flops * nfac / tfac / 1e9 : 0, rate_bare = tb > 0 ? fb / tb / 1e9 : 0;
+    /* A single factorisation (linear) compares with CHOLMOD's first call, many with its best. */
+    double rate_ff = tfac > 0 ? flops * nfac / tfac / 1e9 : 0;
+    double rate_bare = b->nlgeom ? (tb > 0 ? fb / tb / 1e9 : 0) : (tl > 0 ? fb / tl / 1e9 : 0);
     printf("%-22s %7d %7.0f | %8.2f %7.0f %5.0f | %8.2f %7.0f %5d | %7.2f %9.2e | %9.1f %9.1f %6.2f%s%s\n",
            cases[c].name, b->nx * b->ny * b->nz, dofs, rf.wall, rf.rss_mb, iters, rc.wall, rc.rss_mb, ci,
            rc.wall > 0 ? rc.wall / rf.wall : 0.0, fabs(af - ac) / fabs(ac), rate_ff, rate_bare,
@@ -275,8 +278,9 @@ int main(int argc, char **argv) {
   }
   printf("ccx/ff: ccx wall time over footfe wall time (higher is faster footfe). rel.diff: |footfe - ccx| / |ccx| of\n"
          "the mean tip deflection (cantilevers) or total reaction (blocks). ff GF/s: footfe's factorisation rate over the\n"
-         "whole solve (CHOLMOD flop count x factorisations / factorisation time); bare GF/s: best of 3 plain\n"
-         "cholmod_factorize calls on the same matrix.\n");
+         "whole solve (CHOLMOD flop count x factorisations / factorisation time); bare GF/s: a plain\n"
+         "cholmod_factorize on the same matrix (its first call for a linear case, which like footfe's single\n"
+         "factorisation pays for the factor's memory; the best of 3 for an NLGEOM case).\n");
   if (!keep) {
     char cmd[600];
     snprintf(cmd, sizeof(cmd), "rm -rf %s", dir);
