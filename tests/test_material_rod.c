@@ -65,13 +65,14 @@ int main(void) {
   if (rod_create(&r, "LINEAR", 1, (const char *const[]){"k"}, (const double[]){70.0}, &ctx)) FAIL("linear k: %s", ctx.err_msg);
   eval(&r, 1.02, 3.0, 50.0, &N, &dN, &fl);
   if (fabs(N - 70.0) > 1e-12 || fabs(dN - 3500.0) > 1e-12) FAIL("linear k: N %g dN %g", N, dN);
-  /* tension_only_linear: slack at and below lambda = 1. */
+  /* tension_only_linear: slack below lambda = 1; at exactly 1 no force but the taut slope. */
   if (rod_create(&r, "tension_only_linear", 1, (const char *const[]){"k"}, (const double[]){70.0}, &ctx))
     FAIL("tension_only_linear: %s", ctx.err_msg);
   eval(&r, 0.98, 3.0, 50.0, &N, &dN, &fl);
   if (N != 0.0 || dN != 0.0 || fl != FF_ROD_SLACK) FAIL("tension_only_linear slack: N %g dN %g flags %u", N, dN, fl);
   eval(&r, 1.0, 3.0, 50.0, &N, &dN, &fl);
-  if (N != 0.0 || fl != FF_ROD_SLACK) FAIL("tension_only_linear at lambda 1: N %g flags %u", N, fl);
+  if (N != 0.0 || fl != 0 || fabs(dN - 3500.0) > 1e-12)
+    FAIL("tension_only_linear at lambda 1: N %g dN %g flags %u (expected 0, the taut 3500, 0)", N, dN, fl);
   eval(&r, 1.0 + 1e-12, 3.0, 50.0, &N, &dN, &fl);
   if (fabs(N) > 1e-8 || fl) FAIL("tension_only_linear not continuous at lambda 1: N %g flags %u", N, fl);
   check_slope(&r, "tension_only_linear", 1.03, 3.0, 50.0);
@@ -106,10 +107,14 @@ int main(void) {
   eval(&r, 1.0 + 1e-12, 1.0, 1.0, &N, &dN, &fl);
   if (fabs(N) > 1e-6 || fl) FAIL("ligament_cubic not continuous at d = 0: N %g flags %u", N, fl);
   if (fabs(dN - 1000.0 * 100.0 * c) > 1e-3) FAIL("ligament_cubic initial slope %g, expected %g N", dN, 1e5 * c);
-  for (double lam = 0.9; lam <= 1.0; lam += 0.05) {
+  for (double lam = 0.9; lam < 1.0 - 1e-9; lam += 0.05) {
     eval(&r, lam, 1.0, 1.0, &N, &dN, &fl);
     if (N != 0.0 || dN != 0.0 || fl != FF_ROD_SLACK) FAIL("ligament_cubic slack at lambda %g: N %g flags %u", lam, N, fl);
   }
+  /* At exactly the rest length: no force, the taut slope (so rods at rest stiffen a first step). */
+  eval(&r, 1.0, 1.0, 1.0, &N, &dN, &fl);
+  if (N != 0.0 || fl != 0 || fabs(dN - 1000.0 * 100.0 * c) > 1e-3)
+    FAIL("ligament_cubic at lambda 1: N %g dN %g flags %u (expected 0, %g, 0)", N, dN, fl, 1e5 * c);
   /* The constant e is accepted and ignored; coefficients override by name (case-insensitive). */
   if (rod_create(&r, "ligament_cubic", 4, (const char *const[]){"A", "b", "c", "e"}, (const double[]){0.0, -1.0, 2.0, 0.5}, &ctx))
     FAIL("ligament_cubic overridden: %s", ctx.err_msg);

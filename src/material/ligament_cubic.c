@@ -69,10 +69,15 @@ static void lc_force(const void *params, int n, const double *lambda, const doub
   for (int r = 0; r < n; r++) {
     const double d = 100.0 * (lambda[r] - 1.0);
     unsigned fl = 0;
-    if (d <= 0.0) {
+    if (d < 0.0) {
       N[r] = 0.0;
       dN[r] = 0.0;
       fl = FF_ROD_SLACK;
+    } else if (d == 0.0) {
+      /* Exactly at rest length: no force, and the taut (right-hand) slope, so that a model whose
+       * rods start at their rest length sees their stiffness in its first Newton iteration. */
+      N[r] = 0.0;
+      dN[r] = 1000.0 * 100.0 * q->c;
     } else if (d >= q->dpeak) {
       N[r] = q->Npeak;
       dN[r] = 0.0;

@@ -4,7 +4,8 @@
  * or k (N/mm, an axial spring stiffness such as the DEA ligament springs of seed 002), used with
  * the rod's reference length,
  *   N = k L (lambda - 1)   (k L (lambda - 1) = k (l - L)).
- * tension_only_linear gives N = 0, dN/dlambda = 0 and FF_ROD_SLACK for lambda <= 1; the force is
+ * tension_only_linear gives N = 0, dN/dlambda = 0 and FF_ROD_SLACK for lambda < 1 (at lambda = 1
+ * exactly: N = 0 with the taut slope); the force is
  * continuous at lambda = 1, its slope jumps. */
 #include "material_private.h"
 
@@ -39,7 +40,8 @@ static void force_common(const rod_linear_params *q, int tension_only, int n, co
                          const double *area, const double *length, double *N, double *dN, unsigned *flags) {
   for (int r = 0; r < n; r++) {
     const double stiff = q->k > 0.0 ? q->k * length[r] : q->E * area[r]; /* N per unit stretch */
-    if (tension_only && lambda[r] <= 1.0) {
+    /* Slack below the rest length; exactly at it the taut slope (see ligament_cubic.c). */
+    if (tension_only && lambda[r] < 1.0) {
       N[r] = 0.0;
       dN[r] = 0.0;
       if (flags) flags[r] = FF_ROD_SLACK;
