@@ -15,6 +15,9 @@ void ff_cli_log(void *data, ff_log_level level, const char *msg);
 int ff_cli_exit_code(int err);
 /* Print the context's error as "footfe: error: ..." and return its exit code. */
 int ff_cli_report(const ff_ctx *ctx, int err);
+/* Write a cJSON tree (passed as const void * to keep cJSON out of this header) to path,
+ * atomically (temporary name, then rename). */
+int ff_cli_write_json(const char *path, const void *json, ff_ctx *ctx);
 /* mkdir -p. */
 int ff_cli_mkdirs(const char *path, ff_ctx *ctx);
 

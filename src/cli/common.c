@@ -4,7 +4,12 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <stdlib.h>
+
+#include <cjson/cJSON.h>
+
 #include "cli/cli.h"
+#include "footfe/io.h"
 
 void ff_cli_log(void *data, ff_log_level level, const char *msg) {
   int quiet = data ? *(const int *)data : 0;
@@ -51,4 +56,19 @@ int ff_cli_mkdirs(const char *path, ff_ctx *ctx) {
   if (stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))
     return ff_error(ctx, FF_ERR_IO, __FILE__, __LINE__, "'%s' is not a directory", path);
   return FF_OK;
+}
+
+int ff_cli_write_json(const char *path, const void *json, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_outfile f = {0};
+  char *text = cJSON_Print((const cJSON *)json);
+  FF_CHECK(ctx, text != NULL, FF_ERR_MEMORY, "out of memory (%s)", path);
+  FF_TRY(ff_outfile_open(&f, path, ctx));
+  fputs(text, (FILE *)f.fp);
+  fputc('\n', (FILE *)f.fp);
+  FF_TRY(ff_outfile_commit(&f, ctx));
+cleanup:
+  if (err) ff_outfile_abort(&f);
+  free(text);
+  return err;
 }

@@ -26,8 +26,6 @@ static cJSON *num_or_null(double v) { return isfinite(v) ? cJSON_CreateNumber(v)
 static int write_report(const char *path, const ff_foot *f, const ff_foot_build_opts *o, const ff_foot_mesh *fm,
                         double t_write, ff_ctx *ctx) {
   int err = FF_OK;
-  char *text = NULL;
-  ff_outfile out = {0};
   const ff_model *m = &fm->model;
   const ff_hexmesh_stats *q = &fm->hm.stats;
   cJSON *root = cJSON_CreateObject();
@@ -133,15 +131,8 @@ static int write_report(const char *path, const ff_foot *f, const ff_foot_build_
     cJSON_AddNumberToObject(st, "loaded_nodes", m->step[0].nload);
     cJSON_AddNumberToObject(st, "fixed_dofs", m->step[0].nbc);
   }
-  text = cJSON_Print(root);
-  FF_CHECK(ctx, text != NULL, FF_ERR_MEMORY, "out of memory (report)");
-  FF_TRY(ff_outfile_open(&out, path, ctx));
-  fputs(text, (FILE *)out.fp);
-  fputc('\n', (FILE *)out.fp);
-  FF_TRY(ff_outfile_commit(&out, ctx));
+  FF_TRY(ff_cli_write_json(path, root, ctx));
 cleanup:
-  if (err) ff_outfile_abort(&out);
-  free(text);
   cJSON_Delete(root);
   return err;
 }

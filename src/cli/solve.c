@@ -71,8 +71,6 @@ cleanup:
 static int write_summary(const char *path, const ff_model *m, const ff_solve_stats *st, double t_output,
                          double t_read, ff_ctx *ctx) {
   int err = FF_OK;
-  char *text = NULL;
-  ff_outfile f = {0};
   cJSON *root = cJSON_CreateObject();
   FF_CHECK(ctx, root != NULL, FF_ERR_MEMORY, "out of memory (summary)");
   cJSON_AddStringToObject(root, "units", "mm, N, MPa, s");
@@ -120,15 +118,8 @@ static int write_summary(const char *path, const ff_model *m, const ff_solve_sta
   cJSON_AddNumberToObject(root, "nodes", m->nnode);
   cJSON_AddNumberToObject(root, "hex8_elements", m->nhex);
   cJSON_AddNumberToObject(root, "rod_elements", m->nrod);
-  text = cJSON_Print(root);
-  FF_CHECK(ctx, text != NULL, FF_ERR_MEMORY, "out of memory (summary)");
-  FF_TRY(ff_outfile_open(&f, path, ctx));
-  fputs(text, (FILE *)f.fp);
-  fputc('\n', (FILE *)f.fp);
-  FF_TRY(ff_outfile_commit(&f, ctx));
+  FF_TRY(ff_cli_write_json(path, root, ctx));
 cleanup:
-  if (err) ff_outfile_abort(&f);
-  free(text);
   cJSON_Delete(root);
   return err;
 }

@@ -160,7 +160,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     s->fext[d] = s->f0[d] + lam1 * (s->f1[d] - s->f0[d]);
     s->du_presc[d] = s->fixed[d] ? (s->ubar0[d] + lam1 * (s->ubar1[d] - s->ubar0[d])) - s->u[d] : 0.0;
   }
-  int rc = FF_ERR_NUMERIC;
+  int rc = FF_ERR_NUMERIC, extrapolated = 0;
   double rnorm = 0;
   if (extrap) {
     /* Start from the extrapolated state (Abaqus' default); if it cannot be evaluated, fall back
@@ -171,6 +171,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       memcpy(s->u, s->utrial, sizeof(double) * (size_t)n);
       rnorm = residual(s, &fref);
       s->st->nextrapolated++;
+      extrapolated = 1;
     }
   }
   if (rc != FF_OK) {
@@ -187,11 +188,13 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     *iters = it;
     ff_linsol_status lst;
     int bad;
-    /* A tangent that is not positive definite at the first iteration (a converged state) is
-     * physical (an instability, slack rods) and gets the exact LDL' factorisation; at a transient
-     * iterate further from equilibrium a damped Cholesky step is enough and far cheaper. */
+    /* A tangent that is not positive definite at a converged state (the first iteration of an
+     * increment started by the tangent predictor) is physical (an instability, slack rods) and
+     * gets the exact LDL' factorisation; at any other iterate (an extrapolated start included) a
+     * damped Cholesky step is enough and far cheaper. */
     double beta;
-    *err = ff_linsol_factor(s->ls, s->S.val, it > 1 && o->damped_fallback, &lst, &bad, &beta, s->ctx);
+    *err = ff_linsol_factor(s->ls, s->S.val, (it > 1 || extrapolated) && o->damped_fallback, &lst, &bad, &beta,
+                            s->ctx);
     if (*err) return ATT_SINGULAR;
     if (lst == FF_LINSOL_SINGULAR) {
       char b[32];
