@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
 
@@ -29,6 +30,15 @@ static void usage(FILE *f) {
 }
 
 int main(int argc, char **argv) {
+  /* OpenMP threads that spin after the parallel assembly steal the cores from OpenBLAS's threads
+   * in the factorisation that follows (measured: factorisation 10-15 % slower). libgomp reads
+   * OMP_WAIT_POLICY when it is loaded, before main, so footfe sets it and starts itself again
+   * once; a user's own setting is kept. */
+  if (!getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);
+    /* exec failed (no /proc): carry on with the default policy */
+  }
   if (argc < 2) {
     usage(stderr);
     return FF_EXIT_INPUT;
