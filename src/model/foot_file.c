@@ -231,6 +231,7 @@ static int read_bones(yrd *r, ff_foot *f, const yaml_node_t *list) {
     if ((err = get_string(r, v[0], "the bone name", &name))) return err;
     if (ff_foot_find_bone(f, name) >= 0) return yerr(r, v[0], "duplicate bone name '%s'", name);
     if ((err = get_string(r, v[1], "the bone's file name", &file))) return err;
+    f->nbone++; /* counted from here on, so that ff_foot_free releases what follows on an error */
     if ((err = dup_str(r, name, &b->name)) || (err = resolve(r, file, &b->file))) return err;
     b->scale = 1.0;
     if (v[2]) {
@@ -244,7 +245,6 @@ static int read_bones(yrd *r, ff_foot *f, const yaml_node_t *list) {
         if ((err = get_vec(r, seq_at(r, v[3], k), "a transform row", 4, b->transform + 4 * k))) return err;
       b->has_transform = 1;
     }
-    f->nbone++;
   }
   return FF_OK;
 }
