@@ -11,6 +11,9 @@ int ff_cli_mesh(int argc, char **argv);
 
 /* Terminal logging: errors and warnings to stderr, info to stdout unless quiet. */
 void ff_cli_log(void *data, ff_log_level level, const char *msg);
+/* A context logging to the terminal (quiet: no info lines; read through the pointer, so it
+ * must outlive ctx) with nthreads OpenMP threads (<= 0: the runtime default). */
+void ff_cli_ctx_init(ff_ctx *ctx, int *quiet, int nthreads);
 /* Exit code for a library error code. */
 int ff_cli_exit_code(int err);
 /* Print the context's error as "footfe: error: ..." and return its exit code. */

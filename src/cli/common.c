@@ -7,6 +7,7 @@
 #include <stdlib.h>
 
 #include <cjson/cJSON.h>
+#include <omp.h>
 
 #include "cli/cli.h"
 #include "footfe/io.h"
@@ -71,4 +72,12 @@ cleanup:
   if (err) ff_outfile_abort(&f);
   free(text);
   return err;
+}
+
+void ff_cli_ctx_init(ff_ctx *ctx, int *quiet, int nthreads) {
+  ff_ctx_init(ctx);
+  ctx->log = ff_cli_log;
+  ctx->log_data = quiet;
+  ctx->nthreads = nthreads;
+  if (nthreads > 0) omp_set_num_threads(nthreads);
 }

@@ -165,11 +165,7 @@ int ff_cli_solve(int argc, char **argv) {
     return FF_EXIT_INPUT;
   }
   ff_ctx ctx;
-  ff_ctx_init(&ctx);
-  ctx.log = ff_cli_log;
-  ctx.log_data = &quiet;
-  ctx.nthreads = nthreads;
-  if (nthreads > 0) omp_set_num_threads(nthreads);
+  ff_cli_ctx_init(&ctx, &quiet, nthreads);
 
   int err = FF_OK, code = FF_EXIT_OK;
   ff_model m;

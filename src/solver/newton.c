@@ -268,13 +268,11 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     }
     if (!ok) {
       if (rc != FF_OK) {
-        char b[32];
         int e = s->bad_elem;
         if (e >= 0 && e < s->m->nhex)
           snprintf(s->detail, sizeof(s->detail), "element %d inverted (det F <= 0)", s->m->hex_id[e]);
         else if (e >= 0)
           snprintf(s->detail, sizeof(s->detail), "rod %d collapsed to zero length", s->m->rod_id[e - s->m->nhex]);
-        (void)b;
         return ATT_INVERTED;
       }
       return ATT_NAN;
