@@ -38,6 +38,13 @@ typedef struct ff_progress {
   double elapsed;       /* s since the solve started */
 } ff_progress;
 
+/* Iteration method within an increment. NEWTON factorises the consistent tangent at every
+ * iterate. BFGS (Matthies & Strang 1979) factorises the tangent at the first iterate of an
+ * increment and then corrects its inverse by rank-two updates built from the steps and the
+ * residual changes, refactorising only when convergence slows (see newton.c); an update costs a
+ * residual assembly and a triangular solve instead of a factorisation. */
+typedef enum { FF_METHOD_BFGS = 0, FF_METHOD_NEWTON = 1 } ff_method;
+
 typedef struct ff_solver_options {
   double tol_force;     /* relative residual: ||R_free||_2 <= tol_force * F_ref (default 1e-4: 50 times stricter than the 5e-3 of Abaqus and CalculiX) */
   double atol_force;    /* absolute residual in N (default 1e-9) */
@@ -51,6 +58,8 @@ typedef struct ff_solver_options {
                            extrapolation of the last one; 0: from the tangent predictor */
   int damped_fallback;  /* 1 (default): an indefinite tangent after the first iteration of an increment is
                            factorised as K + beta diag(K) by Cholesky; 0: always LDL' */
+  int method;           /* FF_METHOD_BFGS (default) or FF_METHOD_NEWTON, see above */
+  int max_updates;      /* BFGS: quasi-Newton updates before a fresh tangent (default 12) */
   int nthreads;         /* assembly threads (<= 0: runtime default) */
   /* Called after every Newton iteration (may be NULL). */
   void (*progress)(void *data, const ff_progress *p);
@@ -89,6 +98,8 @@ typedef struct ff_solve_stats {
   int nldl;                /* iterations that used the LDL' factorisation */
   int ndamped;             /* iterations that used the damped Cholesky factorisation */
   int nextrapolated;       /* increments started from the extrapolated state */
+  int nfactorisations;     /* tangent factorisations (Newton iterations plus BFGS restarts) */
+  int nquasi;              /* iterations taken with a BFGS-updated inverse (no factorisation) */
   int overstretched_rods;  /* rods past the law's validity at the last converged state */
 } ff_solve_stats;
 
