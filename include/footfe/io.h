@@ -40,8 +40,22 @@ int ff_pvd_write(const char *path, int n, const char *const *files, const double
  * id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force */
 int ff_csv_write_nodes(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx);
 int ff_csv_write_elements(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx);
-/* The *NODE PRINT / *EL PRINT requests of step s, each as a CSV file in dir. */
+/* The *NODE PRINT / *EL PRINT requests of step s, each as a CSV file in dir holding the one
+ * state r (whatever the requests' FREQUENCY). */
 int ff_csv_write_requests(const char *dir, const ff_model *m, int s, const ff_result *r, ff_ctx *ctx);
+
+/* The requests of one step written as the step goes (docs/output.md): open starts every
+ * request's file (under its temporary name), add appends a block of rows with the state r to
+ * the files that are due, commit makes the files appear under their names, destroy aborts
+ * whatever is not committed and NULLs the handle. A request is due at r->increment when its
+ * frequency divides it (frequency > 0), and with last != 0 (the step's last increment, or the
+ * last converged state of a step that fails) every request is due, FREQUENCY=0 included; a
+ * request never gets the same increment twice. m must outlive the handle. */
+typedef struct ff_csv_requests_private *ff_csv_requests;
+int ff_csv_requests_open(const char *dir, const ff_model *m, int s, ff_csv_requests *w, ff_ctx *ctx);
+int ff_csv_requests_add(ff_csv_requests w, const ff_result *r, int last, ff_ctx *ctx);
+int ff_csv_requests_commit(ff_csv_requests w, ff_ctx *ctx);
+void ff_csv_requests_destroy(ff_csv_requests *w);
 
 /* Atomic file writing: open "<path>.tmp-<pid>" for writing; commit renames it to path, abort removes it. */
 typedef struct ff_outfile {

@@ -18,6 +18,8 @@ typedef struct solve_job {
   char **files;      /* series file names relative to outdir */
   double *times;
   double t_output;
+  ff_csv_requests req; /* print-request files of the step in progress (NULL between steps) */
+  int last_increment;  /* increment count of the last converged increment passed to increment_done */
   ff_ctx *ctx;
 } solve_job;
 
@@ -39,9 +41,16 @@ static int increment_done(void *data, const ff_model *m, const ff_result *r, int
   solve_job *job = data;
   double t0 = ff_wtime();
   int err = FF_OK;
-  /* Print requests are written at the end of every step (and, for a step that fails, with the
-   * last converged state after the solve). */
-  if (last_of_step) FF_TRY(ff_csv_write_requests(job->outdir, m, r->step, r, job->ctx));
+  /* Print requests: a step's files are open from its first converged increment to its last,
+   * collecting the increments their FREQUENCY asks for (and the last); for a step that fails,
+   * finish_requests adds the last converged state after the solve. */
+  if (!job->req) FF_TRY(ff_csv_requests_open(job->outdir, m, r->step, &job->req, job->ctx));
+  FF_TRY(ff_csv_requests_add(job->req, r, last_of_step, job->ctx));
+  job->last_increment = r->increment;
+  if (last_of_step) {
+    FF_TRY(ff_csv_requests_commit(job->req, job->ctx));
+    ff_csv_requests_destroy(&job->req);
+  }
   if (!job->series) goto cleanup;
   if (job->nfiles >= job->cap) {
     int cap = job->cap ? 2 * job->cap : 32;
@@ -65,6 +74,28 @@ static int increment_done(void *data, const ff_model *m, const ff_result *r, int
   FF_TRY(write_pvd(job));
 cleanup:
   job->t_output += ff_wtime() - t0;
+  return err;
+}
+
+/* After a solve that failed in step s (the first not completed): the last converged state closes
+ * the step's print-request files. It is the last increment that converged in s or, when none
+ * did, the state s started from (written as increment 0 at time 0 of s, as Abaqus writes its zero
+ * increment). r is the solver's final result, whose counters are not those of the step. */
+static int finish_requests(solve_job *job, const ff_model *m, const ff_result *r, int s) {
+  int err = FF_OK;
+  if (s < 0 || s >= m->nstep) return FF_OK;
+  ff_result last = *r; /* same arrays, the step's own counters */
+  last.step = s;
+  if (job->req) last.increment = job->last_increment;
+  else {
+    last.increment = 0;
+    last.time = 0;
+    FF_TRY(ff_csv_requests_open(job->outdir, m, s, &job->req, job->ctx));
+  }
+  FF_TRY(ff_csv_requests_add(job->req, &last, 1, job->ctx));
+  FF_TRY(ff_csv_requests_commit(job->req, job->ctx));
+cleanup:
+  ff_csv_requests_destroy(&job->req);
   return err;
 }
 
@@ -205,7 +236,7 @@ int ff_cli_solve(int argc, char **argv) {
   FF_TRY(ff_csv_write_nodes(path, &m, &r, &ctx));
   snprintf(path, sizeof(path), "%s/elements.csv", outdir);
   FF_TRY(ff_csv_write_elements(path, &m, &r, &ctx));
-  if (!st.converged) FF_TRY(ff_csv_write_requests(outdir, &m, r.step, &r, &ctx));
+  if (!st.converged) FF_TRY(finish_requests(&job, &m, &r, st.nsteps_done));
   job.t_output += ff_wtime() - t1;
   snprintf(path, sizeof(path), "%s/summary.json", outdir);
   FF_TRY(write_summary(path, &m, &st, job.t_output, t_read, &ctx));
@@ -222,6 +253,7 @@ int ff_cli_solve(int argc, char **argv) {
 
 cleanup:
   if (err) code = ff_cli_report(&ctx, err);
+  ff_csv_requests_destroy(&job.req);
   for (int i = 0; i < job.nfiles; i++) free(job.files[i]);
   free(job.files);
   free(job.times);

@@ -128,21 +128,8 @@ static void request_name(const ff_model *m, const ff_step *st, int q, char *out,
   else snprintf(out + len, size - (size_t)len, ".csv");
 }
 
-static int write_request(const char *path, const ff_model *m, const ff_output_request *rq,
-                         const ff_result *r, ff_ctx *ctx) {
-  int err = FF_OK;
-  ff_outfile of;
-  memset(&of, 0, sizeof(of));
-  const ff_set *set = rq->set < 0 ? NULL : (rq->elements ? &m->elset[rq->set] : &m->nset[rq->set]);
-  int count = set ? set->n : (rq->elements ? m->nhex + m->nrod : m->nnode);
-  int limit = rq->elements ? m->nhex + m->nrod : m->nnode;
-  for (int i = 0; set && i < set->n; i++)
-    FF_CHECK(ctx, set->item[i] >= 0 && set->item[i] < limit, FF_ERR_INTERNAL,
-             "%s: set %s holds index %d (expected 0..%d)", path, set->name, set->item[i], limit - 1);
-  FF_TRY(ff_outfile_open(&of, path, ctx));
-  FILE *fp = of.fp;
+static void write_header(FILE *fp, const ff_output_request *rq) {
   unsigned fl = rq->fields;
-  /* step is 1-based, as steps are counted in a deck. */
   if (rq->elements) {
     fputs("step,increment,time,id,type", fp);
     if (fl & FF_OUT_S) fputs(",von_mises,s11,s22,s33,s12,s23,s13", fp);
@@ -154,6 +141,14 @@ static int write_request(const char *path, const ff_model *m, const ff_output_re
     if (fl & FF_OUT_RF) fputs(",rfx,rfy,rfz", fp);
   }
   fputc('\n', fp);
+}
+
+/* One block: a row per member of the request's set with the state r (set indices checked by
+ * ff_csv_requests_open). step is 1-based, as steps are counted in a deck. */
+static void write_block(FILE *fp, const ff_model *m, const ff_output_request *rq, const ff_result *r) {
+  const ff_set *set = rq->set < 0 ? NULL : (rq->elements ? &m->elset[rq->set] : &m->nset[rq->set]);
+  int count = set ? set->n : (rq->elements ? m->nhex + m->nrod : m->nnode);
+  unsigned fl = rq->fields;
   for (int i = 0; i < count; i++) {
     int k = set ? set->item[i] : i;
     fprintf(fp, "%d,%d,", r->step + 1, r->increment);
@@ -175,35 +170,121 @@ static int write_request(const char *path, const ff_model *m, const ff_output_re
     }
     fputc('\n', fp);
   }
-  FF_TRY(ff_outfile_commit(&of, ctx));
-cleanup:
-  if (err) ff_outfile_abort(&of);
-  return err;
 }
 
-int ff_csv_write_requests(const char *dir, const ff_model *m, int s, const ff_result *r, ff_ctx *ctx) {
+/* The files of one step's requests, open (under their temporary names) from ff_csv_requests_open
+ * to ff_csv_requests_commit: a step's blocks accumulate in them and the files appear complete
+ * under their names at the end of the step, as every other output does. */
+struct ff_csv_requests_private {
+  const ff_model *m;
+  int step;             /* 0-based step whose requests these are */
+  int n;                /* m->step[step].nreq */
+  ff_outfile *file;     /* n files */
+  int *written;         /* increment of the last block written to each file, -1 before the first */
+};
+
+int ff_csv_requests_open(const char *dir, const ff_model *m, int s, ff_csv_requests *out, ff_ctx *ctx) {
   int err = FF_OK;
   char *path = NULL;
+  struct ff_csv_requests_private *w = NULL;
   const char *d = (dir && dir[0]) ? dir : ".";
-  FF_TRY(check_result(d, m, r, ctx));
-  FF_CHECK(ctx, r != NULL, FF_ERR_INTERNAL, "%s: output requests need a result", d);
+  FF_CHECK(ctx, out != NULL, FF_ERR_INTERNAL, "%s: ff_csv_requests_open without a handle", d);
+  *out = NULL;
+  FF_TRY(check_result(d, m, NULL, ctx));
   FF_CHECK(ctx, s >= 0 && s < m->nstep, FF_ERR_INTERNAL, "%s: step %d of %d", d, s, m->nstep);
   const ff_step *st = &m->step[s];
+  FF_CALLOC(ctx, w, 1);
+  w->m = m;
+  w->step = s;
+  if (st->nreq > 0) {
+    FF_CALLOC(ctx, w->file, st->nreq);
+    FF_CALLOC(ctx, w->written, st->nreq);
+  }
   size_t dlen = strlen(d);
   for (int q = 0; q < st->nreq; q++) {
     const ff_output_request *rq = &st->req[q];
     int nsets = rq->elements ? m->nelset : m->nnset;
     FF_CHECK(ctx, rq->set >= -1 && rq->set < nsets, FF_ERR_INTERNAL,
              "step %s: output request %d refers to set %d of %d", st->name ? st->name : "?", q + 1, rq->set, nsets);
+    const ff_set *set = rq->set < 0 ? NULL : (rq->elements ? &m->elset[rq->set] : &m->nset[rq->set]);
+    int limit = rq->elements ? m->nhex + m->nrod : m->nnode;
     char name[160];
     request_name(m, st, q, name, sizeof(name));
     free(path);
     path = NULL;
     FF_CALLOC(ctx, path, dlen + strlen(name) + 2);
     snprintf(path, dlen + strlen(name) + 2, "%s/%s", d, name);
-    FF_TRY(write_request(path, m, rq, r, ctx));
+    for (int i = 0; set && i < set->n; i++)
+      FF_CHECK(ctx, set->item[i] >= 0 && set->item[i] < limit, FF_ERR_INTERNAL,
+               "%s: set %s holds index %d (expected 0..%d)", path, set->name, set->item[i], limit - 1);
+    FF_TRY(ff_outfile_open(&w->file[q], path, ctx));
+    w->n = q + 1;
+    w->written[q] = -1;
+    write_header(w->file[q].fp, rq);
   }
+  *out = w;
+  w = NULL;
 cleanup:
   free(path);
+  ff_csv_requests_destroy(&w);
+  return err;
+}
+
+int ff_csv_requests_add(ff_csv_requests w, const ff_result *r, int last, ff_ctx *ctx) {
+  int err = FF_OK;
+  FF_CHECK(ctx, w != NULL && r != NULL, FF_ERR_INTERNAL, "ff_csv_requests_add: no writer or no result");
+  FF_TRY(check_result("print requests", w->m, r, ctx));
+  FF_CHECK(ctx, r->step == w->step, FF_ERR_INTERNAL, "print requests of step %d given a state of step %d",
+           w->step + 1, r->step + 1);
+  const ff_step *st = &w->m->step[w->step];
+  for (int q = 0; q < w->n; q++) {
+    FF_CHECK(ctx, w->file[q].fp != NULL, FF_ERR_INTERNAL, "print requests of step %d: already committed", w->step + 1);
+    int f = st->req[q].frequency;
+    int due = last || (f > 0 && r->increment % f == 0);
+    if (!due || w->written[q] == r->increment) continue;
+    write_block(w->file[q].fp, w->m, &st->req[q], r);
+    w->written[q] = r->increment;
+  }
+cleanup:
+  return err;
+}
+
+int ff_csv_requests_commit(ff_csv_requests w, ff_ctx *ctx) {
+  int err = FF_OK;
+  FF_CHECK(ctx, w != NULL, FF_ERR_INTERNAL, "ff_csv_requests_commit: no writer");
+  /* Every file is committed even after one failed, so that none stays behind under its
+   * temporary name; the first error is returned. */
+  for (int q = 0; q < w->n; q++) {
+    if (!w->file[q].fp) continue;
+    int e = ff_outfile_commit(&w->file[q], ctx);
+    if (e && !err) err = e;
+  }
+cleanup:
+  return err;
+}
+
+void ff_csv_requests_destroy(ff_csv_requests *w) {
+  if (!w || !*w) return;
+  for (int q = 0; q < (*w)->n; q++) ff_outfile_abort(&(*w)->file[q]);
+  free((*w)->file);
+  free((*w)->written);
+  free(*w);
+  *w = NULL;
+}
+
+int ff_csv_write_requests(const char *dir, const ff_model *m, int s, const ff_result *r, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_csv_requests w = NULL;
+  const char *d = (dir && dir[0]) ? dir : ".";
+  FF_TRY(check_result(d, m, r, ctx));
+  FF_CHECK(ctx, r != NULL, FF_ERR_INTERNAL, "%s: output requests need a result", d);
+  FF_CHECK(ctx, s >= 0 && s < m->nstep, FF_ERR_INTERNAL, "%s: step %d of %d", d, s, m->nstep);
+  FF_TRY(ff_csv_requests_open(d, m, s, &w, ctx));
+  /* The state is written as given (its own step and increment in the rows), whatever the
+   * requests' frequency. */
+  for (int q = 0; q < w->n; q++) write_block(w->file[q].fp, m, &m->step[s].req[q], r);
+  FF_TRY(ff_csv_requests_commit(w, ctx));
+cleanup:
+  ff_csv_requests_destroy(&w);
   return err;
 }

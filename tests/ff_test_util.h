@@ -1,0 +1,97 @@
+/* Helpers that tests share for running programs and reading what they wrote: run a shell command
+ * and get its exit status (optionally with its stderr), read a whole file, test for a file, make
+ * and remove a scratch directory. Header-only, test use only (tests/ff_test_model.h builds models;
+ * this one does not need the library). */
+#ifndef FF_TEST_UTIL_H
+#define FF_TEST_UTIL_H
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+/* Run cmd through the shell: its exit status, or -1 when it did not exit normally (killed by a
+ * signal, no shell), so that a crash never passes for a particular exit code. */
+static inline int tu_run(const char *cmd) {
+  int st = system(cmd);
+  return (st != -1 && WIFEXITED(st)) ? WEXITSTATUS(st) : -1;
+}
+
+/* 1 if prog is on PATH (for tests that skip without an optional program such as ccx). */
+static inline int tu_have(const char *prog) {
+  char cmd[512];
+  snprintf(cmd, sizeof(cmd), "command -v '%s' > /dev/null 2>&1", prog);
+  return tu_run(cmd) == 0;
+}
+
+/* Up to n - 1 bytes of the file into buf, NUL-terminated (empty if it cannot be read); the count. */
+static inline size_t tu_read_text(const char *path, char *buf, size_t n) {
+  FILE *f = fopen(path, "rb");
+  size_t k = f ? fread(buf, 1, n - 1, f) : 0;
+  buf[k] = '\0';
+  if (f) fclose(f);
+  return k;
+}
+
+/* Run cmd with stdout discarded and stderr into errpath, then read stderr into err (size n, see
+ * tu_read_text); the exit status as tu_run gives it. */
+static inline int tu_run_capture(const char *cmd, const char *errpath, char *err, size_t n) {
+  size_t len = strlen(cmd) + strlen(errpath) + 32;
+  char *full = malloc(len);
+  if (!full) return -1;
+  snprintf(full, len, "%s > /dev/null 2> '%s'", cmd, errpath);
+  int code = tu_run(full);
+  free(full);
+  tu_read_text(errpath, err, n);
+  return code;
+}
+
+/* The whole file, NUL-terminated, in a buffer the caller frees; *len (if not NULL) gets its size
+ * without the NUL. NULL if the file cannot be read completely. */
+static inline char *tu_slurp(const char *path, size_t *len) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  char *buf = NULL;
+  long n = -1;
+  if (fseek(f, 0, SEEK_END) == 0) n = ftell(f);
+  if (n >= 0 && fseek(f, 0, SEEK_SET) == 0 && (buf = malloc((size_t)n + 1)) != NULL) {
+    if (fread(buf, 1, (size_t)n, f) != (size_t)n) {
+      free(buf);
+      buf = NULL;
+    } else {
+      buf[n] = '\0';
+      if (len) *len = (size_t)n;
+    }
+  }
+  fclose(f);
+  return buf;
+}
+
+/* Size of the file in bytes, -1 if it does not exist. */
+static inline long tu_file_size(const char *path) {
+  struct stat sb;
+  return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
+}
+
+static inline int tu_exists(const char *path) { return tu_file_size(path) >= 0; }
+
+/* A fresh directory /tmp/<prefix>_XXXXXX; its name in dir (size n). 0 on success. */
+static inline int tu_mkdtemp(char *dir, size_t n, const char *prefix) {
+  if ((size_t)snprintf(dir, n, "/tmp/%s_XXXXXX", prefix) >= n) return -1;
+  return mkdtemp(dir) ? 0 : -1;
+}
+
+/* rm -rf dir; 0 on success. */
+static inline int tu_rmrf(const char *dir) {
+  size_t len = strlen(dir) + 16;
+  char *cmd = malloc(len);
+  if (!cmd) return -1;
+  snprintf(cmd, len, "rm -rf '%s'", dir);
+  int code = tu_run(cmd);
+  free(cmd);
+  return code;
+}
+
+#endif
