@@ -24,4 +24,29 @@ int ff_cli_write_json(const char *path, const void *json, ff_ctx *ctx);
 /* mkdir -p. */
 int ff_cli_mkdirs(const char *path, ff_ctx *ctx);
 
+/* Option parsing shared by the subcommands. Each parser prints "footfe: error: ..." naming the
+ * option and the value it got, and returns nonzero on a bad value, so that a subcommand returns
+ * FF_EXIT_INPUT at once. */
+
+/* The options every subcommand takes. */
+typedef struct ff_cli_common {
+  const char *outdir;   /* -o DIR */
+  int nthreads;         /* --threads N (0: the runtime default) */
+  int quiet;            /* --quiet / -q */
+} ff_cli_common;
+
+/* argv[*i] as a common option: 1 if it is one (*i then indexes its last word), 0 if it is
+ * not, -1 after an error (a missing or bad value). */
+int ff_cli_common_option(int argc, char **argv, int *i, ff_cli_common *c);
+/* The value of option argv[*i] (advancing *i to it); NULL after an error if there is none. */
+const char *ff_cli_value(int argc, char **argv, int *i);
+/* s as a finite number in [lo, hi] ((lo, hi) when open; hi = INFINITY for no upper bound). */
+int ff_cli_parse_double(const char *opt, const char *s, double lo, double hi, int open, double *out);
+/* s as a whole decimal number in [lo, hi]. */
+int ff_cli_parse_int(const char *opt, const char *s, int lo, int hi, int *out);
+/* A word that is no option: into *slot (the subcommand's one positional argument, what it is
+ * called in the message); an error if it starts with '-' (an unknown option of cmd) or if
+ * *slot is already taken. */
+int ff_cli_positional(const char *cmd, const char *what, const char *arg, const char **slot);
+
 #endif

@@ -1,10 +1,10 @@
 /* Shared helpers of the subcommands (see cli.h). */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-
-#include <stdlib.h>
 
 #include <cjson/cJSON.h>
 #include <omp.h>
@@ -80,4 +80,73 @@ void ff_cli_ctx_init(ff_ctx *ctx, int *quiet, int nthreads) {
   ctx->log_data = quiet;
   ctx->nthreads = nthreads;
   if (nthreads > 0) omp_set_num_threads(nthreads);
+}
+
+const char *ff_cli_value(int argc, char **argv, int *i) {
+  if (*i + 1 >= argc) {
+    fprintf(stderr, "footfe: error: %s expects a value\n", argv[*i]);
+    return NULL;
+  }
+  return argv[++*i];
+}
+
+int ff_cli_parse_double(const char *opt, const char *s, double lo, double hi, int open, double *out) {
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  int ok = end != s && *end == '\0' && errno != ERANGE && isfinite(v) &&
+           (open ? v > lo && v < hi : v >= lo && v <= hi);
+  if (ok) {
+    *out = v;
+    return 0;
+  }
+  if (isinf(hi)) fprintf(stderr, "footfe: error: %s expects a number %s %g, got '%s'\n", opt, open ? ">" : ">=", lo, s);
+  else
+    fprintf(stderr, "footfe: error: %s expects a number in %c%g, %g%c, got '%s'\n", opt, open ? '(' : '[', lo, hi,
+            open ? ')' : ']', s);
+  return 1;
+}
+
+int ff_cli_parse_int(const char *opt, const char *s, int lo, int hi, int *out) {
+  char *end;
+  errno = 0;
+  long v = strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno == ERANGE || v < lo || v > hi) {
+    fprintf(stderr, "footfe: error: %s expects a whole number in [%d, %d], got '%s'\n", opt, lo, hi, s);
+    return 1;
+  }
+  *out = (int)v;
+  return 0;
+}
+
+int ff_cli_common_option(int argc, char **argv, int *i, ff_cli_common *c) {
+  const char *a = argv[*i], *v;
+  if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+    c->quiet = 1;
+    return 1;
+  }
+  if (!strcmp(a, "-o")) {
+    if (!(v = ff_cli_value(argc, argv, i))) return -1;
+    c->outdir = v;
+    return 1;
+  }
+  if (!strcmp(a, "--threads")) {
+    /* 1024: beyond any machine footfe runs on; a larger number is a typing error. */
+    if (!(v = ff_cli_value(argc, argv, i)) || ff_cli_parse_int(a, v, 1, 1024, &c->nthreads)) return -1;
+    return 1;
+  }
+  return 0;
+}
+
+int ff_cli_positional(const char *cmd, const char *what, const char *arg, const char **slot) {
+  if (arg[0] == '-') {
+    fprintf(stderr, "footfe: error: unknown option '%s' for %s (try footfe --help)\n", arg, cmd);
+    return 1;
+  }
+  if (*slot) {
+    fprintf(stderr, "footfe: error: %s takes one %s, got a second '%s'\n", cmd, what, arg);
+    return 1;
+  }
+  *slot = arg;
+  return 0;
 }

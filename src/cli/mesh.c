@@ -188,42 +188,30 @@ cleanup:
   return err;
 }
 
-static int parse_double(const char *opt, const char *s, double lo, double *out) {
-  char *end;
-  double v = strtod(s, &end);
-  if (end == s || *end || !isfinite(v) || v < lo) {
-    fprintf(stderr, "footfe: error: %s expects a number >= %g, got '%s'\n", opt, lo, s);
-    return 1;
-  }
-  *out = v;
-  return 0;
-}
-
 int ff_cli_mesh(int argc, char **argv) {
-  const char *model = NULL, *outdir = NULL, *tissues = NULL;
-  int quiet = 0, nthreads = 0;
+  const char *model = NULL, *tissues = NULL;
+  ff_cli_common c = {0};
   ff_foot_build_opts o;
   ff_foot_build_opts_default(&o);
   for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    int has = i + 1 < argc;
-    if (!strcmp(a, "-o") && has) outdir = argv[++i];
-    else if (!strcmp(a, "--h") && has) {
-      if (parse_double(a, argv[++i], 0.05, &o.mesh.h)) return FF_EXIT_INPUT;
-    } else if (!strcmp(a, "--threads") && has) {
-      double v;
-      if (parse_double(a, argv[++i], 1, &v) || v != floor(v) || v > 1024) {
-        fprintf(stderr, "footfe: error: --threads expects a positive integer\n");
+    const char *a = argv[i], *v;
+    int k = ff_cli_common_option(argc, argv, &i, &c);
+    if (k < 0) return FF_EXIT_INPUT;
+    if (k > 0) continue;
+    if (!strcmp(a, "--h")) {
+      if (!(v = ff_cli_value(argc, argv, &i)) || ff_cli_parse_double(a, v, 0.05, INFINITY, 0, &o.mesh.h))
         return FF_EXIT_INPUT;
-      }
-      nthreads = (int)v;
-    } else if (!strcmp(a, "--stand") && has) {
-      if (parse_double(a, argv[++i], 0, &o.stand_load)) return FF_EXIT_INPUT;
-    } else if (!strcmp(a, "--tissues") && has) tissues = argv[++i];
-    else if (!strcmp(a, "--incline") && has) {
-      if (parse_double(a, argv[++i], -90, &o.incline_deg) || o.incline_deg > 90) return FF_EXIT_INPUT;
-    } else if (!strcmp(a, "--pivot") && has) {
-      const char *p = argv[++i];
+    } else if (!strcmp(a, "--stand")) {
+      if (!(v = ff_cli_value(argc, argv, &i)) || ff_cli_parse_double(a, v, 0, INFINITY, 0, &o.stand_load))
+        return FF_EXIT_INPUT;
+    } else if (!strcmp(a, "--tissues")) {
+      if (!(tissues = ff_cli_value(argc, argv, &i))) return FF_EXIT_INPUT;
+    } else if (!strcmp(a, "--incline")) {
+      if (!(v = ff_cli_value(argc, argv, &i)) || ff_cli_parse_double(a, v, -90, 90, 0, &o.incline_deg))
+        return FF_EXIT_INPUT;
+    } else if (!strcmp(a, "--pivot")) {
+      const char *p = ff_cli_value(argc, argv, &i);
+      if (!p) return FF_EXIT_INPUT;
       if (!strcmp(p, "heel")) o.pivot = FF_PIVOT_HEEL;
       else if (!strcmp(p, "ankle")) o.pivot = FF_PIVOT_ANKLE;
       else if (!strcmp(p, "forefoot")) o.pivot = FF_PIVOT_FOREFOOT;
@@ -233,16 +221,10 @@ int ff_cli_mesh(int argc, char **argv) {
       }
     } else if (!strcmp(a, "--toes-flat")) o.toes_flat = 1;
     else if (!strcmp(a, "--tolerate-self-crossing")) o.tolerate_self_crossing = 1;
-    else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
-    else if (a[0] == '-') {
-      fprintf(stderr, "footfe: error: unknown option '%s' for mesh (try footfe --help)\n", a);
-      return FF_EXIT_INPUT;
-    } else if (!model) model = a;
-    else {
-      fprintf(stderr, "footfe: error: mesh takes one model file, got a second '%s'\n", a);
-      return FF_EXIT_INPUT;
-    }
+    else if (ff_cli_positional("mesh", "model file", a, &model)) return FF_EXIT_INPUT;
   }
+  const char *outdir = c.outdir;
+  int quiet = c.quiet, nthreads = c.nthreads;
   if (!model || !outdir) {
     fprintf(stderr, "footfe: error: usage: footfe mesh MODEL.yaml -o DIR [--h H] [--threads N] [--stand N]\n");
     return FF_EXIT_INPUT;

@@ -99,8 +99,11 @@ cleanup:
   return err;
 }
 
-static int write_summary(const char *path, const ff_model *m, const ff_solve_stats *st, double t_output,
-                         double t_read, ff_ctx *ctx) {
+/* The name of an iteration method in summary.json and on the command line. */
+static const char *method_name(int method) { return method == FF_METHOD_NEWTON ? "newton" : "bfgs"; }
+
+static int write_summary(const char *path, const ff_model *m, const ff_solver_options *opt, const ff_solve_stats *st,
+                         double t_output, double t_read, ff_ctx *ctx) {
   int err = FF_OK;
   cJSON *root = cJSON_CreateObject();
   FF_CHECK(ctx, root != NULL, FF_ERR_MEMORY, "out of memory (summary)");
@@ -113,7 +116,10 @@ static int write_summary(const char *path, const ff_model *m, const ff_solve_sta
   cJSON_AddNumberToObject(root, "steps", m->nstep);
   cJSON_AddNumberToObject(root, "steps_completed", st->nsteps_done);
   cJSON_AddNumberToObject(root, "load_increments", st->nincrements);
+  cJSON_AddStringToObject(root, "method", method_name(opt->method));
   cJSON_AddNumberToObject(root, "newton_iterations", st->niterations);
+  cJSON_AddNumberToObject(root, "factorisations", st->nfactorisations);
+  cJSON_AddNumberToObject(root, "quasi_newton_iterations", st->nquasi);
   cJSON_AddNumberToObject(root, "cutbacks", st->ncutbacks);
   cJSON *inc = cJSON_AddArrayToObject(root, "increments");
   for (int i = 0; i < st->nincrements; i++) {
@@ -156,43 +162,36 @@ cleanup:
 }
 
 int ff_cli_solve(int argc, char **argv) {
-  const char *deck = NULL, *outdir = NULL;
-  int nthreads = 0, quiet = 0, series = 1;
+  const char *deck = NULL;
+  ff_cli_common c = {0};
+  int series = 1, method = -1; /* -1: the library's default */
   double tol_force = -1, tol_energy = -1;
   for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "-o") && i + 1 < argc) outdir = argv[++i];
-    else if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
-      char *end;
-      long v = strtol(argv[++i], &end, 10);
-      if (*end || v < 1 || v > 1024) {
-        fprintf(stderr, "footfe: error: --threads expects a positive integer, got '%s'\n", argv[i]);
+    const char *a = argv[i], *v;
+    int k = ff_cli_common_option(argc, argv, &i, &c);
+    if (k < 0) return FF_EXIT_INPUT;
+    if (k > 0) continue;
+    if (!strcmp(a, "--tol-force") || !strcmp(a, "--tol-energy")) {
+      double t;
+      if (!(v = ff_cli_value(argc, argv, &i)) || ff_cli_parse_double(a, v, 0, 1, 1, &t)) return FF_EXIT_INPUT;
+      if (!strcmp(a, "--tol-force")) tol_force = t;
+      else tol_energy = t;
+    } else if (!strcmp(a, "--method")) {
+      if (!(v = ff_cli_value(argc, argv, &i))) return FF_EXIT_INPUT;
+      if (!strcmp(v, "newton")) method = FF_METHOD_NEWTON;
+      else if (!strcmp(v, "bfgs")) method = FF_METHOD_BFGS;
+      else {
+        fprintf(stderr, "footfe: error: --method expects newton or bfgs, got '%s'\n", v);
         return FF_EXIT_INPUT;
       }
-      nthreads = (int)v;
-    } else if ((!strcmp(argv[i], "--tol-force") || !strcmp(argv[i], "--tol-energy")) && i + 1 < argc) {
-      char *end;
-      double v = strtod(argv[i + 1], &end);
-      if (*end || !(v > 0 && v < 1)) {
-        fprintf(stderr, "footfe: error: %s expects a number in (0, 1), got '%s'\n", argv[i], argv[i + 1]);
-        return FF_EXIT_INPUT;
-      }
-      if (!strcmp(argv[i], "--tol-force")) tol_force = v;
-      else tol_energy = v;
-      i++;
-    } else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) quiet = 1;
-    else if (!strcmp(argv[i], "--no-series")) series = 0;
-    else if (argv[i][0] == '-') {
-      fprintf(stderr, "footfe: error: unknown option '%s' for solve (try footfe --help)\n", argv[i]);
-      return FF_EXIT_INPUT;
-    } else if (!deck) deck = argv[i];
-    else {
-      fprintf(stderr, "footfe: error: solve takes one deck, got a second '%s'\n", argv[i]);
-      return FF_EXIT_INPUT;
-    }
+    } else if (!strcmp(a, "--no-series")) series = 0;
+    else if (ff_cli_positional("solve", "deck", a, &deck)) return FF_EXIT_INPUT;
   }
+  const char *outdir = c.outdir;
+  int quiet = c.quiet, nthreads = c.nthreads;
   if (!deck || !outdir) {
     fprintf(stderr, "footfe: error: usage: footfe solve DECK.inp -o DIR [--threads N] [--quiet] [--no-series] "
-                    "[--tol-force R] [--tol-energy E]\n");
+                    "[--method newton|bfgs] [--tol-force R] [--tol-energy E]\n");
     return FF_EXIT_INPUT;
   }
   ff_ctx ctx;
@@ -220,6 +219,7 @@ int ff_cli_solve(int argc, char **argv) {
   ff_solver_options opt;
   ff_solver_options_default(&opt);
   opt.nthreads = nthreads;
+  if (method >= 0) opt.method = method;
   if (tol_force > 0) opt.tol_force = tol_force;
   if (tol_energy > 0) opt.tol_energy = tol_energy;
   if (getenv("FF_NO_DAMPED")) opt.damped_fallback = 0;
@@ -239,7 +239,7 @@ int ff_cli_solve(int argc, char **argv) {
   if (!st.converged) FF_TRY(finish_requests(&job, &m, &r, st.nsteps_done));
   job.t_output += ff_wtime() - t1;
   snprintf(path, sizeof(path), "%s/summary.json", outdir);
-  FF_TRY(write_summary(path, &m, &st, job.t_output, t_read, &ctx));
+  FF_TRY(write_summary(path, &m, &opt, &st, job.t_output, t_read, &ctx));
 
   if (st.converged) {
     ff_log(&ctx, FF_LOG_INFO, "converged: %d increments, %d Newton iterations, %.2f s; results in %s",
