@@ -1,19 +1,15 @@
 /* The footfe program end to end: exit codes (0 converged, 1 bad input, 2 not converged),
  * messages naming file and line for each malformed deck of tests/decks/bad, the files written by
  * a successful and by a failed solve, and equilibrium of the shipped example (the reactions of
- * the supports balance the 600 N applied, to the Newton tolerance 1e-4).
+ * the supports balance the 600 N applied, to the Newton tolerance 1e-4), and --method (its
+ * errors, summary.json's method and counters, the same answer by either method).
  * ctest-label: regression
  * ctest-timeout: 600 */
 #include <dirent.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "../bench/box_deck.h"
 #include "ff_test_model.h"
+#include "ff_test_util.h"
 
 static char tmp[256];
 static const char *footfe;
@@ -22,28 +18,77 @@ static const char *footfe;
 static int run(const char *args, char *err, size_t n) {
   char cmd[4096], errfile[512];
   snprintf(errfile, sizeof(errfile), "%s/stderr.txt", tmp);
-  snprintf(cmd, sizeof(cmd), "%s %s > /dev/null 2> %s", footfe, args, errfile);
-  int st = system(cmd);
-  FILE *f = fopen(errfile, "r");
-  size_t k = f ? fread(err, 1, n - 1, f) : 0;
-  err[k] = 0;
-  if (f) fclose(f);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  snprintf(cmd, sizeof(cmd), "%s %s", footfe, args);
+  return tu_run_capture(cmd, errfile, err, n);
 }
 
 static int exists(const char *dir, const char *name) {
   char p[1024];
-  struct stat sb;
   snprintf(p, sizeof(p), "%s/%s", dir, name);
-  return stat(p, &sb) == 0 && sb.st_size > 0;
+  return tu_file_size(p) > 0;
+}
+
+/* The number after "key": in a summary.json text (NAN if the key is missing). */
+static double json_number(const char *text, const char *key) {
+  char pat[128];
+  snprintf(pat, sizeof(pat), "\"%s\":", key);
+  const char *p = strstr(text, pat);
+  return p ? strtod(p + strlen(pat), NULL) : NAN;
+}
+
+/* --method: a bad or missing value is an error naming the option; each method reaches the
+ * solver (summary.json says which ran), converges on a one-hex NLGEOM deck and gives the same
+ * top displacement to 1e-4 of it (the relative residual both stop at; here they agree to 1e-8). */
+static void check_method(char *err, size_t n) {
+  char deck[512], args[2048], out[600], path[700], text[8192];
+  snprintf(deck, sizeof(deck), "%s/cube.inp", tmp);
+  FILE *f = fopen(deck, "w");
+  if (!f) TM_FAIL("cannot write %s", deck);
+  fprintf(f, "*NODE\n1,0,0,0\n2,10,0,0\n3,10,10,0\n4,0,10,0\n5,0,0,10\n6,10,0,10\n7,10,10,10\n8,0,10,10\n"
+             "*NSET, NSET=TOP\n5, 6, 7, 8\n*NSET, NSET=BOTTOM\n1, 2, 3, 4\n"
+             "*ELEMENT, TYPE=C3D8, ELSET=E\n1,1,2,3,4,5,6,7,8\n*MATERIAL, NAME=M\n*HYPERELASTIC, NEO HOOKE\n0.5, 0.1\n"
+             "*SOLID SECTION, ELSET=E, MATERIAL=M\n\n*BOUNDARY\nBOTTOM, 1, 3, 0\n"
+             "*STEP, NLGEOM\n*STATIC\n0.5, 1.0\n*CLOAD\nTOP, 3, -2\n*NODE PRINT, NSET=TOP, FREQUENCY=0\nU\n*END STEP\n");
+  if (fclose(f) != 0) TM_FAIL("cannot write %s", deck);
+  snprintf(args, sizeof(args), "solve %s -o %s/m --method lbfgs", deck, tmp);
+  if (run(args, err, n) != 1 || !strstr(err, "--method") || !strstr(err, "'lbfgs'"))
+    TM_FAIL("--method lbfgs: want exit 1 naming the option and the value, got: %s", err);
+  snprintf(args, sizeof(args), "solve %s -o %s/m --method", deck, tmp);
+  if (run(args, err, n) != 1 || !strstr(err, "--method expects a value")) TM_FAIL("--method without a value: %s", err);
+  const char *methods[] = {"newton", "bfgs", NULL};
+  double uz[3];
+  for (int k = 0; k < 3; k++) {
+    const char *name = methods[k] ? methods[k] : "bfgs"; /* no option: the default, BFGS */
+    snprintf(out, sizeof(out), "%s/method_%d", tmp, k);
+    snprintf(args, sizeof(args), "solve %s -o %s --quiet --no-series%s%s", deck, out, methods[k] ? " --method " : "",
+             methods[k] ? methods[k] : "");
+    int code = run(args, err, n);
+    if (code != 0) TM_FAIL("%s: exit %d: %s", args, code, err);
+    snprintf(path, sizeof(path), "%s/summary.json", out);
+    tu_read_text(path, text, sizeof(text));
+    char want[64];
+    snprintf(want, sizeof(want), "\"method\":\t\"%s\"", name);
+    if (!strstr(text, want)) TM_FAIL("%s: summary.json does not say %s", args, want);
+    double its = json_number(text, "newton_iterations"), nf = json_number(text, "factorisations"),
+           nq = json_number(text, "quasi_newton_iterations");
+    if (!(its >= 1) || !(nf >= 1) || !(nq >= 0) || nf > its)
+      TM_FAIL("%s: iterations %g, factorisations %g, quasi-Newton iterations %g", args, its, nf, nq);
+    if (!strcmp(name, "newton") && nq != 0) TM_FAIL("%s: %g quasi-Newton iterations with newton", args, nq);
+    int cnt;
+    snprintf(path, sizeof(path), "%s/node_print_TOP.csv", out);
+    uz[k] = box_footfe_tip_uz(path, &cnt);
+    if (cnt != 4 || !(uz[k] < -0.1)) TM_FAIL("%s: %d rows, mean top uz %g", path, cnt, uz[k]);
+  }
+  double tol = 1e-4 * fabs(uz[0]);
+  if (fabs(uz[0] - uz[1]) > tol || fabs(uz[1] - uz[2]) > tol)
+    TM_FAIL("top uz: newton %.9g, bfgs %.9g, default %.9g: not the same to %.2g mm", uz[0], uz[1], uz[2], tol);
 }
 
 int main(void) {
   footfe = getenv("FF_FOOTFE");
   const char *src = getenv("FF_SOURCE_DIR");
   if (!footfe || !src) TM_FAIL("FF_FOOTFE and FF_SOURCE_DIR must be set (ctest sets them)");
-  snprintf(tmp, sizeof(tmp), "/tmp/footfe_cli_XXXXXX");
-  if (!mkdtemp(tmp)) TM_FAIL("mkdtemp");
+  if (tu_mkdtemp(tmp, sizeof(tmp), "footfe_cli")) TM_FAIL("mkdtemp");
   char err[8192], args[2048], out[512];
 
   if (run("--help", err, sizeof(err)) != 0) TM_FAIL("--help should exit 0");
@@ -126,10 +171,7 @@ int main(void) {
   if (code != 2 || !strstr(err, "did not converge")) TM_FAIL("hopeless deck: exit %d, stderr %s", code, err);
   if (!exists(out, "result.vtu") || !exists(out, "summary.json")) TM_FAIL("hopeless deck: last state not written");
   snprintf(p, sizeof(p), "%s/summary.json", out);
-  f = fopen(p, "r");
-  size_t k = f ? fread(err, 1, sizeof(err) - 1, f) : 0;
-  err[k] = 0;
-  if (f) fclose(f);
+  tu_read_text(p, err, sizeof(err));
   if (!strstr(err, "\"converged\":\tfalse")) TM_FAIL("hopeless deck: summary does not say converged false");
 
   /* A part without supports: exit 1 naming the rigid-body mode. */
@@ -143,7 +185,8 @@ int main(void) {
   code = run(args, err, sizeof(err));
   if (code != 1 || !strstr(err, "rigid-body")) TM_FAIL("floating part: exit %d, stderr %s", code, err);
 
-  snprintf(args, sizeof(args), "rm -rf %s", tmp);
-  if (system(args) != 0) return 1;
+  check_method(err, sizeof(err));
+
+  if (tu_rmrf(tmp) != 0) TM_FAIL("cannot remove %s", tmp);
   return 0;
 }
