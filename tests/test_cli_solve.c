@@ -97,6 +97,20 @@ int main(void) {
   if (run("solve", err, sizeof(err)) != 1 || !strstr(err, "usage")) TM_FAIL("solve without arguments: %s", err);
   snprintf(args, sizeof(args), "solve %s/cases/tissue_column.inp -o %s/x --bogus", src, tmp);
   if (run(args, err, sizeof(err)) != 1 || !strstr(err, "--bogus")) TM_FAIL("unknown option: %s", err);
+  /* The option parsing solve and mesh share: each bad value is named, before any file is read. */
+  const char *bad_opts[][2] = {{"solve d.inp -o", "-o expects a value"},
+                               {"solve d.inp -o x --threads 0", "--threads expects a whole number in [1, 1024], got '0'"},
+                               {"solve d.inp -o x --threads 2x", "got '2x'"},
+                               {"solve d.inp -o x --tol-force 0", "--tol-force expects a number in (0, 1), got '0'"},
+                               {"solve d.inp -o x --tol-energy", "--tol-energy expects a value"},
+                               {"solve d.inp e.inp -o x", "solve takes one deck, got a second 'e.inp'"},
+                               {"mesh m.yaml -o x --threads -1", "--threads expects a whole number"},
+                               {"mesh m.yaml -o x --incline 91", "--incline expects a number in [-90, 90], got '91'"},
+                               {"mesh m.yaml -o x --h 0", "--h expects a number >= 0.05, got '0'"},
+                               {"mesh m.yaml -o x --bogus", "unknown option '--bogus' for mesh"}};
+  for (size_t i = 0; i < sizeof(bad_opts) / sizeof(bad_opts[0]); i++)
+    if (run(bad_opts[i][0], err, sizeof(err)) != 1 || !strstr(err, bad_opts[i][1]))
+      TM_FAIL("footfe %s: want exit 1 and '%s', got: %s", bad_opts[i][0], bad_opts[i][1], err);
   snprintf(args, sizeof(args), "solve %s/no/such/deck.inp -o %s/x", src, tmp);
   if (run(args, err, sizeof(err)) != 1 || !strstr(err, "deck.inp")) TM_FAIL("missing deck: %s", err);
 
