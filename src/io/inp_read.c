@@ -1426,56 +1426,57 @@ cleanup:
   return err;
 }
 
+/* Cards that one handler serves in two variants. */
+static int card_nset(reader *r) { return card_set(r, 0); }
+static int card_elset(reader *r) { return card_set(r, 1); }
+static int card_solid_law(reader *r) { return card_footfe_law(r, 0); }
+static int card_rod_law(reader *r) { return card_footfe_law(r, 1); }
+static int card_node_print(reader *r) { return card_print(r, 0); }
+static int card_el_print(reader *r) { return card_print(r, 1); }
+
+/* Every keyword footfe reads (as read_keyword normalises it: upper case, inner blanks
+ * collapsed) and its handler; docs/deck.md lists the same subset. */
+static const struct {
+  const char *name;
+  int (*card)(reader *r);
+} cards[] = {
+    {"HEADING", card_heading},
+    {"NODE", card_node},
+    {"ELEMENT", card_element},
+    {"NSET", card_nset},
+    {"ELSET", card_elset},
+    {"MATERIAL", card_material},
+    {"ELASTIC", card_elastic},
+    {"HYPERELASTIC", card_hyperelastic},
+    {"FOOTFE LAW", card_solid_law},
+    {"FOOTFE ROD LAW", card_rod_law},
+    {"SOLID SECTION", card_solid_section},
+    {"FOOTFE SECTION CONTROLS", card_section_controls},
+    {"FOOTFE ROD SHARE", card_rod_share},
+    {"BOUNDARY", card_boundary},
+    {"CLOAD", card_cload},
+    {"STEP", card_step},
+    {"STATIC", card_static},
+    {"FOOTFE STEP CONTROLS", card_step_controls},
+    {"NODE PRINT", card_node_print},
+    {"EL PRINT", card_el_print},
+    {"FOOTFE EL PRINT", card_el_print},
+    /* ccx's .frd and Abaqus' .odb requests: skipped (footfe writes its own VTU). */
+    {"NODE FILE", card_skip},
+    {"EL FILE", card_skip},
+    {"NODE OUTPUT", card_skip},
+    {"ELEMENT OUTPUT", card_skip},
+    {"OUTPUT", card_skip},
+    {"END STEP", card_end_step},
+};
+
 static int dispatch(reader *r) {
   int err = FF_OK;
   const char *k = r->kw.name;
-  if (strcmp(k, "HEADING") == 0)
-    FF_TRY(card_heading(r));
-  else if (strcmp(k, "NODE") == 0)
-    FF_TRY(card_node(r));
-  else if (strcmp(k, "ELEMENT") == 0)
-    FF_TRY(card_element(r));
-  else if (strcmp(k, "NSET") == 0)
-    FF_TRY(card_set(r, 0));
-  else if (strcmp(k, "ELSET") == 0)
-    FF_TRY(card_set(r, 1));
-  else if (strcmp(k, "MATERIAL") == 0)
-    FF_TRY(card_material(r));
-  else if (strcmp(k, "ELASTIC") == 0)
-    FF_TRY(card_elastic(r));
-  else if (strcmp(k, "HYPERELASTIC") == 0)
-    FF_TRY(card_hyperelastic(r));
-  else if (strcmp(k, "FOOTFE LAW") == 0)
-    FF_TRY(card_footfe_law(r, 0));
-  else if (strcmp(k, "FOOTFE ROD LAW") == 0)
-    FF_TRY(card_footfe_law(r, 1));
-  else if (strcmp(k, "SOLID SECTION") == 0)
-    FF_TRY(card_solid_section(r));
-  else if (strcmp(k, "FOOTFE SECTION CONTROLS") == 0)
-    FF_TRY(card_section_controls(r));
-  else if (strcmp(k, "FOOTFE ROD SHARE") == 0)
-    FF_TRY(card_rod_share(r));
-  else if (strcmp(k, "BOUNDARY") == 0)
-    FF_TRY(card_boundary(r));
-  else if (strcmp(k, "CLOAD") == 0)
-    FF_TRY(card_cload(r));
-  else if (strcmp(k, "STEP") == 0)
-    FF_TRY(card_step(r));
-  else if (strcmp(k, "STATIC") == 0)
-    FF_TRY(card_static(r));
-  else if (strcmp(k, "FOOTFE STEP CONTROLS") == 0)
-    FF_TRY(card_step_controls(r));
-  else if (strcmp(k, "NODE PRINT") == 0)
-    FF_TRY(card_print(r, 0));
-  else if (strcmp(k, "EL PRINT") == 0 || strcmp(k, "FOOTFE EL PRINT") == 0)
-    FF_TRY(card_print(r, 1));
-  else if (strcmp(k, "NODE FILE") == 0 || strcmp(k, "EL FILE") == 0 || strcmp(k, "NODE OUTPUT") == 0 ||
-           strcmp(k, "ELEMENT OUTPUT") == 0 || strcmp(k, "OUTPUT") == 0)
-    FF_TRY(card_skip(r));
-  else if (strcmp(k, "END STEP") == 0)
-    FF_TRY(card_end_step(r));
-  else
-    RD_FAIL(r, r->kw.line, "unknown or unsupported keyword *%s (see docs/deck.md for the supported subset)", k);
+  size_t i = 0, n = sizeof(cards) / sizeof(cards[0]);
+  while (i < n && strcmp(k, cards[i].name) != 0) i++;
+  if (i == n) RD_FAIL(r, r->kw.line, "unknown or unsupported keyword *%s (see docs/deck.md for the supported subset)", k);
+  FF_TRY(cards[i].card(r));
   FF_TRY(kw_check_used(r));
   /* A card whose handler stopped at a data line it does not take. */
   FF_TRY(no_data(r));
