@@ -55,14 +55,23 @@ cleanup:
   return err;
 }
 
-int ff_csv_write_nodes(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
+/* A table written atomically: the header line, then the rows rows() writes. */
+static int write_table(const char *path, const ff_model *m, const ff_result *r, const char *header,
+                       void (*rows)(FILE *fp, const ff_model *m, const ff_result *r), ff_ctx *ctx) {
   int err = FF_OK;
   ff_outfile of;
   memset(&of, 0, sizeof(of));
   FF_TRY(check_result(path, m, r, ctx));
   FF_TRY(ff_outfile_open(&of, path, ctx));
-  FILE *fp = of.fp;
-  fputs("id,x,y,z,ux,uy,uz,rfx,rfy,rfz\n", fp);
+  fputs(header, of.fp);
+  rows(of.fp, m, r);
+  FF_TRY(ff_outfile_commit(&of, ctx));
+cleanup:
+  if (err) ff_outfile_abort(&of);
+  return err;
+}
+
+static void node_rows(FILE *fp, const ff_model *m, const ff_result *r) {
   for (int n = 0; n < m->nnode; n++) {
     fprintf(fp, "%d", m->node_id ? m->node_id[n] : n + 1);
     put_nums(fp, m->x + 3 * n, 3);
@@ -70,20 +79,9 @@ int ff_csv_write_nodes(const char *path, const ff_model *m, const ff_result *r, 
     put_nums(fp, r ? r->rf + 3 * n : NULL, 3);
     fputc('\n', fp);
   }
-  FF_TRY(ff_outfile_commit(&of, ctx));
-cleanup:
-  if (err) ff_outfile_abort(&of);
-  return err;
 }
 
-int ff_csv_write_elements(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
-  int err = FF_OK;
-  ff_outfile of;
-  memset(&of, 0, sizeof(of));
-  FF_TRY(check_result(path, m, r, ctx));
-  FF_TRY(ff_outfile_open(&of, path, ctx));
-  FILE *fp = of.fp;
-  fputs("id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force\n", fp);
+static void element_rows(FILE *fp, const ff_model *m, const ff_result *r) {
   for (int e = 0; e < m->nhex; e++) {
     fprintf(fp, "%d,C3D8,", m->hex_id ? m->hex_id[e] : e + 1);
     put_text(fp, material_name(m, m->hex_mat, e));
@@ -98,10 +96,14 @@ int ff_csv_write_elements(const char *path, const ff_model *m, const ff_result *
     put_nums(fp, r ? r->rod_force + e : NULL, 1);
     fputc('\n', fp);
   }
-  FF_TRY(ff_outfile_commit(&of, ctx));
-cleanup:
-  if (err) ff_outfile_abort(&of);
-  return err;
+}
+
+int ff_csv_write_nodes(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
+  return write_table(path, m, r, "id,x,y,z,ux,uy,uz,rfx,rfy,rfz\n", node_rows, ctx);
+}
+
+int ff_csv_write_elements(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
+  return write_table(path, m, r, "id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force\n", element_rows, ctx);
 }
 
 /* The file name of request q of step s: node_print_<SET>.csv or el_print_<SET>.csv, SET being the

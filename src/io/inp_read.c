@@ -818,10 +818,31 @@ cleanup:
   return err;
 }
 
-/* Give material mat the solid law `name` created from p (p->where is set here). */
+/* The parameter block of a law (param_size bytes) filled by its create from p, with p->where
+ * set to "<file>:<line>" so that the law's own range checks name the deck line. */
+static int create_params(reader *r, int line, size_t param_size, int (*create)(const ff_params *, void *, ff_ctx *),
+                         ff_params *p, void **out) {
+  int err = FF_OK;
+  char where[1100];
+  snprintf(where, sizeof(where), "%s:%d", r->path, line);
+  void *blk = calloc(1, param_size ? param_size : 1);
+  FF_CHECK(r->ctx, blk, FF_ERR_MEMORY, "out of memory");
+  p->where = where;
+  err = create(p, blk, r->ctx);
+  p->where = NULL;
+  if (err) {
+    free(blk);
+    goto cleanup;
+  }
+  *out = blk;
+cleanup:
+  return err;
+}
+
+/* Give material mat the solid law `name` created from p. */
 static int set_solid(reader *r, ff_material *mat, const char *name, ff_params *p, int line) {
   int err = FF_OK;
-  char where[1100], list[512];
+  char list[512];
   mat_info *mi = &r->mi[mat - r->m->mat];
   if (mat->solid) RD_FAIL(r, line, "*%s: material '%s' already has a solid law (from line %d)", r->kw.name, mat->name, mi->solid_line);
   const ff_solid_ops *ops = ff_solid_find(name);
@@ -829,18 +850,8 @@ static int set_solid(reader *r, ff_material *mat, const char *name, ff_params *p
     law_names(0, list, sizeof(list));
     RD_FAIL(r, line, "*%s: unknown solid law '%s'; expected one of: %s", r->kw.name, name, list);
   }
-  snprintf(where, sizeof(where), "%s:%d", r->path, line);
-  p->where = where;
-  void *blk = calloc(1, ops->param_size ? ops->param_size : 1);
-  FF_CHECK(r->ctx, blk, FF_ERR_MEMORY, "out of memory");
-  err = ops->create(p, blk, r->ctx);
-  p->where = NULL;
-  if (err) {
-    free(blk);
-    goto cleanup;
-  }
+  FF_TRY(create_params(r, line, ops->param_size, ops->create, p, &mat->solid_params));
   mat->solid = ops;
-  mat->solid_params = blk;
   mi->solid_line = line;
 cleanup:
   return err;
@@ -848,7 +859,8 @@ cleanup:
 
 static int set_rod(reader *r, ff_material *mat, const char *name, ff_params *p, int line, int implicit) {
   int err = FF_OK;
-  char where[1100], list[512];
+  char list[512];
+  void *blk = NULL;
   mat_info *mi = &r->mi[mat - r->m->mat];
   if (mat->rod && !mi->rod_implicit)
     RD_FAIL(r, line, "*%s: material '%s' already has a rod law (from line %d)", r->kw.name, mat->name, mi->rod_line);
@@ -858,16 +870,7 @@ static int set_rod(reader *r, ff_material *mat, const char *name, ff_params *p, 
     law_names(1, list, sizeof(list));
     RD_FAIL(r, line, "*%s: unknown rod law '%s'; expected one of: %s", r->kw.name, name, list);
   }
-  snprintf(where, sizeof(where), "%s:%d", r->path, line);
-  p->where = where;
-  void *blk = calloc(1, ops->param_size ? ops->param_size : 1);
-  FF_CHECK(r->ctx, blk, FF_ERR_MEMORY, "out of memory");
-  err = ops->create(p, blk, r->ctx);
-  p->where = NULL;
-  if (err) {
-    free(blk);
-    goto cleanup;
-  }
+  FF_TRY(create_params(r, line, ops->param_size, ops->create, p, &blk));
   free(mat->rod_params);
   mat->rod = ops;
   mat->rod_params = blk;
