@@ -12,6 +12,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+/* A check that reports file and line and counts the failure in `counter` instead of stopping,
+ * for tests that report every failed check before they exit non-zero (wrap it as
+ * #define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)). */
+#define TU_CHECK(counter, cond, ...)                  \
+  do {                                                \
+    if (!(cond)) {                                    \
+      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
+      fprintf(stderr, __VA_ARGS__);                   \
+      fputc('\n', stderr);                            \
+      (counter)++;                                    \
+    }                                                 \
+  } while (0)
+
 /* Run cmd through the shell: its exit status, or -1 when it did not exit normally (killed by a
  * signal, no shell), so that a crash never passes for a particular exit code. */
 static inline int tu_run(const char *cmd) {
@@ -68,6 +81,21 @@ static inline char *tu_slurp(const char *path, size_t *len) {
   fclose(f);
   return buf;
 }
+
+/* Write text to path (a deck, an expected-values file); 0 on success. */
+static inline int tu_write_text(const char *path, const char *text) {
+  FILE *f = fopen(path, "wb");
+  if (!f) return -1;
+  int bad = fputs(text, f) < 0;
+  return (fclose(f) != 0 || bad) ? -1 : 0;
+}
+
+/* The mesh part of a one-hex deck: a 10 mm cube (nodes 1-4 at z = 0, 5-8 at z = 10), node sets
+ * BOTTOM and TOP, the C3D8 element 1 in element set E; a test appends material, section, steps. */
+#define TU_CUBE_MESH                                                                         \
+  "*NODE\n1,0,0,0\n2,10,0,0\n3,10,10,0\n4,0,10,0\n5,0,0,10\n6,10,0,10\n7,10,10,10\n8,0,10,10\n" \
+  "*NSET, NSET=TOP\n5, 6, 7, 8\n*NSET, NSET=BOTTOM\n1, 2, 3, 4\n"                            \
+  "*ELEMENT, TYPE=C3D8, ELSET=E\n1,1,2,3,4,5,6,7,8\n"
 
 /* Size of the file in bytes, -1 if it does not exist. */
 static inline long tu_file_size(const char *path) {

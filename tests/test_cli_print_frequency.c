@@ -80,25 +80,21 @@ int main(void) {
   if (tu_mkdtemp(tmp, sizeof(tmp), "footfe_freq")) TM_FAIL("mkdtemp");
   char deck[512], cmd[2048], errpath[512], err[8192];
   snprintf(deck, sizeof(deck), "%s/freq.inp", tmp);
-  FILE *f = fopen(deck, "w");
-  if (!f) TM_FAIL("cannot write %s", deck);
-  /* A 10 mm cube, E = 100 MPa, bottom face held, 40 N then 80 N down on the top face
+  /* The 10 mm cube, E = 100 MPa, bottom face held, 40 N then 80 N down on the top face
    * (strain below 1 %: every fixed increment converges in a few iterations). */
-  fprintf(f, "*NODE\n1,0,0,0\n2,10,0,0\n3,10,10,0\n4,0,10,0\n5,0,0,10\n6,10,0,10\n7,10,10,10\n8,0,10,10\n"
-             "*NSET, NSET=TOP\n5, 6, 7, 8\n*NSET, NSET=BOTTOM\n1, 2, 3, 4\n"
-             "*ELEMENT, TYPE=C3D8, ELSET=E\n1,1,2,3,4,5,6,7,8\n*MATERIAL, NAME=M\n*ELASTIC\n100, 0.3\n"
-             "*SOLID SECTION, ELSET=E, MATERIAL=M\n\n*BOUNDARY\nBOTTOM, 1, 3, 0\n"
-             "*STEP, NLGEOM\n*STATIC, DIRECT\n0.2, 1.0\n*CLOAD\nTOP, 3, -10\n"
-             "*NODE PRINT, NSET=TOP\nU\n"
-             "*NODE PRINT, NSET=TOP, FREQUENCY=2\nU, RF\n"
-             "*EL PRINT, ELSET=E, FREQUENCY=0\nS\n"
-             "*NODE PRINT, NSET=TOP, FREQUENCY=5\nU\n"
-             "*END STEP\n"
-             "*STEP, NLGEOM, INC=3\n*STATIC, DIRECT\n0.2, 1.0\n*CLOAD\nTOP, 3, -20\n"
-             "*NODE PRINT, NSET=TOP, FREQUENCY=2\nU\n"
-             "*EL PRINT, ELSET=E, FREQUENCY=0\nS\n"
-             "*END STEP\n");
-  if (fclose(f) != 0) TM_FAIL("cannot write %s", deck);
+  if (tu_write_text(deck, TU_CUBE_MESH "*MATERIAL, NAME=M\n*ELASTIC\n100, 0.3\n"
+                          "*SOLID SECTION, ELSET=E, MATERIAL=M\n\n*BOUNDARY\nBOTTOM, 1, 3, 0\n"
+                          "*STEP, NLGEOM\n*STATIC, DIRECT\n0.2, 1.0\n*CLOAD\nTOP, 3, -10\n"
+                          "*NODE PRINT, NSET=TOP\nU\n"
+                          "*NODE PRINT, NSET=TOP, FREQUENCY=2\nU, RF\n"
+                          "*EL PRINT, ELSET=E, FREQUENCY=0\nS\n"
+                          "*NODE PRINT, NSET=TOP, FREQUENCY=5\nU\n"
+                          "*END STEP\n"
+                          "*STEP, NLGEOM, INC=3\n*STATIC, DIRECT\n0.2, 1.0\n*CLOAD\nTOP, 3, -20\n"
+                          "*NODE PRINT, NSET=TOP, FREQUENCY=2\nU\n"
+                          "*EL PRINT, ELSET=E, FREQUENCY=0\nS\n"
+                          "*END STEP\n"))
+    TM_FAIL("cannot write %s", deck);
 
   snprintf(cmd, sizeof(cmd), "%s solve %s -o %s/out --quiet --no-series", footfe, deck, tmp);
   snprintf(errpath, sizeof(errpath), "%s/stderr.txt", tmp);

@@ -42,14 +42,10 @@ static double json_number(const char *text, const char *key) {
 static void check_method(char *err, size_t n) {
   char deck[512], args[2048], out[600], path[700], text[8192];
   snprintf(deck, sizeof(deck), "%s/cube.inp", tmp);
-  FILE *f = fopen(deck, "w");
-  if (!f) TM_FAIL("cannot write %s", deck);
-  fprintf(f, "*NODE\n1,0,0,0\n2,10,0,0\n3,10,10,0\n4,0,10,0\n5,0,0,10\n6,10,0,10\n7,10,10,10\n8,0,10,10\n"
-             "*NSET, NSET=TOP\n5, 6, 7, 8\n*NSET, NSET=BOTTOM\n1, 2, 3, 4\n"
-             "*ELEMENT, TYPE=C3D8, ELSET=E\n1,1,2,3,4,5,6,7,8\n*MATERIAL, NAME=M\n*HYPERELASTIC, NEO HOOKE\n0.5, 0.1\n"
-             "*SOLID SECTION, ELSET=E, MATERIAL=M\n\n*BOUNDARY\nBOTTOM, 1, 3, 0\n"
-             "*STEP, NLGEOM\n*STATIC\n0.5, 1.0\n*CLOAD\nTOP, 3, -2\n*NODE PRINT, NSET=TOP, FREQUENCY=0\nU\n*END STEP\n");
-  if (fclose(f) != 0) TM_FAIL("cannot write %s", deck);
+  if (tu_write_text(deck, TU_CUBE_MESH "*MATERIAL, NAME=M\n*HYPERELASTIC, NEO HOOKE\n0.5, 0.1\n"
+                          "*SOLID SECTION, ELSET=E, MATERIAL=M\n\n*BOUNDARY\nBOTTOM, 1, 3, 0\n"
+                          "*STEP, NLGEOM\n*STATIC\n0.5, 1.0\n*CLOAD\nTOP, 3, -2\n*NODE PRINT, NSET=TOP, FREQUENCY=0\nU\n*END STEP\n"))
+    TM_FAIL("cannot write %s", deck);
   snprintf(args, sizeof(args), "solve %s -o %s/m --method lbfgs", deck, tmp);
   if (run(args, err, n) != 1 || !strstr(err, "--method") || !strstr(err, "'lbfgs'"))
     TM_FAIL("--method lbfgs: want exit 1 naming the option and the value, got: %s", err);
@@ -190,11 +186,9 @@ int main(void) {
 
   /* A part without supports: exit 1 naming the rigid-body mode. */
   snprintf(deck, sizeof(deck), "%s/floating.inp", tmp);
-  f = fopen(deck, "w");
-  fprintf(f, "*NODE\n1,0,0,0\n2,1,0,0\n3,1,1,0\n4,0,1,0\n5,0,0,1\n6,1,0,1\n7,1,1,1\n8,0,1,1\n"
-             "*ELEMENT, TYPE=C3D8, ELSET=E\n1,1,2,3,4,5,6,7,8\n*MATERIAL, NAME=M\n*ELASTIC\n100, 0.3\n"
-             "*SOLID SECTION, ELSET=E, MATERIAL=M\n\n*BOUNDARY\n1, 3, 3, 0\n*STEP\n*STATIC\n*CLOAD\n7, 3, -1\n*END STEP\n");
-  fclose(f);
+  if (tu_write_text(deck, TU_CUBE_MESH "*MATERIAL, NAME=M\n*ELASTIC\n100, 0.3\n"
+                          "*SOLID SECTION, ELSET=E, MATERIAL=M\n\n*BOUNDARY\n1, 3, 3, 0\n*STEP\n*STATIC\n*CLOAD\n7, 3, -1\n*END STEP\n"))
+    TM_FAIL("cannot write %s", deck);
   snprintf(args, sizeof(args), "solve %s -o %s/float --quiet", deck, tmp);
   code = run(args, err, sizeof(err));
   if (code != 1 || !strstr(err, "rigid-body")) TM_FAIL("floating part: exit %d, stderr %s", code, err);

@@ -8,33 +8,21 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "ff_test_util.h"
 #include "test_geometry_obj.h"
-
-static long read_all(const char *path, char **buf)
-{
-  FILE *fp = fopen(path, "rb");
-  if (!fp) return -1;
-  fseek(fp, 0, SEEK_END);
-  long n = ftell(fp);
-  fseek(fp, 0, SEEK_SET);
-  *buf = malloc((size_t)n + 1);
-  if (fread(*buf, 1, (size_t)n, fp) != (size_t)n) n = -1;
-  fclose(fp);
-  return n;
-}
 
 int main(void)
 {
   const char *src = getenv("FF_SOURCE_DIR");
   if (!src) src = FF_SOURCE_DIR;
-  char tmpl[] = "/tmp/ff_footgen_XXXXXX";
-  if (!mkdtemp(tmpl)) {
+  char tmpl[64];
+  if (tu_mkdtemp(tmpl, sizeof(tmpl), "ff_footgen")) {
     printf("cannot create a temporary directory\n");
     return 1;
   }
   char cmd[8192];
   snprintf(cmd, sizeof(cmd), "'%s/footgen' '%s' > '%s/footgen.log' 2>&1", FF_BINARY_DIR, tmpl, tmpl);
-  int rc = system(cmd);
+  int rc = tu_run(cmd);
   if (rc != 0) {
     printf("footgen failed (status %d): %s (log in %s/footgen.log)\n", rc, cmd, tmpl);
     return 1;
@@ -46,15 +34,15 @@ int main(void)
     else snprintf(name, sizeof(name), "foot.yaml");
     snprintf(a, sizeof(a), "%.4000s/meshes/%s", src, name);
     snprintf(b, sizeof(b), "%s/%s", tmpl, name);
-    char *x = NULL, *y = NULL;
-    long nx = read_all(a, &x), ny = read_all(b, &y);
-    if (nx < 0 || ny < 0) {
+    size_t nx = 0, ny = 0;
+    char *x = tu_slurp(a, &nx), *y = tu_slurp(b, &ny);
+    if (!x || !y) {
       printf("cannot read %s or %s\n", a, b);
       fail = 1;
     } else if (nx != ny || memcmp(x, y, (size_t)nx) != 0) {
-      long at = 0;
+      size_t at = 0;
       while (at < nx && at < ny && x[at] == y[at]) at++;
-      printf("%s differs from a fresh footgen run (first difference at byte %ld); re-run footgen meshes/\n", a, at);
+      printf("%s differs from a fresh footgen run (first difference at byte %zu); re-run footgen meshes/\n", a, at);
       fail = 1;
     }
     free(x);

@@ -14,16 +14,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ff_test_util.h"
+
 static int fails = 0;
-#define CHECK(cond, ...)                              \
-  do {                                                \
-    if (!(cond)) {                                    \
-      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                   \
-      fprintf(stderr, "\n");                          \
-      fails++;                                        \
-    }                                                 \
-  } while (0)
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
 
 static const double E = 7300.0, NU = 0.3, F = 100.0, L = 2.0;
 
@@ -130,7 +124,7 @@ static int read_block(const char *dat, const char *title, int *id, double (*v)[3
 }
 
 int main(void) {
-  if (system("command -v ccx > /dev/null 2>&1") != 0) {
+  if (!tu_have("ccx")) {
     printf("ccx (CalculiX) is not on PATH; skipping\n");
     return 77;
   }
@@ -138,12 +132,12 @@ int main(void) {
   ff_ctx_init(&ctx);
   ff_model m;
   ff_model_init(&m);
-  char dir[] = "/tmp/footfe_ccx_XXXXXX";
+  char dir[64];
   if (build(&m, &ctx)) {
     fprintf(stderr, "build: %s\n", ctx.err_msg);
     return 1;
   }
-  if (!mkdtemp(dir)) {
+  if (tu_mkdtemp(dir, sizeof(dir), "footfe_ccx")) {
     perror("mkdtemp");
     return 1;
   }
@@ -155,7 +149,7 @@ int main(void) {
     return 1;
   }
   snprintf(cmd, sizeof(cmd), "cd %s && OMP_NUM_THREADS=1 CCX_NPROC_STIFFNESS=1 ccx -i job > ccx.log 2>&1", dir);
-  int rc = system(cmd);
+  int rc = tu_run(cmd);
   CHECK(rc == 0, "ccx exited with status %d (see %s/ccx.log)", rc, dir);
   int id[8];
   double u[8][3], rf[8][3];
@@ -176,8 +170,7 @@ int main(void) {
     CHECK(fabs(rf[i][2] + F / 4.0) <= 1e-5 * F, "node %d: fz = %.7g, expected %.7g", id[i], rf[i][2], -F / 4.0);
   ff_model_free(&m);
   if (!fails) {
-    snprintf(cmd, sizeof(cmd), "rm -rf %s", dir);
-    if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+    if (tu_rmrf(dir) != 0) fprintf(stderr, "could not remove %s\n", dir);
   } else {
     fprintf(stderr, "%d check(s) failed; deck and ccx output kept in %s\n", fails, dir);
   }

@@ -13,16 +13,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ff_test_util.h"
+
 static int fails = 0;
-#define CHECK(cond, ...)                              \
-  do {                                                \
-    if (!(cond)) {                                    \
-      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                   \
-      fprintf(stderr, "\n");                          \
-      fails++;                                        \
-    }                                                 \
-  } while (0)
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
 
 #define SAME(what, a, b, n) CHECK((n) == 0 || memcmp((a), (b), (size_t)(n) * sizeof(*(a))) == 0, "%s differ", what)
 

@@ -9,8 +9,9 @@
 #include "test_io_vtu_common.h"
 
 #include <stdint.h>
-#include <sys/wait.h>
 #include <unistd.h>
+
+#include "ff_test_util.h"
 
 static void json_doubles(FILE *f, size_t n, double (*get)(const void *, size_t), const void *d) {
   fputc('[', f);
@@ -33,24 +34,6 @@ static void json_arr(FILE *f, const arr *a, int last) {
 }
 
 static double get_x(const void *d, size_t i) { return ((const double *)d)[i]; }
-
-static int read_all(const char *path, unsigned char **buf, size_t *n) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return 1;
-  fseek(f, 0, SEEK_END);
-  long len = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  *buf = malloc((size_t)len + 1);
-  *n = fread(*buf, 1, (size_t)len, f);
-  fclose(f);
-  return *n != (size_t)len;
-}
-
-static int exists(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (f) fclose(f);
-  return f != NULL;
-}
 
 int main(void) {
   ff_ctx ctx;
@@ -76,16 +59,15 @@ int main(void) {
   if (ff_vtu_write(vtu2, &m, &r, extra, 3, &ctx) != FF_OK) TFAIL("ff_vtu_write (2): %s", ctx.err_msg);
   char tmp[256];
   snprintf(tmp, sizeof(tmp), "%s.tmp-%ld", vtu, (long)getpid());
-  if (exists(tmp)) TFAIL("temporary file %s left behind", tmp);
+  if (tu_exists(tmp)) TFAIL("temporary file %s left behind", tmp);
 
   /* Deterministic: same bytes. */
-  unsigned char *b1 = NULL, *b2 = NULL;
-  size_t n1, n2;
-  if (read_all(vtu, &b1, &n1) || read_all(vtu2, &b2, &n2)) TFAIL("cannot read back %s", vtu);
+  size_t n1 = 0, n2 = 0;
+  char *b1 = tu_slurp(vtu, &n1), *b2 = tu_slurp(vtu2, &n2);
+  if (!b1 || !b2) TFAIL("cannot read back %s", vtu);
   if (n1 != n2 || memcmp(b1, b2, n1) != 0) TFAIL("two writes of the same data differ");
   if (n1 < 100 || memcmp(b1, "<?xml", 5) != 0) TFAIL("%s does not start with an XML declaration", vtu);
-  b1[n1 - 1] = 0;
-  if (!strstr((char *)b1, "compressor=\"vtkZLibDataCompressor\"") || !strstr((char *)b1, "header_type=\"UInt64\""))
+  if (!strstr(b1, "compressor=\"vtkZLibDataCompressor\"") || !strstr(b1, "header_type=\"UInt64\""))
     TFAIL("%s: not a zlib-compressed UInt64-header file", vtu);
   free(b1);
   free(b2);
@@ -99,7 +81,7 @@ int main(void) {
   if (ff_vtu_write(bad, &m, &r, NULL, 0, &ctx) != FF_ERR_IO) TFAIL("write into a missing directory did not fail with FF_ERR_IO");
   if (ctx.err_msg[0] == 0) TFAIL("no error message for a failed write");
   ff_error_clear(&ctx);
-  if (exists(bad)) TFAIL("%s exists after a failed write", bad);
+  if (tu_exists(bad)) TFAIL("%s exists after a failed write", bad);
 
   /* Expected content for the VTK reader. */
   FILE *f = fopen(json, "w");
@@ -180,8 +162,7 @@ int main(void) {
     for (int i = 0; i < 3 && rc == 0; i++) {
       char cmd[1024];
       snprintf(cmd, sizeof(cmd), "%s %s/tests/vtk_check.py vtu %s %s", py, FF_SOURCE_DIR, pairs[i][0], pairs[i][1]);
-      int st = system(cmd);
-      int code = (st != -1 && WIFEXITED(st)) ? WEXITSTATUS(st) : 1;
+      int code = tu_run(cmd);
       if (code == 77) {
         fprintf(stderr, "skipped: VTK python module not available (see message above)\n");
         rc = 77;

@@ -7,8 +7,9 @@
 #include "test_io_vtu_common.h"
 
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
+
+#include "ff_test_util.h"
 
 int main(void) {
   ff_ctx ctx;
@@ -36,20 +37,15 @@ int main(void) {
   remove(bad_pvd);
   if (ff_pvd_write(bad_pvd, 1, files, bad_t, &ctx) != FF_ERR_INPUT) TFAIL("a NaN time was accepted");
   ff_error_clear(&ctx);
-  FILE *f = fopen(bad_pvd, "r");
-  if (f) {
-    fclose(f);
-    TFAIL("%s written despite the error", bad_pvd);
-  }
+  if (tu_exists(bad_pvd)) TFAIL("%s written despite the error", bad_pvd);
   if (ff_pvd_write("no_such_dir_ffpvd/x.pvd", 3, files, times, &ctx) != FF_ERR_IO) TFAIL("missing directory not FF_ERR_IO");
   ff_error_clear(&ctx);
 
   const char *json = "test_io_vtu_pvd_dir/expected.json";
-  f = fopen(json, "w");
-  if (!f) TFAIL("cannot write %s", json);
-  fprintf(f, "{\"npoints\": %d, \"files\": [\"%s\", \"%s\", \"%s\"], \"times\": [%.17g, %.17g, %.17g]}\n", m.nnode,
-          files[0], files[1], files[2], times[0], times[1], times[2]);
-  if (fclose(f) != 0) TFAIL("cannot write %s", json);
+  char expected[512];
+  snprintf(expected, sizeof(expected), "{\"npoints\": %d, \"files\": [\"%s\", \"%s\", \"%s\"], \"times\": [%.17g, %.17g, %.17g]}\n",
+           m.nnode, files[0], files[1], files[2], times[0], times[1], times[2]);
+  if (tu_write_text(json, expected)) TFAIL("cannot write %s", json);
 
   int rc = 0;
   const char *py = "/usr/bin/python3";
@@ -59,8 +55,7 @@ int main(void) {
   } else {
     char cmd[1024];
     snprintf(cmd, sizeof(cmd), "%s %s/tests/vtk_check.py pvd %s %s", py, FF_SOURCE_DIR, pvd, json);
-    int st = system(cmd);
-    int code = (st != -1 && WIFEXITED(st)) ? WEXITSTATUS(st) : 1;
+    int code = tu_run(cmd);
     if (code == 77) rc = 77, fprintf(stderr, "skipped: VTK python module not available\n");
     else if (code != 0) rc = 1, fprintf(stderr, "%s: vtk_check.py rejected %s (exit %d)\n", __FILE__, pvd, code);
   }

@@ -6,13 +6,9 @@
  * Skipped (77) when ccx is not installed.
  * ctest-label: verification
  * ctest-timeout: 600 */
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include <unistd.h>
-
 #include "../bench/box_deck.h"
 #include "ff_test_model.h"
+#include "ff_test_util.h"
 
 static char tmpdir[256];
 
@@ -21,12 +17,12 @@ static void run_case(const char *name, const box_deck *b, double tol) {
   snprintf(deck, sizeof(deck), "%s/%s.inp", tmpdir, name);
   if (box_deck_write(b, deck) != 0) TM_FAIL("cannot write %s", deck);
   snprintf(cmd, sizeof(cmd), "cd %s && ccx -i %s > %s.ccx.log 2>&1", tmpdir, name, name);
-  if (system(cmd) != 0) TM_FAIL("%s: ccx failed (see %s/%s.ccx.log)", name, tmpdir, name);
+  if (tu_run(cmd) != 0) TM_FAIL("%s: ccx failed (see %s/%s.ccx.log)", name, tmpdir, name);
   const char *footfe = getenv("FF_FOOTFE");
   if (!footfe) TM_FAIL("FF_FOOTFE (path of the footfe program) is not set");
   snprintf(cmd, sizeof(cmd), "%s solve %s -o %s/%s.out --quiet --no-series > %s/%s.footfe.log 2>&1", footfe, deck,
            tmpdir, name, tmpdir, name);
-  if (system(cmd) != 0) TM_FAIL("%s: footfe failed (see %s/%s.footfe.log)", name, tmpdir, name);
+  if (tu_run(cmd) != 0) TM_FAIL("%s: footfe failed (see %s/%s.footfe.log)", name, tmpdir, name);
   int nc, nf;
   /* A load-driven case compares the displacement, a displacement-driven one the reaction. */
   snprintf(path, sizeof(path), "%s/%s.dat", tmpdir, name);
@@ -40,12 +36,11 @@ static void run_case(const char *name, const box_deck *b, double tol) {
 }
 
 int main(void) {
-  if (system("command -v ccx > /dev/null 2>&1") != 0) {
+  if (!tu_have("ccx")) {
     printf("ccx (calculix-ccx) not installed: skipped\n");
     return 77;
   }
-  snprintf(tmpdir, sizeof(tmpdir), "/tmp/footfe_ccx_XXXXXX");
-  if (!mkdtemp(tmpdir)) TM_FAIL("mkdtemp failed");
+  if (tu_mkdtemp(tmpdir, sizeof(tmpdir), "footfe_ccx")) TM_FAIL("mkdtemp failed");
   const double E = 1000, nu = 0.3;
   /* Linear cantilever, *ELASTIC. */
   box_deck lin = {0, 20, 2, 2, 100, 10, 10, 0, E, nu, 0, 1, 1.0, 0};
@@ -61,8 +56,6 @@ int main(void) {
   /* Block compressed by 30 %, neo-Hookean, nu = 0.45. */
   box_deck cube = {1, 4, 4, 4, 10, 10, 10, 1, 10, 0.45, 1, 6, 3.0, 1};
   run_case("block_neo_compression", &cube, 0.005);
-  char cmd[512];
-  snprintf(cmd, sizeof(cmd), "rm -rf %s", tmpdir);
-  if (system(cmd) != 0) return 1;
+  if (tu_rmrf(tmpdir) != 0) TM_FAIL("cannot remove %s", tmpdir);
   return 0;
 }
