@@ -7,6 +7,9 @@
 #include "test_io_vtu_common.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include "ff_test_util.h"
 
 enum { MAXF = 32, MAXROW = 64 };
 
@@ -174,6 +177,58 @@ int main(void) {
   if (ff_csv_write_requests(dir, &m, 1, &r, &ctx) == FF_OK) TFAIL("step 1 of 1 accepted");
   ff_error_clear(&ctx);
   if (ff_csv_write_requests("no_such_dir_ffcsv", &m, 0, &r, &ctx) != FF_ERR_IO) TFAIL("missing directory not FF_ERR_IO");
+  ff_error_clear(&ctx);
+
+  /* Written as a step goes: requests of frequency 1, 3 and 0 over increments 1-4 give blocks
+   * 1-4, 3 and 4, and 4; the files appear only at commit, and destroy without commit leaves
+   * nothing (neither file nor temporary file). */
+  const char *sdir = "test_io_csv_stream";
+  mkdir(sdir, 0777);
+  remove("test_io_csv_stream/node_print_TOP.csv");
+  m.step[0].req[2].set = -1;
+  m.step[0].req[1].frequency = 3;
+  ff_csv_requests w = NULL;
+  if (ff_csv_requests_open(sdir, &m, 0, &w, &ctx)) TFAIL("%s", ctx.err_msg);
+  char tmpname[256];
+  snprintf(tmpname, sizeof(tmpname), "test_io_csv_stream/node_print_TOP.csv.tmp-%ld", (long)getpid());
+  for (int k = 1; k <= 4; k++) {
+    r.increment = k;
+    r.time = 0.25 * k;
+    if (ff_csv_requests_add(w, &r, k == 4, &ctx)) TFAIL("add %d: %s", k, ctx.err_msg);
+  }
+  if (ff_csv_requests_add(w, &r, 1, &ctx)) TFAIL("add 4 again: %s", ctx.err_msg);
+  if (tu_exists("test_io_csv_stream/node_print_TOP.csv")) TFAIL("node_print_TOP.csv visible before commit");
+  if (!tu_exists(tmpname)) TFAIL("no temporary file %s while the step goes", tmpname);
+  r.step = 1;
+  if (ff_csv_requests_add(w, &r, 0, &ctx) != FF_ERR_INTERNAL) TFAIL("a state of another step accepted");
+  ff_error_clear(&ctx);
+  r.step = 0;
+  if (ff_csv_requests_commit(w, &ctx)) TFAIL("commit: %s", ctx.err_msg);
+  ff_csv_requests_destroy(&w);
+  if (w) TFAIL("destroy did not NULL the handle");
+  const struct {
+    const char *file;
+    int nblock, rows, first;
+  } want[] = {{"test_io_csv_stream/node_print_TOP.csv", 4, 3, 1},
+              {"test_io_csv_stream/el_print_MIX.csv", 2, 2, 3},
+              {"test_io_csv_stream/node_print_ALL.csv", 1, 13, 4}};
+  for (int q = 0; q < 3; q++) {
+    if (load(want[q].file, &t)) TFAIL("no %s", want[q].file);
+    if (t.nrow != want[q].nblock * want[q].rows) TFAIL("%s: %d rows, expected %d", want[q].file, t.nrow, want[q].nblock * want[q].rows);
+    for (int i = 0; i < t.nrow; i++) {
+      int inc = want[q].first + i / want[q].rows;
+      char s_inc[16];
+      snprintf(s_inc, sizeof(s_inc), "%d", inc);
+      CHECK_STR(t, i, 0, "1");
+      CHECK_STR(t, i, 1, s_inc);
+      CHECK_NUM(t, i, 2, 0.25 * inc);
+    }
+  }
+  remove("test_io_csv_stream/node_print_TOP.csv");
+  if (ff_csv_requests_open(sdir, &m, 0, &w, &ctx)) TFAIL("%s", ctx.err_msg);
+  ff_csv_requests_destroy(&w);
+  if (tu_exists("test_io_csv_stream/node_print_TOP.csv") || tu_exists(tmpname)) TFAIL("destroy without commit left a file");
+  if (ff_csv_requests_open(sdir, &m, 1, &w, &ctx) == FF_OK || w) TFAIL("step 1 of 1 opened");
   ff_error_clear(&ctx);
 
   ff_result_free(&r);
