@@ -118,6 +118,9 @@ static int grow(void *p, int *cap, int n, size_t sz, ff_ctx *ctx) {
   return FF_OK;
 }
 
+/* Grow *p, an array kept beside another whose capacity went from old to n elements, to n. */
+static int grow_beside(void *p, int old, int n, size_t sz, ff_ctx *ctx) { return grow(p, &old, n, sz, ctx); }
+
 /* ---------------------------------------------------------------------------------------------
  * A list of (node, dof) values with replacement of repeated keys. */
 typedef struct dof_list {
@@ -504,10 +507,7 @@ static int set_get(reader *r, int elements, const char *name, int *index) {
     int **icap = elements ? &r->cap_elset_item : &r->cap_nset_item;
     int oldcap = *cap;
     FF_TRY(grow(sets, cap, *n + 1, sizeof(ff_set), r->ctx));
-    if (*cap != oldcap) {
-      int c2 = oldcap;
-      FF_TRY(grow(icap, &c2, *cap, sizeof(int), r->ctx));
-    }
+    if (*cap != oldcap) FF_TRY(grow_beside(icap, oldcap, *cap, sizeof(int), r->ctx));
     i = *n;
     FF_TRY(ff_strdup(name, &(*sets)[i].name, r->ctx));
     (*icap)[i] = 0;
@@ -669,14 +669,10 @@ static int card_element(reader *r) {
       int c = r->cap_hex, e = m->nhex;
       FF_TRY(grow(&m->hex_id, &r->cap_hex, e + 1, sizeof(int), r->ctx));
       if (r->cap_hex != c) {
-        int c2 = 8 * c; /* capacity in ints, not elements */
-        FF_TRY(grow(&m->hex, &c2, 8 * r->cap_hex, sizeof(int), r->ctx));
-        c2 = c;
-        FF_TRY(grow(&m->hex_mat, &c2, r->cap_hex, sizeof(int), r->ctx));
-        c2 = c;
-        FF_TRY(grow(&m->hex_form, &c2, r->cap_hex, sizeof(int), r->ctx));
-        c2 = c;
-        FF_TRY(grow(&r->hex_line, &c2, r->cap_hex, sizeof(int), r->ctx));
+        FF_TRY(grow_beside(&m->hex, 8 * c, 8 * r->cap_hex, sizeof(int), r->ctx)); /* capacity in ints */
+        FF_TRY(grow_beside(&m->hex_mat, c, r->cap_hex, sizeof(int), r->ctx));
+        FF_TRY(grow_beside(&m->hex_form, c, r->cap_hex, sizeof(int), r->ctx));
+        FF_TRY(grow_beside(&r->hex_line, c, r->cap_hex, sizeof(int), r->ctx));
       }
       memcpy(&m->hex[8 * e], conn, 8 * sizeof(int));
       m->hex_id[e] = id;
@@ -691,16 +687,11 @@ static int card_element(reader *r) {
       if (conn[0] == conn[1]) RD_FAIL(r, r->fld[0].line, "*ELEMENT: T3D2 element %d has the same node at both ends", id);
       FF_TRY(grow(&m->rod_id, &r->cap_rod, e + 1, sizeof(int), r->ctx));
       if (r->cap_rod != c) {
-        int c2 = 2 * c; /* capacity in ints, not elements */
-        FF_TRY(grow(&m->rod, &c2, 2 * r->cap_rod, sizeof(int), r->ctx));
-        c2 = c;
-        FF_TRY(grow(&m->rod_mat, &c2, r->cap_rod, sizeof(int), r->ctx));
-        c2 = c;
-        FF_TRY(grow(&m->rod_area, &c2, r->cap_rod, sizeof(double), r->ctx));
-        c2 = c;
-        FF_TRY(grow(&m->rod_share, &c2, r->cap_rod, sizeof(double), r->ctx));
-        c2 = c;
-        FF_TRY(grow(&r->rod_line, &c2, r->cap_rod, sizeof(int), r->ctx));
+        FF_TRY(grow_beside(&m->rod, 2 * c, 2 * r->cap_rod, sizeof(int), r->ctx)); /* capacity in ints */
+        FF_TRY(grow_beside(&m->rod_mat, c, r->cap_rod, sizeof(int), r->ctx));
+        FF_TRY(grow_beside(&m->rod_area, c, r->cap_rod, sizeof(double), r->ctx));
+        FF_TRY(grow_beside(&m->rod_share, c, r->cap_rod, sizeof(double), r->ctx));
+        FF_TRY(grow_beside(&r->rod_line, c, r->cap_rod, sizeof(int), r->ctx));
       }
       m->rod[2 * e] = conn[0];
       m->rod[2 * e + 1] = conn[1];
