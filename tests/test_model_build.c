@@ -9,7 +9,8 @@
  *  - every node set non-empty; REG_* parts on the right bone's surface within their radius;
  *    PLANTAR_SKIN on z = 0 exactly; PLANTAR_<box> inside its box; ASPECT_<bone>_<aspect> on the
  *    bone with dorsal above plantar, medial beside lateral, anterior ahead of posterior (means);
- *  - the standing step: every plantar-skin dof fixed, loads summing to -600 N in z (1e-12 rel);
+ *  - the standing step: every plantar-skin dof fixed, the trochlea (REG_AJL) held in x and y only,
+ *    loads on trochlea nodes in -z summing to -600 N (1e-12 rel), spread by tributary area;
  *  - measured dimensions within the ranges of docs/foot_model.md (+ the meshed soft tissue);
  *  - the deck written and read back with the same counts and sets; ccx (if on PATH) reads the
  *    model data of the deck without an error;
@@ -209,15 +210,38 @@ static void check_model(const ff_foot *f, const ff_foot_mesh *fm) {
   CHECK(m->nstep == 1, "%d steps", m->nstep);
   if (m->nstep == 1 && skin) {
     const ff_step *s = &m->step[0];
-    CHECK(s->nlgeom == 1 && s->nbc == 3 * skin->n, "stand step: nlgeom %d, %d fixed dofs", s->nlgeom, s->nbc);
-    double fz = 0, fxy = 0;
-    for (int k = 0; k < s->nload; k++) {
-      if (s->load[k].dof == 2) fz += s->load[k].value;
-      else fxy += fabs(s->load[k].value);
-    }
     const ff_set *ajl = nset(m, "REG_AJL");
-    CHECK(ajl && s->nload == ajl->n && fabs(fz + 600.0) < 600.0 * 1e-12 && fxy == 0.0, "stand loads: %d, sum %g N",
-          s->nload, fz);
+    CHECK(ajl != NULL, "no REG_AJL");
+    if (ajl) {
+      /* Ground: the plantar skin's three dofs; mortise: the trochlea's x and y, never its z. */
+      CHECK(s->nlgeom == 1 && s->nbc == 3 * skin->n + 2 * ajl->n, "stand step: nlgeom %d, %d fixed dofs (expected %d)",
+            s->nlgeom, s->nbc, 3 * skin->n + 2 * ajl->n);
+      unsigned char *in_ajl = calloc((size_t)m->nnode, 1), *in_skin = calloc((size_t)m->nnode, 1);
+      for (int k = 0; k < ajl->n; k++) in_ajl[ajl->item[k]] = 1;
+      for (int k = 0; k < skin->n; k++) in_skin[skin->item[k]] = 1;
+      int bad_bc = 0, bad_load = 0;
+      for (int k = 0; k < s->nbc; k++) {
+        const ff_dof_value *b = &s->bc[k];
+        if (b->value != 0.0 || !(in_skin[b->node] || (in_ajl[b->node] && b->dof < 2))) bad_bc++;
+      }
+      /* Loads: -z on trochlea nodes only, by tributary area: most nodes loaded, none more than
+       * four times the mean (a node's share is at most its four faces' quarters). */
+      double fz = 0, fmax = 0;
+      for (int k = 0; k < s->nload; k++) {
+        const ff_dof_value *l = &s->load[k];
+        if (l->dof != 2 || !(l->value < 0) || !in_ajl[l->node]) bad_load++;
+        fz += l->value;
+        if (-l->value > fmax) fmax = -l->value;
+      }
+      CHECK(bad_bc == 0, "stand step: %d prescribed dofs neither on the plantar skin nor x/y of the trochlea", bad_bc);
+      CHECK(bad_load == 0, "stand step: %d loads not -z on a trochlea node", bad_load);
+      CHECK(fabs(fz + 600.0) < 600.0 * 1e-12, "stand loads sum to %.15g N", fz);
+      CHECK(s->nload >= 0.8 * ajl->n && s->nload <= ajl->n && fmax < 4.0 * 600.0 / s->nload,
+            "stand loads: %d of %d trochlea nodes, largest %.3g N (mean %.3g)", s->nload, ajl->n, fmax,
+            600.0 / s->nload);
+      free(in_ajl);
+      free(in_skin);
+    }
   }
   /* Dimensions (docs/foot_model.md; the mesh adds the fat pad's soft tissue). */
   const ff_foot_dims *d = &fm->dims;

@@ -3,8 +3,10 @@
 /* The standing example end to end through the command line (docs/pipeline.md):
  *   footfe mesh meshes/foot.yaml -o DIR --stand 600
  *   footfe solve DIR/mesh.inp -o DIR/solve
- * must converge (exit 0, summary.json "converged": true); the vertical reactions (rfz of
- * nodes.csv) must sum to 600 N within 1e-6 relative; every tissue must carry stress: the
+ * must converge (exit 0, summary.json "converged": true); the vertical reactions of the plantar
+ * skin (rfz of the z = 0 nodes in nodes.csv) must sum to 600 N within 1e-6 relative, those of all
+ * other nodes (the trochlea is held in x and y only) to 0, and the horizontal reactions of the
+ * ground and the mortise must cancel (1e-6 of 600 N); every tissue must carry stress: the
  * largest element von Mises stress of bone, cartilage and fat pad above 1e-6 MPa and some
  * ligament rod in tension. On failure the reason and load factor from summary.json are
  * printed and the directory is kept. Optional argument: extra options for `footfe mesh`
@@ -72,21 +74,35 @@ int main(int argc, char **argv) {
   }
   cJSON_Delete(sum);
 
-  /* Vertical reactions. */
+  /* Reactions. The plantar skin is the mesh's z = 0 plane (PLANTAR_SKIN, test_model_build);
+   * the trochlea is held only in x and y, so the ground alone must carry the whole 600 N in z,
+   * and the horizontal reactions (ground and mortise) must cancel. */
   snprintf(path, sizeof(path), "%s/solve/nodes.csv", dir);
   FILE *f = fopen(path, "r");
   char line[1024];
-  double rz = 0;
+  double rz = 0, rz_other = 0, rx = 0, ry = 0, rh_abs = 0;
   if (!f || !fgets(line, sizeof(line), f)) fail = 1, fprintf(stderr, "test_model_stand: cannot read %s\n", path);
   while (f && fgets(line, sizeof(line), f)) {
     double v[10];
     if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6, v + 7, v + 8,
-               v + 9) == 10)
-      rz += v[9];
+               v + 9) == 10) {
+      if (v[3] == 0.0) rz += v[9];
+      else rz_other += v[9];
+      rx += v[7], ry += v[8], rh_abs += fabs(v[7]) + fabs(v[8]);
+    }
   }
   if (f) fclose(f);
   if (!(fabs(rz - 600.0) <= 600.0 * 1e-6)) {
-    fprintf(stderr, "test_model_stand: vertical reactions sum to %.9g N (expected 600 within 1e-6 relative)\n", rz);
+    fprintf(stderr, "test_model_stand: plantar vertical reactions sum to %.9g N (expected 600 within 1e-6 relative)\n",
+            rz);
+    fail = 1;
+  }
+  if (!(fabs(rz_other) <= 600.0 * 1e-6)) {
+    fprintf(stderr, "test_model_stand: %.6g N of vertical reaction off the ground (expected 0)\n", rz_other);
+    fail = 1;
+  }
+  if (!(fabs(rx) <= 600.0 * 1e-6 && fabs(ry) <= 600.0 * 1e-6)) {
+    fprintf(stderr, "test_model_stand: horizontal reactions sum to (%.6g, %.6g) N (expected 0)\n", rx, ry);
     fail = 1;
   }
   /* Stress in every tissue. */
@@ -119,8 +135,9 @@ int main(int argc, char **argv) {
     fail = 1;
   }
   if (getenv("FF_VERBOSE"))
-    printf("reactions %.9g N; max von Mises bone %.4g, cartilage %.4g, fat pad %.4g MPa; max rod force %.4g N\n", rz,
-           vmax[0], vmax[1], vmax[2], rodmax);
+    printf("plantar reactions %.9g N, horizontal sum (%.3g, %.3g) N, sum of |horizontal| %.4g N; max von Mises "
+           "bone %.4g, cartilage %.4g, fat pad %.4g MPa; max rod force %.4g N\n",
+           rz, rx, ry, rh_abs, vmax[0], vmax[1], vmax[2], rodmax);
   if (fail) {
     fprintf(stderr, "test_model_stand: files kept in %s\n", dir);
     return 1;

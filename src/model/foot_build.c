@@ -430,6 +430,124 @@ cleanup:
   return err;
 }
 
+/* The trochlea's share of the standing load, node by node: the tibial plafond pressing on the
+ * dome with a uniform pressure over its horizontal projection, so node v gets
+ * W a_v / sum(a), a_v a quarter of the upward projected area (outward normal, z part) of every
+ * exterior hex face whose four corners are trochlea nodes. Equal loads per node would weight the
+ * dome's smoothed flanks, where surface nodes crowd in plan view, above its top. Writes the
+ * weights a_v into w (ajl->n entries) and returns their sum (0 if no face qualifies). */
+typedef struct face_key {
+  int v[4]; /* sorted corners */
+  int hex, face;
+} face_key;
+
+static int face_cmp(const void *a, const void *b) {
+  const face_key *p = a, *q = b;
+  for (int k = 0; k < 4; k++)
+    if (p->v[k] != q->v[k]) return p->v[k] < q->v[k] ? -1 : 1;
+  return 0;
+}
+
+static int trochlea_weights(const ff_model *m, const ff_set *ajl, double *w, double *sum, ff_ctx *ctx) {
+  /* C3D8 faces (Abaqus order). */
+  static const int fv[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  int err = FF_OK, nf = 0;
+  int *pos = NULL;
+  face_key *F = NULL;
+  FF_CALLOC(ctx, pos, m->nnode);
+  for (int v = 0; v < m->nnode; v++) pos[v] = -1;
+  for (int k = 0; k < ajl->n; k++) pos[ajl->item[k]] = k, w[k] = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    nf = 0;
+    for (int e = 0; e < m->nhex; e++)
+      for (int j = 0; j < 6; j++) {
+        const int *h = m->hex + 8 * (size_t)e;
+        int all = 1;
+        for (int k = 0; k < 4 && all; k++) all = pos[h[fv[j][k]]] >= 0;
+        if (!all) continue;
+        if (pass == 1) {
+          face_key *q = &F[nf];
+          for (int k = 0; k < 4; k++) q->v[k] = h[fv[j][k]];
+          for (int a = 1; a < 4; a++) /* insertion sort of the four corners */
+            for (int b = a; b > 0 && q->v[b - 1] > q->v[b]; b--) {
+              int t = q->v[b];
+              q->v[b] = q->v[b - 1], q->v[b - 1] = t;
+            }
+          q->hex = e, q->face = j;
+        }
+        nf++;
+      }
+    if (pass == 0) FF_CALLOC(ctx, F, nf + 1);
+  }
+  qsort(F, (size_t)nf, sizeof(*F), face_cmp);
+  *sum = 0;
+  for (int i = 0; i < nf; i++) {
+    int shared = (i > 0 && !face_cmp(&F[i], &F[i - 1])) || (i + 1 < nf && !face_cmp(&F[i], &F[i + 1]));
+    if (shared) continue; /* between two hexes: not on the surface */
+    const int *h = m->hex + 8 * (size_t)F[i].hex;
+    const double *x0 = m->x + 3 * h[fv[F[i].face][0]], *x1 = m->x + 3 * h[fv[F[i].face][1]],
+                 *x2 = m->x + 3 * h[fv[F[i].face][2]], *x3 = m->x + 3 * h[fv[F[i].face][3]];
+    /* Vector area of the quad, 0.5 (x2 - x0) x (x3 - x1), turned outwards (away from the hex centre). */
+    double d1[3], d2[3], A[3], fc[3], hc[3] = {0, 0, 0}, out = 0;
+    for (int k = 0; k < 3; k++) d1[k] = x2[k] - x0[k], d2[k] = x3[k] - x1[k], fc[k] = 0.25 * (x0[k] + x1[k] + x2[k] + x3[k]);
+    A[0] = 0.5 * (d1[1] * d2[2] - d1[2] * d2[1]);
+    A[1] = 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]);
+    A[2] = 0.5 * (d1[0] * d2[1] - d1[1] * d2[0]);
+    for (int a = 0; a < 8; a++)
+      for (int k = 0; k < 3; k++) hc[k] += 0.125 * m->x[3 * h[a] + k];
+    for (int k = 0; k < 3; k++) out += A[k] * (fc[k] - hc[k]);
+    double az = out >= 0 ? A[2] : -A[2];
+    if (az <= 0) continue; /* faces looking down get nothing from the plafond above */
+    for (int k = 0; k < 4; k++) w[pos[h[fv[F[i].face][k]]]] += 0.25 * az;
+    *sum += az;
+  }
+cleanup:
+  free(pos);
+  free(F);
+  return err;
+}
+
+/* The standing step: one static NLGEOM step in which
+ *  - every dof of the plantar skin is fixed (the ground, no sliding);
+ *  - the talar trochlea (REG_AJL) is held in x and y: the tibia and fibula hold the talus in the
+ *    ankle mortise, and the leg above holds the ankle over the foot, so the dome can neither slide
+ *    nor tilt under the tibia; z stays free, so the whole body weight W goes through the foot to
+ *    the ground (the trochlea's reactions are horizontal only). Without this hold the skeleton,
+ *    loaded 80 mm above the ground, rolls sideways on the fat pad (its softest mode, tools/diag_stand);
+ *  - W acts in -z on the trochlea nodes by tributary projected area (trochlea_weights). */
+static int stand_step(ff_model *m, double W, const ff_set *skin, const ff_set *ajl, ff_ctx *ctx) {
+  int err = FF_OK;
+  double *w = NULL, sum = 0;
+  FF_CALLOC(ctx, w, ajl->n);
+  FF_TRY(trochlea_weights(m, ajl, w, &sum, ctx));
+  if (!(sum > 0)) /* no whole face on the region (a very coarse mesh): equal shares */
+    for (int k = 0; k < ajl->n; k++) w[k] = 1, sum = ajl->n;
+  FF_CALLOC(ctx, m->step, 1);
+  ff_step *s = &m->step[0];
+  m->nstep = 1;
+  FF_TRY(ff_strdup("stand", &s->name, ctx));
+  s->nlgeom = 1;
+  /* Small first increments: the fat pad's tangent at rest (a b = 0.06 MPa) is 5-30 times softer
+   * than at standing strains, so a large first step overshoots far into the exponential. */
+  s->dt0 = 0.005;
+  s->period = 1.0;
+  s->dtmin = 1e-5;
+  s->dtmax = 0.1;
+  s->max_inc = 200;
+  s->max_iter = 25;
+  FF_CALLOC(ctx, s->bc, 3 * (size_t)skin->n + 2 * (size_t)ajl->n);
+  for (int k = 0; k < skin->n; k++)
+    for (int d = 0; d < 3; d++) s->bc[s->nbc++] = (ff_dof_value){skin->item[k], d, 0.0};
+  for (int k = 0; k < ajl->n; k++)
+    for (int d = 0; d < 2; d++) s->bc[s->nbc++] = (ff_dof_value){ajl->item[k], d, 0.0};
+  FF_CALLOC(ctx, s->load, ajl->n);
+  for (int k = 0; k < ajl->n; k++)
+    if (w[k] > 0) s->load[s->nload++] = (ff_dof_value){ajl->item[k], 2, -W * w[k] / sum};
+cleanup:
+  free(w);
+  return err;
+}
+
 int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opts *o, ff_foot_mesh *fm,
                   ff_ctx *ctx) {
   int err = FF_OK;
@@ -700,30 +818,13 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
     }
   }
 
-  /* 7. Standing: plantar skin fixed, the load down over the talar trochlea (AJL) nodes. */
+  /* 7. Standing (docs/pipeline.md, "Standing step"). */
   if (o->stand_load > 0) {
     int ajl = ff_model_find_nset(m, "REG_AJL");
     FF_CHECK(ctx, ajl >= 0, FF_ERR_INPUT, "%s: standing needs the region 'AJL' (talar trochlea)", f->path);
     FF_CHECK(ctx, nskin > 0, FF_ERR_INPUT, "%s: standing needs a fat pad on the ground (no plantar skin nodes)", f->path);
-    FF_CALLOC(ctx, m->step, 1);
-    ff_step *s = &m->step[0];
-    m->nstep = 1;
-    FF_TRY(ff_strdup("stand", &s->name, ctx));
-    s->nlgeom = 1;
-    /* Small first increments: the fat pad's tangent at rest (a b = 0.06 MPa) is 5-30 times softer
-     * than at standing strains, so a large first step overshoots far into the exponential. */
-    s->dt0 = 0.005;
-    s->period = 1.0;
-    s->dtmin = 1e-5;
-    s->dtmax = 0.1;
-    s->max_inc = 200;
-    s->max_iter = 25;
-    FF_CALLOC(ctx, s->bc, 3 * (size_t)nskin);
-    for (int k = 0; k < nskin; k++)
-      for (int d = 0; d < 3; d++) s->bc[s->nbc++] = (ff_dof_value){m->nset[0].item[k], d, 0.0};
-    const ff_set *A = &m->nset[ajl];
-    FF_CALLOC(ctx, s->load, A->n);
-    for (int k = 0; k < A->n; k++) s->load[s->nload++] = (ff_dof_value){A->item[k], 2, -o->stand_load / A->n};
+    int skin = ff_model_find_nset(m, "PLANTAR_SKIN");
+    FF_TRY(stand_step(m, o->stand_load, &m->nset[skin], &m->nset[ajl], ctx));
   }
   measure(f, fm);
   fm->time_label = ff_wtime() - t1;
