@@ -44,6 +44,7 @@ static void run(const char *law, const char *spec, double stretch) {
   ff_solver_options_default(&o);
   o.tol_force = 1e-10; /* converge to round-off: the stress is compared with the closed form */
   o.tol_energy = 1e-16;
+  o.method = FF_METHOD_NEWTON; /* the quadratic rate is full Newton's */
   o.progress = record;
   o.progress_data = &h;
   TM_OK(&ctx, ff_result_alloc(&r, &m, &ctx));

@@ -36,6 +36,7 @@ typedef struct ff_progress {
   double energy;        /* |du . R| / first iteration's */
   double line_search;   /* step length of the line search */
   double elapsed;       /* s since the solve started */
+  int tangent;          /* 1: the step used a freshly factorised tangent; 0: a BFGS-updated one */
 } ff_progress;
 
 /* Iteration method within an increment. NEWTON factorises the consistent tangent at every
@@ -100,6 +101,8 @@ typedef struct ff_solve_stats {
   int nextrapolated;       /* increments started from the extrapolated state */
   int nfactorisations;     /* tangent factorisations (Newton iterations plus BFGS restarts) */
   int nquasi;              /* iterations taken with a BFGS-updated inverse (no factorisation) */
+  int nretries;            /* increments retried with full Newton after BFGS failed */
+  int nrejected;           /* quasi-Newton steps not taken because they raised the residual */
   int overstretched_rods;  /* rods past the law's validity at the last converged state */
 } ff_solve_stats;
 

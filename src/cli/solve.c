@@ -26,8 +26,9 @@ typedef struct solve_job {
 static void progress(void *data, const ff_progress *p) {
   const solve_job *job = data;
   if (job->quiet) return;
-  printf("step %d  inc %3d  load %8.4f  iter %2d  residual %9.3e  energy %9.3e  ls %4.2f  %7.2f s\n", p->step,
-         p->increment, p->load_factor, p->iteration, p->residual, p->energy, p->line_search, p->elapsed);
+  printf("step %d  inc %3d  load %8.4f  iter %2d %c  residual %9.3e  energy %9.3e  ls %4.2f  %7.2f s\n", p->step,
+         p->increment, p->load_factor, p->iteration, p->tangent ? 'K' : 'q', p->residual, p->energy, p->line_search,
+         p->elapsed);
   fflush(stdout);
 }
 
@@ -120,6 +121,8 @@ static int write_summary(const char *path, const ff_model *m, const ff_solver_op
   cJSON_AddNumberToObject(root, "newton_iterations", st->niterations);
   cJSON_AddNumberToObject(root, "factorisations", st->nfactorisations);
   cJSON_AddNumberToObject(root, "quasi_newton_iterations", st->nquasi);
+  cJSON_AddNumberToObject(root, "quasi_newton_rejected", st->nrejected);
+  cJSON_AddNumberToObject(root, "newton_retries", st->nretries);
   cJSON_AddNumberToObject(root, "cutbacks", st->ncutbacks);
   cJSON *inc = cJSON_AddArrayToObject(root, "increments");
   for (int i = 0; i < st->nincrements; i++) {

@@ -44,6 +44,8 @@ void ff_solver_options_default(ff_solver_options *o) {
   o->cutback = 0.25;
   o->extrapolate = 1;
   o->damped_fallback = 1;
+  o->method = FF_METHOD_BFGS;
+  o->max_updates = 12;
 }
 
 void ff_solve_stats_free(ff_solve_stats *s) {
@@ -71,6 +73,11 @@ typedef struct solver_state {
   double *ubar0, *ubar1; /* prescribed values at start and end of the step (fixed dofs) */
   double *f0, *f1;       /* loads at start and end of the step */
   double diag_fixed;
+  /* BFGS: the pairs (s_i, y_i) of steps and residual changes since the last factorisation, with
+   * rho_i = 1 / (y_i . s_i), and the residual before the current step. */
+  double *bs, *by, *brho, *Rold; /* brho also holds the recursion's alphas after max_upd */
+  int nupd, max_upd;
+  int factor_reusable; /* the factorisation is of a tangent within the last converged increment */
   double t0;
   int cap_res;
   int bad_elem;
@@ -143,13 +150,43 @@ static const char *node_label(const ff_model *m, int node, char *buf, size_t len
   return buf;
 }
 
+/* A quasi-Newton iteration whose residual falls by less than this factor asks for a fresh
+ * tangent (measured on the benchmark cantilevers: 0.5 and 0.8 need the same work within 10 %,
+ * 0.8 slightly fewer factorisations). */
+#define BFGS_SLOW 0.8
+
+/* x = -H R, H the factorised tangent's inverse corrected by the stored pairs: the two-loop
+ * recursion of L-BFGS with H0 = K^-1 (Nocedal & Wright, Numerical Optimization, 2nd ed.,
+ * algorithm 7.4), which applies exactly the BFGS inverse update of Matthies & Strang (1979),
+ * H+ = (I - rho s y') H (I - rho y s') + rho s s', once per stored pair. */
+static int bfgs_direction(solver_state *s, double *x) {
+  const int n = s->n, k = s->nupd;
+  double *alpha = s->brho + s->max_upd;
+  for (int d = 0; d < n; d++) x[d] = -s->R[d];
+  for (int i = k - 1; i >= 0; i--) {
+    const double *si = s->bs + (size_t)i * n, *yi = s->by + (size_t)i * n;
+    alpha[i] = s->brho[i] * dot_free(s, si, x);
+    for (int d = 0; d < n; d++) x[d] -= alpha[i] * yi[d];
+  }
+  int err = ff_linsol_solve(s->ls, x, x, s->ctx);
+  if (err) return err;
+  for (int d = 0; d < n; d++)
+    if (s->fixed[d]) x[d] = 0;
+  for (int i = 0; i < k; i++) {
+    const double *si = s->bs + (size_t)i * n, *yi = s->by + (size_t)i * n;
+    double b = s->brho[i] * dot_free(s, yi, x);
+    for (int d = 0; d < n; d++) x[d] += si[d] * (alpha[i] - b);
+  }
+  return FF_OK;
+}
+
 /* One increment from the converged state s->u to load factor lam1 (and lam0 at its start). */
 /* extrap (may be NULL): the predicted change of the free dofs over this increment (the last
  * increment's change scaled to this increment's length). When given, the iteration starts from
  * u + extrap with the prescribed dofs at their new values; if that state cannot be evaluated
  * (an inverted element), the tangent predictor is used. */
 static attempt_result newton_increment(solver_state *s, int step, int incr, double lam1, int nlgeom, int max_iter,
-                                       const double *extrap, int *iters, int *err) {
+                                       const double *extrap, int method, int *iters, int *err) {
   const ff_solver_options *o = s->opt;
   const int n = s->n;
   double energy, fref;
@@ -162,11 +199,15 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
   }
   int rc = FF_ERR_NUMERIC, extrapolated = 0;
   double rnorm = 0;
+  /* BFGS from an extrapolated start keeps the last factorisation of the previous (converged)
+   * increment, the tangent near the state it starts from, instead of factorising anew. */
+  const int bfgs = nlgeom && method == FF_METHOD_BFGS;
+  const int reuse = bfgs && extrap && s->factor_reusable;
   if (extrap) {
     /* Start from the extrapolated state (Abaqus' default); if it cannot be evaluated, fall back
      * to the tangent predictor. */
     for (int d = 0; d < n; d++) s->utrial[d] = s->u[d] + (s->fixed[d] ? s->du_presc[d] : extrap[d]);
-    rc = assemble(s, s->utrial, nlgeom, 1, NULL, NULL, &energy);
+    rc = assemble(s, s->utrial, nlgeom, !reuse, NULL, NULL, &energy);
     if (rc == FF_OK) {
       memcpy(s->u, s->utrial, sizeof(double) * (size_t)n);
       rnorm = residual(s, &fref);
@@ -183,50 +224,81 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       if (s->fixed[d]) s->u[d] += s->du_presc[d];
   }
   double e_first = 0;
+  /* BFGS bookkeeping. A fresh factorisation is taken at the first iterate and whenever the
+   * quasi-Newton iteration slows down; K_current says whether S.val holds the tangent at the
+   * current iterate (so a refactorisation can skip the assembly); pair_ok whether R is a true
+   * residual of the current iterate (the tangent predictor's R + K du_presc is not). */
+  int refactor = !(reuse && extrapolated), K_current = refactor, pair_ok = extrapolated;
+  s->nupd = 0;
+  s->factor_reusable = 0;
 
   for (int it = 1; it <= max_iter; it++) {
     *iters = it;
-    ff_linsol_status lst;
-    int bad;
-    /* A tangent that is not positive definite at a converged state (the first iteration of an
-     * increment started by the tangent predictor) is physical (an instability, slack rods) and
-     * gets the exact LDL' factorisation; at any other iterate (an extrapolated start included) a
-     * damped Cholesky step is enough and far cheaper. */
-    double beta;
-    *err = ff_linsol_factor(s->ls, s->S.val, (it > 1 || extrapolated) && o->damped_fallback, &lst, &bad, &beta,
-                            s->ctx);
-    if (*err) return ATT_SINGULAR;
-    if (lst == FF_LINSOL_SINGULAR) {
-      char b[32];
-      if (bad >= 0)
-        snprintf(s->detail, sizeof(s->detail), "singular tangent at node %s, dof %d",
-                 node_label(s->m, bad / 3, b, sizeof(b)), bad % 3 + 1);
+    double rprev = rnorm, s0 = 0;
+    int fresh = refactor || !bfgs;
+    if (!fresh) {
+      /* Quasi-Newton step; if the updated inverse does not give a descent direction, take a
+       * fresh tangent instead. */
+      if ((*err = bfgs_direction(s, s->du)) != FF_OK) return ATT_SINGULAR;
+      s0 = dot_free(s, s->du, s->R);
+      if (!finite_vec(s->du, n) || !(s0 < 0))
+        fresh = 1;
       else
-        snprintf(s->detail, sizeof(s->detail), "tangent numerically singular (reciprocal condition below 1e-15)");
-      return ATT_SINGULAR;
+        s->st->nquasi++;
     }
-    if (lst == FF_LINSOL_INDEFINITE) s->st->nldl++;
-    if (lst == FF_LINSOL_DAMPED) {
-      s->st->ndamped++;
-      ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d iteration %d: damped Cholesky (beta %.0e)", step + 1, incr,
-             it, beta);
+    if (fresh) {
+      if (!K_current) {
+        rc = assemble(s, s->u, nlgeom, 1, NULL, NULL, &energy);
+        if (rc != FF_OK) return ATT_INVERTED; /* cannot happen: the same state was evaluated */
+        rnorm = residual(s, &fref);
+        K_current = 1;
+      }
+      s->nupd = 0;
+      s->st->nfactorisations++;
+      ff_linsol_status lst;
+      int bad;
+      /* A tangent that is not positive definite at a converged state (the first iteration of an
+       * increment started by the tangent predictor) is physical (an instability, slack rods) and
+       * gets the exact LDL' factorisation; at any other iterate (an extrapolated start included) a
+       * damped Cholesky step is enough and far cheaper. */
+      double beta;
+      *err = ff_linsol_factor(s->ls, s->S.val, (it > 1 || extrapolated) && o->damped_fallback, &lst, &bad, &beta,
+                              s->ctx);
+      if (*err) return ATT_SINGULAR;
+      if (lst == FF_LINSOL_SINGULAR) {
+        char b[32];
+        if (bad >= 0)
+          snprintf(s->detail, sizeof(s->detail), "singular tangent at node %s, dof %d",
+                   node_label(s->m, bad / 3, b, sizeof(b)), bad % 3 + 1);
+        else
+          snprintf(s->detail, sizeof(s->detail), "tangent numerically singular (reciprocal condition below 1e-15)");
+        return ATT_SINGULAR;
+      }
+      if (lst == FF_LINSOL_INDEFINITE) s->st->nldl++;
+      if (lst == FF_LINSOL_DAMPED) {
+        s->st->ndamped++;
+        ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d iteration %d: damped Cholesky (beta %.0e)", step + 1,
+               incr, it, beta);
+      }
+      if (lst == FF_LINSOL_INDEFINITE && !s->st->used_ldl) {
+        const ff_linsol_stats *ls = ff_linsol_get_stats(s->ls);
+        char b[32] = "?";
+        if (ls->minor >= 0) node_label(s->m, ls->minor / 3, b, sizeof(b));
+        ff_log(s->ctx, FF_LOG_WARN,
+               "tangent not positive definite (step %d, increment %d, iteration %d; Cholesky stopped at node %s dof "
+               "%d; %d negative pivots): using LDL' factorisation",
+               step + 1, incr, it, b, ls->minor >= 0 ? ls->minor % 3 + 1 : 0, ls->neg_pivots);
+        s->st->used_ldl = 1;
+      }
+      for (int d = 0; d < n; d++) s->du[d] = -s->R[d];
+      *err = ff_linsol_solve(s->ls, s->du, s->du, s->ctx);
+      if (*err) return ATT_SINGULAR;
+      for (int d = 0; d < n; d++)
+        if (s->fixed[d]) s->du[d] = 0;
+      if (!finite_vec(s->du, n)) return ATT_NAN;
+      s0 = dot_free(s, s->du, s->R);
     }
-    if (lst == FF_LINSOL_INDEFINITE && !s->st->used_ldl) {
-      const ff_linsol_stats *ls = ff_linsol_get_stats(s->ls);
-      char b[32] = "?";
-      if (ls->minor >= 0) node_label(s->m, ls->minor / 3, b, sizeof(b));
-      ff_log(s->ctx, FF_LOG_WARN,
-             "tangent not positive definite (step %d, increment %d, iteration %d; Cholesky stopped at node %s dof %d; "
-             "%d negative pivots): using LDL' factorisation",
-             step + 1, incr, it, b, ls->minor >= 0 ? ls->minor % 3 + 1 : 0, ls->neg_pivots);
-      s->st->used_ldl = 1;
-    }
-    for (int d = 0; d < n; d++) s->du[d] = -s->R[d];
-    *err = ff_linsol_solve(s->ls, s->du, s->du, s->ctx);
-    if (*err) return ATT_SINGULAR;
-    for (int d = 0; d < n; d++)
-      if (s->fixed[d]) s->du[d] = 0;
-    if (!finite_vec(s->du, n)) return ATT_NAN;
+    if (bfgs) memcpy(s->Rold, s->R, sizeof(double) * (size_t)n);
 
     /* Line search on s(eta) = du . R(u + eta du), the derivative of the potential along du, as
      * a safeguard: from the second iteration on, a full step that increases the residual norm
@@ -234,13 +306,14 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
      * three times, eta in [0.1, 1]). The first iteration keeps the full step: it carries the
      * load increment, and shortening it (a bending-dominated body has its energy minimum along
      * the first direction at a small eta) only costs iterations. A trial state that inverts an
-     * element halves eta. Only the full step is assembled with the tangent; a shortened one
-     * gets its tangent afterwards. */
-    double s0 = dot_free(s, s->du, s->R), eta = 1.0, rprev = rnorm;
+     * element halves eta. Under full Newton only the full step is assembled with the tangent (a
+     * shortened one gets its tangent afterwards); under BFGS trial states get residuals only,
+     * and the tangent is assembled when a refactorisation is due. */
+    double eta = 1.0;
     int ok = 0, tries = 0, have_K = 0;
     for (;;) {
       for (int d = 0; d < n; d++) s->utrial[d] = s->u[d] + eta * s->du[d];
-      have_K = tries == 0 && nlgeom; /* a linear step's tangent does not change */
+      have_K = tries == 0 && nlgeom && !bfgs; /* a linear step's tangent does not change */
       rc = assemble(s, s->utrial, nlgeom, have_K, NULL, NULL, &energy);
       if (rc != FF_OK) {
         if (++tries > 8) break;
@@ -250,8 +323,8 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       rnorm = residual(s, &fref);
       if (!isfinite(rnorm)) break;
       double s1 = dot_free(s, s->du, s->R);
-      int accept = !o->line_search || it == 1 || rnorm <= rprev || s0 >= 0 || fabs(s1) <= o->ls_tol * fabs(s0) || tries >= 3 ||
-                   (s1 * s0 > 0 && fabs(s1) > fabs(s0)); /* still descending faster: no extrapolation past 1 */
+      int accept = !o->line_search || it == 1 || rnorm <= rprev || s0 >= 0 || fabs(s1) <= o->ls_tol * fabs(s0) ||
+                   tries >= 3 || (s1 * s0 > 0 && fabs(s1) > fabs(s0)); /* still descending faster: no extrapolation past 1 */
       if (accept) {
         ok = 1;
         break;
@@ -262,9 +335,24 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       eta = next;
       tries++;
     }
-    if (ok && !have_K && nlgeom) {
+    if (ok && !have_K && nlgeom && !bfgs) {
       rc = assemble(s, s->utrial, nlgeom, 1, NULL, NULL, &energy);
       if (rc != FF_OK) ok = 0;
+      have_K = 1;
+    }
+    if (!fresh && (!ok || rnorm > rprev || (it == 1 && eta < 1))) {
+      /* A quasi-Newton step that raises the residual is not taken: the tangent is factorised
+       * at the current iterate and the iteration goes on from there. At the first iteration
+       * this means the previous increment's factorisation does not fit this one (the body has
+       * rotated since, say), and the increment starts again with its own tangent. */
+      rc = assemble(s, s->u, nlgeom, 1, NULL, NULL, &energy);
+      if (rc != FF_OK) return ATT_INVERTED; /* cannot happen: this state was evaluated */
+      rnorm = residual(s, &fref);
+      K_current = refactor = 1;
+      s->nupd = 0;
+      s->st->nrejected++;
+      if (it == 1) it = 0;
+      continue;
     }
     if (!ok) {
       if (rc != FF_OK) {
@@ -278,6 +366,36 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       return ATT_NAN;
     }
     memcpy(s->u, s->utrial, sizeof(double) * (size_t)n);
+    K_current = have_K || !nlgeom;
+
+    if (bfgs) {
+      /* Store the pair (s, y) = (eta du, R_new - R_old) if it has positive curvature; a pair
+       * without (an indefinite or strongly nonlinear stretch) or a slow reduction of the
+       * residual calls for a fresh tangent. */
+      refactor = 0;
+      if (pair_ok) {
+        double *si = s->bs + (size_t)s->nupd * n, *yi = s->by + (size_t)s->nupd * n;
+        double sy = 0, ss = 0, yy = 0;
+        for (int d = 0; d < n; d++) {
+          if (s->fixed[d]) {
+            si[d] = yi[d] = 0;
+            continue;
+          }
+          si[d] = eta * s->du[d];
+          yi[d] = s->R[d] - s->Rold[d];
+          sy += si[d] * yi[d];
+          ss += si[d] * si[d];
+          yy += yi[d] * yi[d];
+        }
+        if (sy > 1e-10 * sqrt(ss * yy)) {
+          s->brho[s->nupd++] = 1.0 / sy;
+        } else {
+          refactor = 1;
+        }
+      }
+      pair_ok = 1;
+      if (s->nupd >= s->max_upd || (!fresh && rnorm > BFGS_SLOW * rprev) || eta < 0.5) refactor = 1;
+    }
 
     double e_it = fabs(eta * dot_free(s, s->du, s->R));
     if (it == 1) e_first = fabs(s0) > 0 ? fabs(s0) : 1.0;
@@ -286,12 +404,15 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     if ((*err = push_residual(s, rel)) != FF_OK) return ATT_NAN;
     if (o->progress) {
       ff_progress p = {.step = step + 1, .increment = incr, .iteration = it, .load_factor = lam1,
-                       .residual = rel, .energy = erel, .line_search = eta, .elapsed = ff_wtime() - s->t0};
+                       .residual = rel, .energy = erel, .line_search = eta, .elapsed = ff_wtime() - s->t0,
+                       .tangent = fresh};
       o->progress(o->progress_data, &p);
     }
     if (!isfinite(rnorm)) return ATT_NAN;
-    if (rnorm <= o->tol_force * fref + o->atol_force && erel <= o->tol_energy) return ATT_OK;
-    if (rnorm <= o->atol_force) return ATT_OK;
+    if ((rnorm <= o->tol_force * fref + o->atol_force && erel <= o->tol_energy) || rnorm <= o->atol_force) {
+      s->factor_reusable = bfgs;
+      return ATT_OK;
+    }
     if (it >= 3 && rnorm > 1e8 * fmax(fref, o->atol_force)) return ATT_DIVERGED;
   }
   return ATT_ITERLIMIT;
@@ -415,6 +536,13 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   FF_CALLOC(ctx, s.ubar1, s.n);
   FF_CALLOC(ctx, s.f0, s.n);
   FF_CALLOC(ctx, s.f1, s.n);
+  if (opt_in->method == FF_METHOD_BFGS) {
+    s.max_upd = opt_in->max_updates > 0 ? opt_in->max_updates : 12;
+    FF_CALLOC(ctx, s.bs, (size_t)s.max_upd * s.n);
+    FF_CALLOC(ctx, s.by, (size_t)s.max_upd * s.n);
+    FF_CALLOC(ctx, s.brho, 2 * (size_t)s.max_upd);
+    FF_CALLOC(ctx, s.Rold, s.n);
+  }
 
   double t = ff_wtime();
   FF_TRY(ff_system_create(m, &s.S, ctx));
@@ -481,9 +609,20 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
       int use_extrap = nlgeom && opt_in->extrapolate && ninc > 0 && dt_prev > 0;
       if (use_extrap)
         for (int d = 0; d < s.n; d++) s.extrap[d] = (dt / dt_prev) * (s.u[d] - s.u_prev[d]);
-      int iters, aerr;
+      int iters, aerr, nfac0 = st->nfactorisations;
+      int method = nlgeom ? opt_in->method : FF_METHOD_NEWTON;
       attempt_result ar = newton_increment(&s, step, ninc + 1, lam1, nlgeom, max_iter, use_extrap ? s.extrap : NULL,
-                                           &iters, &aerr);
+                                           method, &iters, &aerr);
+      if (method == FF_METHOD_BFGS && !aerr && (ar == ATT_ITERLIMIT || ar == ATT_DIVERGED || ar == ATT_NAN)) {
+        /* Quasi-Newton can fail where full Newton converges (a strongly nonlinear increment):
+         * retry the increment with full Newton before cutting it back. */
+        ff_log(ctx, FF_LOG_INFO, "step %d increment %d (load factor %.4g): BFGS did not converge in %d iterations; "
+               "retrying with full Newton", step + 1, ninc + 1, lam1, iters);
+        memcpy(s.u, s.u_n, sizeof(double) * (size_t)s.n);
+        st->nretries++;
+        ar = newton_increment(&s, step, ninc + 1, lam1, nlgeom, max_iter, use_extrap ? s.extrap : NULL,
+                              FF_METHOD_NEWTON, &iters, &aerr);
+      }
       if (aerr && aerr != FF_ERR_NUMERIC) {
         err = aerr;
         goto cleanup;
@@ -506,7 +645,10 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
           FF_TRY(fill_result(&s, r, nlgeom, step, ninc, tcur));
           FF_TRY(opt_in->increment_done(opt_in->increment_data, m, r, last));
         }
-        if (!sp->direct && iters <= opt_in->easy_iter) dt = fmin(dt * opt_in->grow, dtmax);
+        /* Easy: few iterations, or under BFGS few factorisations (its iterations are cheap). */
+        int nfac = st->nfactorisations - nfac0;
+        int easy = iters <= opt_in->easy_iter || (method == FF_METHOD_BFGS && nfac <= 2 && iters <= 3 * opt_in->easy_iter);
+        if (!sp->direct && easy) dt = fmin(dt * opt_in->grow, dtmax);
         continue;
       }
       /* Rejected: restore the last converged state and cut back. */
@@ -581,5 +723,9 @@ cleanup:
   free(s.ubar1);
   free(s.f0);
   free(s.f1);
+  free(s.bs);
+  free(s.by);
+  free(s.brho);
+  free(s.Rold);
   return err;
 }
