@@ -7,11 +7,12 @@
  * on footfe's own assembled tangent of each case (analysis once, then factorisations) and
  * compares footfe's factorisation rate with it. This prints figures; it asserts nothing.
  *
- * usage: ffbench [--quick] [--all] [--only TEXT] [--threads N] [--footfe PATH] [--keep DIR]
+ * usage: ffbench [--quick] [--all] [--only TEXT] [--method M] [--tol R E] [--threads N] [--footfe PATH] [--keep DIR]
  *   --quick   small cases only (seconds), to check the benchmark itself runs
  *   --only    only the cases whose name contains TEXT
  *   --all     include the NLGEOM 64k-element block (ccx needs about 20 minutes for it here)
- *   --tol R E footfe's Newton tolerances (--tol-force R --tol-energy E; default footfe's own) */
+ *   --tol R E footfe's Newton tolerances (--tol-force R --tol-energy E; default footfe's own)
+ *   --method M footfe's iteration method (newton or bfgs; default footfe's own, bfgs) */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -159,7 +160,7 @@ typedef struct bcase {
 } bcase;
 
 int main(int argc, char **argv) {
-  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL;
+  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL, *method = NULL;
   int quick = 0, all = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
@@ -168,12 +169,14 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--footfe") && i + 1 < argc) footfe = argv[++i];
     else if (!strcmp(argv[i], "--keep") && i + 1 < argc) keep = argv[++i];
     else if (!strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!strcmp(argv[i], "--method") && i + 1 < argc) method = argv[++i];
     else if (!strcmp(argv[i], "--tol") && i + 2 < argc) {
       tolf = argv[++i];
       tole = argv[++i];
     }
     else {
-      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--tol R E] [--threads N] [--footfe PATH] [--keep DIR]\n");
+      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--method newton|bfgs] [--tol R E] [--threads N] "
+              "[--footfe PATH] [--keep DIR]\n");
       return 1;
     }
   }
@@ -219,10 +222,12 @@ int main(int argc, char **argv) {
   int ncase = quick ? (int)(sizeof(small) / sizeof(small[0])) : (int)(sizeof(full) / sizeof(full[0]));
 
   fflush(stdout);
-  printf("footfe vs CalculiX (%s), %s threads, footfe tolerances %s %s, decks in %s\n",
-         have_ccx ? "ccx found" : "ccx NOT found", threads, tolf ? tolf : "default", tole ? tole : "", dir);
-  printf("%-22s %7s %7s | %8s %7s %5s | %8s %7s %5s | %7s %9s | %9s %9s %6s\n", "case", "hex8", "dofs", "footfe s",
-         "MiB", "iters", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s", "ratio");
+  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, tolerances %s %s, decks in %s\n",
+         have_ccx ? "ccx found" : "ccx NOT found", threads, method ? method : "default", tolf ? tolf : "default",
+         tole ? tole : "", dir);
+  printf("%-22s %7s %7s | %8s %7s %5s %4s | %8s %7s %5s | %7s %9s | %9s %9s %6s\n", "case", "hex8", "dofs",
+         "footfe s", "MiB", "iters", "fact", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s",
+         "ratio");
   for (int c = 0; c < ncase; c++) {
     const box_deck *b = &cases[c].b;
     if (only && !strstr(cases[c].name, only)) continue;
@@ -236,8 +241,11 @@ int main(int argc, char **argv) {
     }
     snprintf(out, sizeof(out), "%s/%s.footfe", dir, job);
     snprintf(log, sizeof(log), "%s/%s.footfe.log", dir, job);
-    char *fargv[] = {(char *)footfe, "solve", deck, "-o", out, "--quiet", "--no-series", "--threads", (char *)threads,
-                     tolf ? "--tol-force" : NULL, (char *)tolf, "--tol-energy", (char *)tole, NULL};
+    char *fargv[16] = {(char *)footfe, "solve", deck, "-o", out, "--quiet", "--no-series", "--threads", (char *)threads};
+    int na = 9;
+    if (method) fargv[na++] = "--method", fargv[na++] = (char *)method;
+    if (tolf) fargv[na++] = "--tol-force", fargv[na++] = (char *)tolf, fargv[na++] = "--tol-energy", fargv[na++] = (char *)tole;
+    fargv[na] = NULL;
     fflush(stdout);
     run_stat rf = run_child(dir, fargv, log, threads);
     double iters = -1, dofs = -1, tfac = 0, flops = 0, nfac = 0;
@@ -246,7 +254,7 @@ int main(int argc, char **argv) {
     json_int(path, "free_dofs", &dofs);
     json_int(path, "wall_time_s.factorisation", &tfac);
     json_int(path, "factor_flops", &flops);
-    nfac = iters > 0 ? iters : 1;
+    if (json_int(path, "factorisations", &nfac) != 0 || nfac <= 0) nfac = iters > 0 ? iters : 1;
     int n1;
     snprintf(path, sizeof(path), "%s/node_print_TIP.csv", out);
     double af = b->cube ? box_footfe_sum(path, "rfz", &n1) : box_footfe_tip_uz(path, &n1);
@@ -266,21 +274,25 @@ int main(int argc, char **argv) {
     }
     double tb = 0, fb = 0, tl = 0;
     bare_cholmod(deck, &tb, &fb, &tl);
-    /* A single factorisation (linear) compares with CHOLMOD's first call, many with its best. */
     double rate_ff = tfac > 0 ? flops * nfac / tfac / 1e9 : 0;
-    double rate_bare = b->nlgeom ? (tb > 0 ? fb / tb / 1e9 : 0) : (tl > 0 ? fb / tl / 1e9 : 0);
-    printf("%-22s %7d %7.0f | %8.2f %7.0f %5.0f | %8.2f %7.0f %5d | %7.2f %9.2e | %9.1f %9.1f %6.2f%s%s\n",
-           cases[c].name, b->nx * b->ny * b->nz, dofs, rf.wall, rf.rss_mb, iters, rc.wall, rc.rss_mb, ci,
+    /* The same work done bare: a first factorisation (which pays for the factor's memory) and
+     * nfac - 1 repeated ones at the best repeated time. */
+    double t_same = tl + (nfac - 1) * tb;
+    double rate_bare = t_same > 0 ? fb * nfac / t_same / 1e9 : 0;
+    printf("%-22s %7d %7.0f | %8.2f %7.0f %5.0f %4.0f | %8.2f %7.0f %5d | %7.2f %9.2e | %9.1f %9.1f %6.2f%s%s\n",
+           cases[c].name, b->nx * b->ny * b->nz, dofs, rf.wall, rf.rss_mb, iters, nfac, rc.wall, rc.rss_mb, ci,
            rc.wall > 0 ? rc.wall / rf.wall : 0.0, fabs(af - ac) / fabs(ac), rate_ff, rate_bare,
            rate_bare > 0 ? rate_ff / rate_bare : 0.0, rf.status ? "  [footfe failed]" : "",
            (have_ccx && rc.status) ? "  [ccx failed]" : "");
     fflush(stdout);
   }
-  printf("ccx/ff: ccx wall time over footfe wall time (higher is faster footfe). rel.diff: |footfe - ccx| / |ccx| of\n"
+  printf("iters: iterations of every kind (footfe) and Newton iterations (ccx); fact: footfe's tangent factorisations\n"
+         "(fewer than its iterations with BFGS). "
+         "ccx/ff: ccx wall time over footfe wall time (higher is faster footfe). rel.diff: |footfe - ccx| / |ccx| of\n"
          "the mean tip deflection (cantilevers) or total reaction (blocks). ff GF/s: footfe's factorisation rate over the\n"
-         "whole solve (CHOLMOD flop count x factorisations / factorisation time); bare GF/s: a plain\n"
-         "cholmod_factorize on the same matrix (its first call for a linear case, which like footfe's single\n"
-         "factorisation pays for the factor's memory; the best of 3 for an NLGEOM case).\n");
+         "whole solve (CHOLMOD flop count x factorisations / factorisation time); bare GF/s: plain\n"
+         "cholmod_factorize calls on the same matrix doing the same work: a first call, which pays for the factor's\n"
+         "memory as footfe's first does, and fact - 1 calls at the best time of three calls.\n");
   if (!keep) {
     char cmd[600];
     snprintf(cmd, sizeof(cmd), "rm -rf %s", dir);

@@ -691,9 +691,10 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   if (st->converged) snprintf(st->message, sizeof(st->message), "all %d steps converged", m->nstep);
   /* The result holds the last converged state. */
   {
-    int last_step = st->nincrements ? st->inc[st->nincrements - 1].step : 0;
-    FF_TRY(fill_result(&s, r, m->step[last_step].nlgeom, last_step,
-                       st->nincrements, st->nincrements ? st->inc[st->nincrements - 1].time : 0.0));
+    int last_step = st->nincrements ? st->inc[st->nincrements - 1].step : 0, inc_in_step = 0;
+    for (int q = 0; q < st->nincrements; q++) inc_in_step += st->inc[q].step == last_step;
+    FF_TRY(fill_result(&s, r, m->step[last_step].nlgeom, last_step, inc_in_step,
+                       st->nincrements ? st->inc[st->nincrements - 1].time : 0.0));
   }
 
 cleanup:
