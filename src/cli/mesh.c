@@ -130,6 +130,11 @@ static int write_report(const char *path, const ff_foot *f, const ff_foot_build_
     cJSON_AddNumberToObject(st, "load_N", -fz);
     cJSON_AddNumberToObject(st, "loaded_nodes", m->step[0].nload);
     cJSON_AddNumberToObject(st, "fixed_dofs", m->step[0].nbc);
+    /* Nodes held in x off the ground plane: the trochlea in the ankle mortise (docs/pipeline.md). */
+    int held = 0;
+    for (int k = 0; k < m->step[0].nbc; k++)
+      held += m->step[0].bc[k].dof == 0 && m->x[3 * m->step[0].bc[k].node + 2] > 0;
+    cJSON_AddNumberToObject(st, "mortise_nodes", held);
   }
   FF_TRY(ff_cli_write_json(path, root, ctx));
 cleanup:
