@@ -154,6 +154,15 @@ static const char *node_label(const ff_model *m, int node, char *buf, size_t len
  * tangent (measured on the benchmark cantilevers: 0.5 and 0.8 need the same work within 10 %,
  * 0.8 slightly fewer factorisations). */
 #define BFGS_SLOW 0.8
+/* An increment that has needed this many fresh tangents goes on by full Newton (on the standing
+ * foot at h = 4: 54 factorisations and 24 s with 3, against 67 and 36 s without the switch and
+ * 80 and 35 s with full Newton throughout). */
+#define BFGS_FRESH_MAX 3
+/* The previous increment's factorisation serves the next (extrapolated) increment when that
+ * increment needed at most one fresh tangent, and its first step reduces the residual at least
+ * by this factor; otherwise the step is not taken and the increment factorises its own tangent.
+ * (The 27k block of ffbench: one factorisation for the whole solve against four.) */
+#define BFGS_REUSE_GAIN 0.25
 
 /* x = -H R, H the factorised tangent's inverse corrected by the stored pairs: the two-loop
  * recursion of L-BFGS with H0 = K^-1 (Nocedal & Wright, Numerical Optimization, 2nd ed.,
@@ -201,7 +210,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
   double rnorm = 0;
   /* BFGS from an extrapolated start keeps the last factorisation of the previous (converged)
    * increment, the tangent near the state it starts from, instead of factorising anew. */
-  const int bfgs = nlgeom && method == FF_METHOD_BFGS;
+  int bfgs = nlgeom && method == FF_METHOD_BFGS, nfresh = 0;
   const int reuse = bfgs && extrap && s->factor_reusable;
   if (extrap) {
     /* Start from the extrapolated state (Abaqus' default); if it cannot be evaluated, fall back
@@ -235,6 +244,9 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
   for (int it = 1; it <= max_iter; it++) {
     *iters = it;
     double rprev = rnorm, s0 = 0;
+    /* An increment that has needed BFGS_FRESH_MAX fresh tangents is one where the updates do
+     * not help (rods going slack and taut, say): it goes on by full Newton. */
+    if (bfgs && nfresh >= BFGS_FRESH_MAX) bfgs = 0;
     int fresh = refactor || !bfgs;
     if (!fresh) {
       /* Quasi-Newton step; if the updated inverse does not give a descent direction, take a
@@ -255,6 +267,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       }
       s->nupd = 0;
       s->st->nfactorisations++;
+      nfresh++;
       ff_linsol_status lst;
       int bad;
       /* A tangent that is not positive definite at a converged state (the first iteration of an
@@ -340,7 +353,8 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       if (rc != FF_OK) ok = 0;
       have_K = 1;
     }
-    if (!fresh && (!ok || rnorm > rprev || (it == 1 && eta < 1))) {
+    if (!fresh && (!ok || (rnorm > o->tol_force * fref + o->atol_force &&
+                           (rnorm > rprev || (it == 1 && (eta < 1 || rnorm > BFGS_REUSE_GAIN * rprev)))))) {
       /* A quasi-Newton step that raises the residual is not taken: the tangent is factorised
        * at the current iterate and the iteration goes on from there. At the first iteration
        * this means the previous increment's factorisation does not fit this one (the body has
@@ -410,7 +424,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
     }
     if (!isfinite(rnorm)) return ATT_NAN;
     if ((rnorm <= o->tol_force * fref + o->atol_force && erel <= o->tol_energy) || rnorm <= o->atol_force) {
-      s->factor_reusable = bfgs;
+      s->factor_reusable = bfgs && nfresh <= 1;
       return ATT_OK;
     }
     if (it >= 3 && rnorm > 1e8 * fmax(fref, o->atol_force)) return ATT_DIVERGED;
