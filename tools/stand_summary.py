@@ -6,8 +6,8 @@
 DIR is the output of `footfe mesh ... --stand N -o DIR` with `footfe solve DIR/mesh.inp -o
 DIR/solve` run in it. Prints the ground reaction (total and per PLANTAR_<box>), the trochlea's
 (REG_AJL) horizontal reaction and the moment of the plantar reactions about the trochlea, the
-largest von Mises stress per tissue and per bone with where it is (element centroid, bone
-aspect), the largest displacement per bone, the rods in tension per ligament, and the largest
+largest von Mises stress per tissue and per bone with where it is (element centroid in the
+reference configuration) and the nearest ligament-rod end, the largest displacement per bone, the rods in tension per ligament, and the largest
 fat-pad strain. Plain Python (no numpy), reads mesh.inp, solve/nodes.csv and solve/elements.csv.
 """
 import csv
@@ -101,8 +101,8 @@ def main():
             for e in items:
                 bone_of[e] = name[5:]
 
-    def centroid(e):
-        return [sum(x[n][k] + u[n][k] for n in hexes[e]) / 8 for k in range(3)]
+    def centroid(e):  # reference position, to find it on mesh.vtu
+        return [sum(x[n][k] for n in hexes[e]) / 8 for k in range(3)]
 
     best = {}
     for e, v in vm.items():
@@ -111,19 +111,41 @@ def main():
             best[key] = e
     for key, e in sorted(best.items()):
         where = bone_of.get(e, "")
-        print("max von Mises %-14s %8.4f MPa at element %d %s centroid (%.1f %.1f %.1f)" % (key, vm[e], e, where,
+        print("max von Mises %-14s %8.4f MPa at element %d %s, reference centroid (%.1f %.1f %.1f)" % (key, vm[e], e, where,
                                                                                            *centroid(e)))
     per_bone = {}
     for e, b in bone_of.items():
         if b not in per_bone or vm[e] > vm[per_bone[b]]:
             per_bone[b] = e
-    print("per bone: max von Mises (MPa), at (x y z), largest |u| (mm)")
+    rod_end = {}
+    with open(os.path.join(d, "mesh.inp")) as f:
+        on = False
+        for line in f:
+            if line.startswith("*"):
+                on = line.upper().startswith("*ELEMENT") and "T3D2" in line.upper()
+                continue
+            if on:
+                v = [int(t) for t in line.strip().split(",") if t.strip()]
+                rod_end.setdefault(v[1], []).append(v[0])
+                rod_end.setdefault(v[2], []).append(v[0])
+
+    def nearest_rod(e):
+        c = centroid(e)
+        dmin, fz = 1e30, 0.0
+        for n, rs in rod_end.items():
+            dd = math.dist(x[n], c)
+            if dd < dmin:
+                dmin, fz = dd, max(axial.get(r, 0.0) for r in rs)
+        return dmin, fz
+
+    print("per bone: max von Mises (MPa), at reference (x y z), nearest rod end (mm) and its force (N), largest |u| (mm)")
     umax = {}
     for e, b in bone_of.items():
         for n in hexes[e]:
             umax[b] = max(umax.get(b, 0.0), math.sqrt(sum(c * c for c in u[n])))
     for b, e in sorted(per_bone.items(), key=lambda t: -vm[t[1]]):
-        print("  %-22s %8.4f  (%.0f %.0f %.0f)  %.2f" % (b, vm[e], *centroid(e), umax[b]))
+        print("  %-22s %8.4f  (%.0f %.0f %.0f)  rod end %4.1f mm %6.1f N  %.2f" % (b, vm[e], *centroid(e),
+                                                                            *nearest_rod(e), umax[b]))
     lig = {}
     for name, items in elsets.items():
         if name.startswith("LIG_"):
