@@ -24,8 +24,8 @@ static void usage(FILE *f) {
           "              [--incline DEG [--pivot heel|ankle|forefoot] [--toes-flat]]\n"
           "              [--tolerate-self-crossing] [--quiet]\n"
           "      Mesh a foot model file (bones, cartilage, fat pad, ligament rods, labelled regions); write\n"
-          "      mesh.vtu, mesh.inp (with --stand: a standing step, N newtons on the talar trochlea) and\n"
-          "      mesh_report.json into DIR.\n"
+          "      mesh.vtu, mesh.inp and mesh_report.json into DIR. --stand N adds a standing step: plantar\n"
+          "      skin fixed, talar trochlea held in x and y (the ankle mortise), N newtons down on it.\n"
           "  footfe --help | --version\n"
           "\n"
           "exit codes: 0 converged, 1 bad input, 2 did not converge, 3 internal error\n",
