@@ -36,12 +36,20 @@ int main(int argc, char **argv) {
   /* OpenMP threads that spin after the parallel assembly steal the cores from OpenBLAS's threads
    * in the factorisation that follows (measured: factorisation 10-15 % slower). libgomp reads
    * OMP_WAIT_POLICY when it is loaded, before main, so footfe sets it and starts itself again
-   * once; a user's own setting is kept. */
+   * once; a user's own setting is kept. Likewise glibc's malloc is asked to back its large
+   * blocks (the factor, hundreds of MB) with transparent huge pages: the first factorisation
+   * spends much of its time faulting in fresh pages (measured on the 27k cantilever: first
+   * factorisation 3.2 -> 2.8 s, repeated ones 1.9 -> 1.7 s). glibc before 2.35 ignores it. */
+  int reexec = 0;
   if (!getenv("OMP_WAIT_POLICY")) {
     setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-    execv("/proc/self/exe", argv);
-    /* exec failed (no /proc): carry on with the default policy */
+    reexec = 1;
   }
+  if (!getenv("GLIBC_TUNABLES")) {
+    setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
+    reexec = 1;
+  }
+  if (reexec) execv("/proc/self/exe", argv); /* if exec fails (no /proc), carry on as we are */
   if (argc < 2) {
     usage(stderr);
     return FF_EXIT_INPUT;

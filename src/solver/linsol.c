@@ -12,6 +12,7 @@ struct ff_linsol_private {
   cholmod_sparse A;     /* header only: arrays belong to the caller */
   cholmod_factor *L;    /* supernodal LL' */
   cholmod_factor *Ldl;  /* simplicial LDL' fallback, analysed on first need */
+  int *perm;            /* the node-graph METIS ordering given to CHOLMOD (NULL: CHOLMOD's own) */
   int use_ldl;          /* the last factorisation is Ldl */
   int damped;           /* the last factorisation is of S (A + beta diag A) S, S = diag(A)^-1/2 */
   double *scale;        /* n: S */
@@ -23,6 +24,7 @@ struct ff_linsol_private {
 
 static const char *ordering_name(int ord) {
   switch (ord) {
+    case CHOLMOD_GIVEN: return "METIS (node graph)";
     case CHOLMOD_NATURAL: return "natural";
     case CHOLMOD_AMD: return "AMD";
     case CHOLMOD_METIS: return "METIS";
@@ -30,6 +32,63 @@ static const char *ordering_name(int ord) {
     case CHOLMOD_COLAMD: return "COLAMD";
     default: return "unknown";
   }
+}
+
+/* The fill-reducing permutation of the dofs from METIS on the graph of the nodes (dof d belongs
+ * to node d / 3): nodes i and j are adjacent when any dof of i couples with any dof of j. The
+ * node order is expanded to dofs 3p, 3p+1, 3p+2. Returns 0 and *perm (n entries, malloc'd), or
+ * -1. */
+static int node_ordering(int n, const int *colptr, const int *rowind, int **perm, cholmod_common *cm) {
+  const int nn = n / 3;
+  int rc = -1, *mark = NULL, *np = NULL, *ni = NULL, *nperm = NULL;
+  size_t nz = 0, cap = (size_t)colptr[n] / 3 + (size_t)nn;
+  mark = malloc(sizeof(int) * (size_t)nn);
+  np = malloc(sizeof(int) * ((size_t)nn + 1));
+  ni = malloc(sizeof(int) * cap);
+  nperm = malloc(sizeof(int) * (size_t)nn);
+  *perm = malloc(sizeof(int) * (size_t)n);
+  if (!mark || !np || !ni || !nperm || !*perm) goto done;
+  for (int j = 0; j < nn; j++) mark[j] = -1;
+  /* Upper triangle of the node pattern: column J collects the nodes of the rows of its dofs'
+   * columns (every row index <= the column's dof, so the node <= J). */
+  for (int J = 0; J < nn; J++) {
+    np[J] = (int)nz;
+    for (int c = 3 * J; c < 3 * J + 3; c++)
+      for (int k = colptr[c]; k < colptr[c + 1]; k++) {
+        int I = rowind[k] / 3;
+        if (mark[I] == J) continue;
+        mark[I] = J;
+        if (nz == cap) goto done; /* not in 3-dof blocks after all */
+        ni[nz++] = I;
+      }
+  }
+  np[nn] = (int)nz;
+  cholmod_sparse G = {0};
+  G.nrow = G.ncol = (size_t)nn;
+  G.nzmax = nz;
+  G.p = np;
+  G.i = ni;
+  G.stype = 1;
+  G.itype = CHOLMOD_INT;
+  G.xtype = CHOLMOD_PATTERN;
+  G.dtype = CHOLMOD_DOUBLE;
+  G.sorted = 0;
+  G.packed = 1;
+  if (!cholmod_metis(&G, NULL, 0, 0, nperm, cm)) goto done;
+  for (int p = 0; p < nn; p++)
+    for (int k = 0; k < 3; k++) (*perm)[3 * p + k] = 3 * nperm[p] + k;
+  rc = 0;
+done:
+  if (rc) {
+    free(*perm);
+    *perm = NULL;
+    cm->status = CHOLMOD_OK;
+  }
+  free(mark);
+  free(np);
+  free(ni);
+  free(nperm);
+  return rc;
 }
 
 int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out, ff_ctx *ctx) {
@@ -68,7 +127,25 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
   A->sorted = 1;
   A->packed = 1;
   double t0 = ff_wtime();
-  ls->L = cholmod_analyze(A, &ls->cm);
+  /* METIS nested dissection of the node graph, expanded to the three dofs of each node: the
+   * same ordering quality as METIS on the dof graph (which has nine times the edges) at a
+   * fraction of the time, and no AMD run beside it (CHOLMOD's default tries both). Should that
+   * fail (a pattern not in 3-dof blocks, METIS missing), CHOLMOD's default choice. */
+  ls->L = NULL;
+  if (n % 3 == 0 && n > 0 && node_ordering(n, colptr, rowind, &ls->perm, &ls->cm) == 0) {
+    ls->cm.nmethods = 1;
+    ls->cm.method[0].ordering = CHOLMOD_GIVEN;
+    ls->L = cholmod_analyze_p(A, ls->perm, NULL, 0, &ls->cm);
+    if (!ls->L) {
+      free(ls->perm);
+      ls->perm = NULL;
+    }
+  }
+  if (!ls->L) {
+    ls->cm.nmethods = 0;
+    ls->cm.status = CHOLMOD_OK;
+    ls->L = cholmod_analyze(A, &ls->cm);
+  }
   FF_CHECK(ctx, ls->L != NULL, FF_ERR_MEMORY, "CHOLMOD analysis failed (status %d)", ls->cm.status);
   ls->st.t_analyse = ff_wtime() - t0;
   ls->st.nnz_factor = ls->cm.lnz;
@@ -157,7 +234,7 @@ int ff_linsol_factor(ff_linsol ls, const double *val, int allow_damped, ff_linso
       ls->cm.supernodal = CHOLMOD_SIMPLICIAL;
       ls->cm.final_ll = 0;
       ls->A.xtype = CHOLMOD_PATTERN;
-      ls->Ldl = cholmod_analyze(&ls->A, &ls->cm);
+      ls->Ldl = cholmod_analyze_p(&ls->A, ls->perm, NULL, 0, &ls->cm); /* the same ordering */
       ls->A.xtype = CHOLMOD_REAL;
       ls->cm.supernodal = save;
       FF_CHECK(ctx, ls->Ldl != NULL, FF_ERR_MEMORY, "CHOLMOD LDL' analysis failed (status %d)", ls->cm.status);
@@ -243,6 +320,7 @@ void ff_linsol_destroy(ff_linsol *p) {
   struct ff_linsol_private *ls = *p;
   if (ls->L) cholmod_free_factor(&ls->L, &ls->cm);
   if (ls->Ldl) cholmod_free_factor(&ls->Ldl, &ls->cm);
+  free(ls->perm);
   if (ls->B) cholmod_free_dense(&ls->B, &ls->cm);
   free(ls->scale);
   free(ls->sval);

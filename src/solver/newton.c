@@ -522,7 +522,7 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   s.n = 3 * m->nnode;
   st->nthreads = opt_in->nthreads > 0 ? opt_in->nthreads : omp_get_max_threads();
   st->ndof = s.n;
-  int cap_inc = 0;
+  int cap_inc = 0, result_current = 0; /* r holds the current state s.u with its stresses */
 
   FF_CHECK(ctx, m->nnode > 0 && m->nhex + m->nrod > 0, FF_ERR_INPUT, "%s: the model has no elements",
            m->source ? m->source : "model");
@@ -624,6 +624,7 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
       if (use_extrap)
         for (int d = 0; d < s.n; d++) s.extrap[d] = (dt / dt_prev) * (s.u[d] - s.u_prev[d]);
       int iters, aerr, nfac0 = st->nfactorisations;
+      result_current = 0;
       int method = nlgeom ? opt_in->method : FF_METHOD_NEWTON;
       attempt_result ar = newton_increment(&s, step, ninc + 1, lam1, nlgeom, max_iter, use_extrap ? s.extrap : NULL,
                                            method, &iters, &aerr);
@@ -657,6 +658,7 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
         int last = tcur >= period * (1 - 1e-12);
         if (opt_in->increment_done) {
           FF_TRY(fill_result(&s, r, nlgeom, step, ninc, tcur));
+          result_current = 1;
           FF_TRY(opt_in->increment_done(opt_in->increment_data, m, r, last));
         }
         /* Easy: few iterations, or under BFGS few factorisations (its iterations are cheap). */
@@ -703,8 +705,9 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   orphan = NULL;
   st->converged = st->reason == FF_REASON_CONVERGED;
   if (st->converged) snprintf(st->message, sizeof(st->message), "all %d steps converged", m->nstep);
-  /* The result holds the last converged state. */
-  {
+  /* The result holds the last converged state (already, if the callback's result is of the
+   * state the solve ended in). */
+  if (!result_current) {
     int last_step = st->nincrements ? st->inc[st->nincrements - 1].step : 0, inc_in_step = 0;
     for (int q = 0; q < st->nincrements; q++) inc_in_step += st->inc[q].step == last_step;
     FF_TRY(fill_result(&s, r, m->step[last_step].nlgeom, last_step, inc_in_step,
