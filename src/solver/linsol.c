@@ -1,6 +1,7 @@
 /* CHOLMOD behind the ff_linsol interface (see linsol.h). */
 #include "solver/linsol.h"
 
+#include <dlfcn.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@ struct ff_linsol_private {
   cholmod_factor *L;    /* supernodal LL' */
   cholmod_factor *Ldl;  /* simplicial LDL' fallback, analysed on first need */
   int *perm;            /* the node-graph METIS ordering given to CHOLMOD (NULL: CHOLMOD's own) */
+  int blas_threads;     /* OpenBLAS's thread count before this solver set it to 1 (0: untouched) */
   int use_ldl;          /* the last factorisation is Ldl */
   int damped;           /* the last factorisation is of S (A + beta diag A) S, S = diag(A)^-1/2 */
   double *scale;        /* n: S */
@@ -138,6 +140,10 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
     ls->L = cholmod_analyze_p(A, ls->perm, NULL, 0, &ls->cm);
     if (!ls->L) {
       free(ls->perm);
+  if (ls->blas_threads > 1) {
+    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (set) set(ls->blas_threads);
+  }
       ls->perm = NULL;
     }
   }
@@ -150,6 +156,22 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
   ls->st.t_analyse = ff_wtime() - t0;
   ls->st.nnz_factor = ls->cm.lnz;
   ls->st.flops = ls->cm.fl;
+  /* Small factorisations run on one BLAS thread: below about 1e10 flops a second OpenBLAS
+   * thread does not speed the factorisation up (the 8k cantilever of ffbench, 6e9 flops: 0.51 s
+   * with one thread or two), and after each call it spins on the core the OpenMP assembly wants
+   * next (1k cantilever NLGEOM: assembly 0.33 -> 0.15 s, whole solve 0.76 -> 0.46 s; switching
+   * back and forth around each call wakes it again, so the count is set for the solver's life
+   * and restored by ff_linsol_destroy). Larger ones keep OpenBLAS's own count (27k cantilever,
+   * 5e10 flops: 2.2 s on one thread, 1.7 s on two). Only when the BLAS is OpenBLAS (looked up
+   * at run time) and OPENBLAS_NUM_THREADS is not set. */
+  {
+    int (*get)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
+    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (get && set && ls->cm.fl < 1e10 && !getenv("OPENBLAS_NUM_THREADS") && get() > 1) {
+      ls->blas_threads = get();
+      set(1);
+    }
+  }
   ls->st.ordering = ordering_name(ls->L->ordering);
   ls->B = cholmod_allocate_dense((size_t)n, 1, (size_t)n, CHOLMOD_REAL, &ls->cm);
   FF_CHECK(ctx, ls->B != NULL, FF_ERR_MEMORY, "out of memory (CHOLMOD work vector)");
@@ -321,6 +343,10 @@ void ff_linsol_destroy(ff_linsol *p) {
   if (ls->L) cholmod_free_factor(&ls->L, &ls->cm);
   if (ls->Ldl) cholmod_free_factor(&ls->Ldl, &ls->cm);
   free(ls->perm);
+  if (ls->blas_threads > 1) {
+    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (set) set(ls->blas_threads);
+  }
   if (ls->B) cholmod_free_dense(&ls->B, &ls->cm);
   free(ls->scale);
   free(ls->sval);
