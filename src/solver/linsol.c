@@ -266,16 +266,6 @@ int ff_linsol_factor(ff_linsol ls, const double *val, int allow_damped, ff_linso
     cholmod_factorize(&ls->A, ls->Ldl, &ls->cm);
     ls->cm.final_ll = 1;
     ls->cm.quick_return_if_not_posdef = 1;
-  /* Relaxed supernode amalgamation twice CHOLMOD's default (nrelax 4/16/48, zrelax
-   * 0.8/0.1/0.05): bigger dense blocks for BLAS at the price of a few explicit zeros. Measured
-   * with one thread on footfe tangents: 15 % faster factorisation on the 8k cantilever of
-   * ffbench, 7 % on the 27k one, 20 % on the standing foot at h = 4, the same at h = 2. */
-  ls->cm.nrelax[0] = 8;
-  ls->cm.nrelax[1] = 32;
-  ls->cm.nrelax[2] = 128;
-  ls->cm.zrelax[0] = 0.8;
-  ls->cm.zrelax[1] = 0.2;
-  ls->cm.zrelax[2] = 0.1;
     ls->use_ldl = 1;
     *status = FF_LINSOL_INDEFINITE;
     /* A zero or tiny pivot means a singular matrix (e.g. an unconstrained rigid-body mode). */
