@@ -139,6 +139,11 @@ static double residual(solver_state *s, double *fref) {
   return sqrt(rr);
 }
 
+/* The force criterion: ||R|| <= tol_force F_ref + atol_force. */
+static int force_converged(const ff_solver_options *o, double rnorm, double fref) {
+  return rnorm <= o->tol_force * fref + o->atol_force;
+}
+
 static int finite_vec(const double *v, int n) {
   for (int i = 0; i < n; i++)
     if (!isfinite(v[i])) return 0;
@@ -243,7 +248,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
 
   for (int it = 1; it <= max_iter; it++) {
     *iters = it;
-    double rprev = rnorm, s0 = 0;
+    double s0 = 0;
     /* An increment that has needed BFGS_FRESH_MAX fresh tangents is one where the updates do
      * not help (rods going slack and taut, say): it goes on by full Newton. */
     if (bfgs && nfresh >= BFGS_FRESH_MAX) bfgs = 0;
@@ -311,6 +316,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       if (!finite_vec(s->du, n)) return ATT_NAN;
       s0 = dot_free(s, s->du, s->R);
     }
+    const double rprev = rnorm; /* the residual at the current iterate */
     if (bfgs) memcpy(s->Rold, s->R, sizeof(double) * (size_t)n);
 
     /* Line search on s(eta) = du . R(u + eta du), the derivative of the potential along du, as
@@ -353,17 +359,15 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       if (rc != FF_OK) ok = 0;
       have_K = 1;
     }
-    if (!fresh && (!ok || (rnorm > o->tol_force * fref + o->atol_force &&
+    if (!fresh && (!ok || (!force_converged(o, rnorm, fref) &&
                            (rnorm > rprev || (it == 1 && (eta < 1 || rnorm > BFGS_REUSE_GAIN * rprev)))))) {
-      /* A quasi-Newton step that raises the residual is not taken: the tangent is factorised
-       * at the current iterate and the iteration goes on from there. At the first iteration
-       * this means the previous increment's factorisation does not fit this one (the body has
-       * rotated since, say), and the increment starts again with its own tangent. */
-      rc = assemble(s, s->u, nlgeom, 1, NULL, NULL, &energy);
-      if (rc != FF_OK) return ATT_INVERTED; /* cannot happen: this state was evaluated */
-      rnorm = residual(s, &fref);
-      K_current = refactor = 1;
-      s->nupd = 0;
+      /* A quasi-Newton step that raises the residual is not taken: the next iteration
+       * assembles and factorises the tangent at the current iterate (which also restores its
+       * residual) and goes on from there. At the first iteration this means the previous
+       * increment's factorisation does not fit this one (the body has rotated since, say), and
+       * the increment starts again with its own tangent. */
+      K_current = 0;
+      refactor = 1;
       s->st->nrejected++;
       if (it == 1) it = 0;
       continue;
@@ -423,7 +427,7 @@ static attempt_result newton_increment(solver_state *s, int step, int incr, doub
       o->progress(o->progress_data, &p);
     }
     if (!isfinite(rnorm)) return ATT_NAN;
-    if ((rnorm <= o->tol_force * fref + o->atol_force && erel <= o->tol_energy) || rnorm <= o->atol_force) {
+    if ((force_converged(o, rnorm, fref) && erel <= o->tol_energy) || rnorm <= o->atol_force) {
       s->factor_reusable = bfgs && nfresh <= 1;
       return ATT_OK;
     }
