@@ -25,17 +25,10 @@
 
 #include "footfe/foot.h"
 #include "footfe/io.h"
+#include "ff_test_util.h"
 
 static int fails = 0;
-#define CHECK(cond, ...)                                 \
-  do {                                                   \
-    if (!(cond)) {                                       \
-      fprintf(stderr, "test_model_build:%d: ", __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                      \
-      fprintf(stderr, "\n");                             \
-      fails++;                                           \
-    }                                                    \
-  } while (0)
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
 
 static double dist3(const double *a, const double *b) {
   return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));

@@ -15,30 +15,11 @@
 #include <unistd.h>
 
 #include "footfe/io.h"
+#include "ff_test_util.h"
 
 static int fails = 0;
-#define CHECK(cond, ...)                                \
-  do {                                                  \
-    if (!(cond)) {                                      \
-      fprintf(stderr, "test_model_cli:%d: ", __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                     \
-      fprintf(stderr, "\n");                            \
-      fails++;                                          \
-    }                                                   \
-  } while (0)
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (s) s[n] = '\0';
-  fclose(f);
-  return s;
-}
 
 static int num(const cJSON *o, const char *k) {
   const cJSON *v = cJSON_GetObjectItem(o, k);
@@ -62,14 +43,14 @@ int main(void) {
   int rc = system(cmd);
   CHECK(rc == 0, "footfe mesh exited with status %d (see %s/stderr.txt)", rc, dir);
   snprintf(path, sizeof(path), "%s/stdout.txt", dir);
-  char *out = slurp(path);
+  char *out = tu_slurp(path, NULL);
   const char *stages[] = {"bones read:", "voxelised:", "cartilage:", "fat pad:", "smoothing:", "rods:", "labelled:",
                           "written:"};
   for (int k = 0; k < 8; k++) CHECK(out && strstr(out, stages[k]), "no progress line '%s'", stages[k]);
   free(out);
 
   snprintf(path, sizeof(path), "%s/out/mesh_report.json", dir);
-  char *js = slurp(path);
+  char *js = tu_slurp(path, NULL);
   cJSON *rep = js ? cJSON_Parse(js) : NULL;
   free(js);
   CHECK(rep != NULL, "cannot parse %s", path);
@@ -128,7 +109,7 @@ int main(void) {
     } else {
       CHECK(rc == 0, "check_mesh_vtu.py failed (see %s/vtk.txt)", dir);
       snprintf(path, sizeof(path), "%s/vtk.txt", dir);
-      char *v = slurp(path);
+      char *v = tu_slurp(path, NULL);
       int np = -1, nc = -1, nh = -1, nline = -1, c[5] = {-1, -1, -1, -1, -1};
       char arrays[512] = "";
       if (v) sscanf(v, "%d %d %d %d %d %d %d %d %d %511s", &np, &nc, &nh, &nline, c, c + 1, c + 2, c + 3, c + 4, arrays);
@@ -148,11 +129,11 @@ int main(void) {
   rc = system(cmd);
   CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 1, "malformed model: status %d (expected exit 1)", rc);
   snprintf(path, sizeof(path), "%s/bad.txt", dir);
-  char *bad = slurp(path);
+  char *bad = tu_slurp(path, NULL);
   CHECK(bad && strstr(bad, "bad_art_unknown_bone.yaml:7:9: unknown bone 'tibia'"), "stderr: %s", bad ? bad : "(none)");
   free(bad);
   snprintf(path, sizeof(path), "%s/q.txt", dir);
-  char *q = slurp(path);
+  char *q = tu_slurp(path, NULL);
   CHECK(q && q[0] == '\0', "--quiet printed '%s'", q ? q : "");
   free(q);
 

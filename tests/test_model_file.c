@@ -12,17 +12,10 @@
 #include <string.h>
 
 #include "footfe/foot.h"
+#include "ff_test_util.h"
 
 static int fails = 0;
-#define CHECK(cond, ...)                                             \
-  do {                                                               \
-    if (!(cond)) {                                                   \
-      fprintf(stderr, "test_model_file:%d: ", __LINE__);             \
-      fprintf(stderr, __VA_ARGS__);                                  \
-      fprintf(stderr, "\n");                                         \
-      fails++;                                                       \
-    }                                                                \
-  } while (0)
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
 
 static int cmp(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 

@@ -17,19 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include "ff_test_util.h"
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (s) s[n] = '\0';
-  fclose(f);
-  return s;
-}
 
 int main(int argc, char **argv) {
   const char *src = getenv("FF_SOURCE_DIR"), *exe = getenv("FF_FOOTFE");
@@ -54,7 +43,7 @@ int main(int argc, char **argv) {
   snprintf(cmd, sizeof(cmd), "%s solve %s/mesh.inp -o %s/solve --no-series > %s/solve.log 2>&1", exe, dir, dir, dir);
   rc = system(cmd);
   snprintf(path, sizeof(path), "%s/solve/summary.json", dir);
-  char *js = slurp(path);
+  char *js = tu_slurp(path, NULL);
   cJSON *sum = js ? cJSON_Parse(js) : NULL;
   free(js);
   const cJSON *conv = sum ? cJSON_GetObjectItem(sum, "converged") : NULL;
