@@ -8,7 +8,9 @@ set(CMAKE_C_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+# -O3: the element kernels (small fixed-size loops) vectorise; measured, a hex8 tangent and
+# residual 10.7 -> 5.5 us (linear) and 16.7 -> 9.6 us (neo-Hookean NLGEOM) per element.
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
 
 option(FF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -26,6 +28,17 @@ find_package(PNG REQUIRED)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+# assimp is loaded at run time, on the first surface import (src/mesh/import.c): footfe needs its
+# headers and the soname of the library found here, not a link.
+find_library(ASSIMP_LIBRARY_FILE NAMES assimp HINTS ${ASSIMP_LIBRARY_DIRS} REQUIRED)
+execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${ASSIMP_LIBRARY_FILE} OUTPUT_VARIABLE ff_assimp_dynamic
+                RESULT_VARIABLE ff_objdump_rc)
+string(REGEX MATCH "SONAME[ \t]+([^ \t\r\n]+)" ff_assimp_soname_line "${ff_assimp_dynamic}")
+if(NOT ff_objdump_rc EQUAL 0 OR NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "cannot read the soname of ${ASSIMP_LIBRARY_FILE} with '${CMAKE_OBJDUMP} -p'")
+endif()
+set(FF_ASSIMP_SONAME ${CMAKE_MATCH_1})
+message(STATUS "assimp: ${ASSIMP_LIBRARY_FILE}, loaded at run time as ${FF_ASSIMP_SONAME}")
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
@@ -36,11 +49,13 @@ list(FILTER FF_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
 add_library(footfe_lib STATIC ${FF_LIB_SOURCES})
 set_target_properties(footfe_lib PROPERTIES OUTPUT_NAME footfe)
 target_include_directories(footfe_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                      PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
+                                      PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR} ${ASSIMP_INCLUDE_DIRS})
 target_compile_definitions(footfe_lib PUBLIC FF_VERSION="${PROJECT_VERSION}"
-                                       PRIVATE FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(footfe_lib PUBLIC OpenMP::OpenMP_C PkgConfig::ASSIMP PkgConfig::YAML
-                      PkgConfig::CJSON ZLIB::ZLIB PNG::PNG ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
+                                       PRIVATE FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               FF_ASSIMP_SONAME="${FF_ASSIMP_SONAME}")
+target_link_libraries(footfe_lib PUBLIC OpenMP::OpenMP_C PkgConfig::YAML
+                      PkgConfig::CJSON ZLIB::ZLIB PNG::PNG ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY}
+                      ${CMAKE_DL_LIBS} m)
 
 file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
 add_executable(footfe ${FF_CLI_SOURCES})

@@ -592,7 +592,7 @@ static void contour(const field_ctx *fc, const bone *b, mesh *m)
     }                                                                                          \
     (res) = ev[key_];                                                                          \
   } while (0)
-          int tv[4], ntv = 0;
+          int tv[4] = {0, 0, 0, 0}, ntv = 0;
           if (nin == 1 || nout == 1) {
             int apex = nin == 1 ? in[0] : out[0];
             int *others = nin == 1 ? out : in;

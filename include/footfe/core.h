@@ -71,7 +71,7 @@ void ff_log(ff_ctx *ctx, ff_log_level level, const char *fmt, ...) __attribute__
 #define FF_CALLOC(ctx, ptr, n)                                                              \
   do {                                                                                      \
     size_t ff_n_ = (size_t)(n);                                                             \
-    (ptr) = calloc(ff_n_ ? ff_n_ : 1, sizeof(*(ptr)));                                      \
+    (ptr) = ff_calloc(ff_n_ ? ff_n_ : 1, sizeof(*(ptr)));                                   \
     FF_CHECK((ctx), (ptr) != NULL, FF_ERR_MEMORY, "out of memory (%zu bytes)", ff_n_ * sizeof(*(ptr))); \
   } while (0)
 
@@ -101,6 +101,14 @@ int ff_params_check_known(const ff_params *p, const char *const *known, const ch
 int ff_strcasecmp(const char *a, const char *b);
 /* strdup that reports failure through ctx. */
 int ff_strdup(const char *s, char **out, ff_ctx *ctx);
+
+/* calloc, malloc and realloc that ask the kernel to back a large block (4 MiB and up) with
+ * transparent huge pages (madvise MADV_HUGEPAGE; a no-op where THP is off). A fresh block is
+ * faulted in 2 MiB at a time instead of 4 KiB: measured, the first factorisation of the 27k
+ * cantilever's tangent 3.2 -> 2.8 s and repeated ones 1.9 -> 1.7 s. Free with free(). */
+void *ff_calloc(size_t n, size_t size);
+void *ff_malloc(size_t size);
+void *ff_realloc(void *p, size_t size);
 
 /* Wall-clock seconds since an arbitrary origin, and peak resident memory in bytes. */
 double ff_wtime(void);

@@ -1,11 +1,15 @@
 /* footfe command-line front end: argument parsing, logging to the terminal, and the
  * subcommands. Exit codes: 0 converged / done, 1 bad input, 2 did not converge, 3 internal error. */
+#include <malloc.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "solver/linsol.h"
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -32,24 +36,26 @@ static void usage(FILE *f) {
           FF_VERSION);
 }
 
+/* The heap on transparent huge pages: glibc is asked to grow its heap 64 MiB at a time and keep
+ * what it has (instead of giving pages back and faulting them in again), and the first 64 MiB are
+ * advised as huge. Blocks of 1 MiB and up are placed on huge pages anyway (ff_malloc in
+ * footfe/core.h); this covers the many small ones of CHOLMOD's analysis and METIS. */
+static void heap_on_huge_pages(void) {
+  const uintptr_t huge = (uintptr_t)2 << 20;
+  mallopt(M_TOP_PAD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  char *probe = malloc(120 << 10); /* more than the initial heap has left: the heap grows by 64 MiB */
+  char *end = sbrk(0);
+  if (probe && end != (char *)-1 && end > probe) {
+    uintptr_t a = ((uintptr_t)probe + huge - 1) & ~(huge - 1), b = (uintptr_t)end & ~(huge - 1);
+    if (b > a) (void)madvise((void *)a, b - a, MADV_HUGEPAGE);
+  }
+  free(probe);
+}
+
 int main(int argc, char **argv) {
-  /* OpenMP threads that spin after the parallel assembly steal the cores from OpenBLAS's threads
-   * in the factorisation that follows (measured: factorisation 10-15 % slower). libgomp reads
-   * OMP_WAIT_POLICY when it is loaded, before main, so footfe sets it and starts itself again
-   * once; a user's own setting is kept. Likewise glibc's malloc is asked to back its large
-   * blocks (the factor, hundreds of MB) with transparent huge pages: the first factorisation
-   * spends much of its time faulting in fresh pages (measured on the 27k cantilever: first
-   * factorisation 3.2 -> 2.8 s, repeated ones 1.9 -> 1.7 s). glibc before 2.35 ignores it. */
-  int reexec = 0;
-  if (!getenv("OMP_WAIT_POLICY")) {
-    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-    reexec = 1;
-  }
-  if (!getenv("GLIBC_TUNABLES")) {
-    setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
-    reexec = 1;
-  }
-  if (reexec) execv("/proc/self/exe", argv); /* if exec fails (no /proc), carry on as we are */
+  heap_on_huge_pages();
+  ff_linsol_park_blas(); /* OpenBLAS started its worker pool when it loaded (see linsol.h) */
   if (argc < 2) {
     usage(stderr);
     return FF_EXIT_INPUT;

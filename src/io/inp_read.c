@@ -889,7 +889,7 @@ cleanup:
 
 static int card_elastic(reader *r) {
   int err = FF_OK;
-  ff_material *mat;
+  ff_material *mat = NULL;
   const char *type;
   static const char *const names[] = {"E", "nu"};
   FF_TRY(current_material(r, &mat));
@@ -914,7 +914,7 @@ cleanup:
 
 static int card_hyperelastic(reader *r) {
   int err = FF_OK;
-  ff_material *mat;
+  ff_material *mat = NULL;
   int neo;
   static const char *const names[] = {"C10", "D1"};
   FF_TRY(current_material(r, &mat));
@@ -977,7 +977,7 @@ cleanup:
 
 static int card_footfe_law(reader *r, int rod) {
   int err = FF_OK;
-  ff_material *mat;
+  ff_material *mat = NULL;
   const char *name, *scale_s = NULL;
   double scale = 1.0;
   FF_TRY(current_material(r, &mat));

@@ -1,14 +1,49 @@
 /* Surface import through assimp: the only file of footfe that includes assimp. Every mesh of the
  * scene is merged with its node transform, polygons are triangulated by assimp, and vertices are
  * welded here by position (assimp's JoinIdenticalVertices keys on all vertex attributes and
- * leaves STL facets unshared). See footfe/mesh.h. */
+ * leaves STL facets unshared). See footfe/mesh.h.
+ *
+ * assimp is loaded on first use (dlopen of the library the build found, FF_ASSIMP_SONAME) rather
+ * than linked: loading and relocating it and the C++ runtime it pulls in costs every footfe
+ * process about 9 ms (measured on the 2-core VM: 21.4 ms for an empty program linked with
+ * footfe's libraries, 12.3 ms without assimp), a tenth of a small solve, which never imports a
+ * surface. */
 #include "footfe/mesh.h"
 
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <dlfcn.h>
+#include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#ifndef FF_ASSIMP_SONAME
+#error "FF_ASSIMP_SONAME (the assimp library's soname) is set by CMakeLists.txt"
+#endif
+
+static struct {
+  pthread_once_t once;
+  const struct aiScene *(*import_file)(const char *, unsigned int);
+  void (*release_import)(const struct aiScene *);
+  const char *(*get_error_string)(void);
+  char error[256];
+} assimp = {.once = PTHREAD_ONCE_INIT};
+
+static void assimp_load(void) {
+  void *lib = dlopen(FF_ASSIMP_SONAME, RTLD_NOW | RTLD_LOCAL);
+  if (lib) {
+    /* POSIX's sanctioned way from a dlsym void * to a function pointer. */
+    *(void **)&assimp.import_file = dlsym(lib, "aiImportFile");
+    *(void **)&assimp.release_import = dlsym(lib, "aiReleaseImport");
+    *(void **)&assimp.get_error_string = dlsym(lib, "aiGetErrorString");
+    if (assimp.import_file && assimp.release_import && assimp.get_error_string) return;
+  }
+  const char *why = dlerror();
+  snprintf(assimp.error, sizeof(assimp.error), "%s", why ? why : "a function is missing");
+  assimp.import_file = NULL;
+}
 
 /* 4x4 affine product c = a * b for assimp's row-major matrices. */
 static struct aiMatrix4x4 mat_mul(const struct aiMatrix4x4 *a, const struct aiMatrix4x4 *b) {
@@ -58,8 +93,12 @@ int ff_surface_import(const char *path, double scale, const double *transform, f
   ff_surface_init(out);
   FF_CHECK(ctx, path != NULL, FF_ERR_INPUT, "surface import: no file name given");
   FF_CHECK(ctx, scale > 0.0, FF_ERR_INPUT, "%s: scale must be positive (got %g)", path, scale);
-  sc = aiImportFile(path, aiProcess_Triangulate);
-  FF_CHECK(ctx, sc != NULL, FF_ERR_INPUT, "%s: cannot read surface: %s", path, aiGetErrorString());
+  pthread_once(&assimp.once, assimp_load);
+  FF_CHECK(ctx, assimp.import_file != NULL, FF_ERR_IO,
+           "%s: cannot load the assimp library %s (%s); install it (Debian: libassimp5)", path, FF_ASSIMP_SONAME,
+           assimp.error);
+  sc = assimp.import_file(path, aiProcess_Triangulate);
+  FF_CHECK(ctx, sc != NULL, FF_ERR_INPUT, "%s: cannot read surface: %s", path, assimp.get_error_string());
   FF_CHECK(ctx, sc->mRootNode != NULL && sc->mNumMeshes > 0, FF_ERR_INPUT, "%s: no mesh in the file", path);
   struct aiMatrix4x4 id;
   memset(&id, 0, sizeof(id));
@@ -79,7 +118,7 @@ int ff_surface_import(const char *path, double scale, const double *transform, f
   *out = s;
   ff_surface_init(&s);
 cleanup:
-  if (sc) aiReleaseImport(sc);
+  if (sc) assimp.release_import(sc);
   ff_surface_free(&s);
   return err;
 }

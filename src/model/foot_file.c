@@ -643,7 +643,7 @@ int ff_tissues_read(const char *path, ff_tissues *t, ff_ctx *ctx) {
     }
     FF_TRY(required(&r, e, name, "name", "a material"));
     FF_TRY(required(&r, e, law, "law", "a material"));
-    const char *ns, *ls = NULL;
+    const char *ns = NULL, *ls = NULL;
     FF_TRY(get_string(&r, name, "the material name", &ns));
     if (ff_tissues_find(t, ns) >= 0) FF_TRY(yerr(&r, name, "duplicate material name '%s'", ns));
     FF_TRY(get_string(&r, law, "a material law", &ls));

@@ -26,7 +26,7 @@ struct ff_linsol_private {
 
 static const char *ordering_name(int ord) {
   switch (ord) {
-    case CHOLMOD_GIVEN: return "METIS (node graph)";
+    case CHOLMOD_GIVEN: return "given";
     case CHOLMOD_NATURAL: return "natural";
     case CHOLMOD_AMD: return "AMD";
     case CHOLMOD_METIS: return "METIS";
@@ -36,23 +36,18 @@ static const char *ordering_name(int ord) {
   }
 }
 
-/* The fill-reducing permutation of the dofs from METIS on the graph of the nodes (dof d belongs
- * to node d / 3): nodes i and j are adjacent when any dof of i couples with any dof of j. The
- * node order is expanded to dofs 3p, 3p+1, 3p+2. Returns 0 and *perm (n entries, malloc'd), or
- * -1. */
-static int node_ordering(int n, const int *colptr, const int *rowind, int **perm, cholmod_common *cm) {
+/* The graph of the nodes (dof d belongs to node d / 3), upper triangle: nodes I <= J are
+ * adjacent when any dof of I couples with any dof of J. Returns 0 and G (its p and i malloc'd),
+ * or -1 (out of memory, or a pattern not in 3-dof blocks). */
+static int node_graph(int n, const int *colptr, const int *rowind, cholmod_sparse *G) {
   const int nn = n / 3;
-  int rc = -1, *mark = NULL, *np = NULL, *ni = NULL, *nperm = NULL;
   size_t nz = 0, cap = (size_t)colptr[n] / 3 + (size_t)nn;
-  mark = malloc(sizeof(int) * (size_t)nn);
-  np = malloc(sizeof(int) * ((size_t)nn + 1));
-  ni = malloc(sizeof(int) * cap);
-  nperm = malloc(sizeof(int) * (size_t)nn);
-  *perm = malloc(sizeof(int) * (size_t)n);
-  if (!mark || !np || !ni || !nperm || !*perm) goto done;
+  int *mark = malloc(sizeof(int) * (size_t)nn), *np = malloc(sizeof(int) * ((size_t)nn + 1)),
+      *ni = malloc(sizeof(int) * cap);
+  if (!mark || !np || !ni) goto fail;
   for (int j = 0; j < nn; j++) mark[j] = -1;
-  /* Upper triangle of the node pattern: column J collects the nodes of the rows of its dofs'
-   * columns (every row index <= the column's dof, so the node <= J). */
+  /* Column J collects the nodes of the rows of its dofs' columns (every row index <= the
+   * column's dof, so the node <= J). */
   for (int J = 0; J < nn; J++) {
     np[J] = (int)nz;
     for (int c = 3 * J; c < 3 * J + 3; c++)
@@ -60,37 +55,54 @@ static int node_ordering(int n, const int *colptr, const int *rowind, int **perm
         int I = rowind[k] / 3;
         if (mark[I] == J) continue;
         mark[I] = J;
-        if (nz == cap) goto done; /* not in 3-dof blocks after all */
+        if (nz == cap) goto fail;
         ni[nz++] = I;
       }
   }
   np[nn] = (int)nz;
-  cholmod_sparse G = {0};
-  G.nrow = G.ncol = (size_t)nn;
-  G.nzmax = nz;
-  G.p = np;
-  G.i = ni;
-  G.stype = 1;
-  G.itype = CHOLMOD_INT;
-  G.xtype = CHOLMOD_PATTERN;
-  G.dtype = CHOLMOD_DOUBLE;
-  G.sorted = 0;
-  G.packed = 1;
-  if (!cholmod_metis(&G, NULL, 0, 0, nperm, cm)) goto done;
-  for (int p = 0; p < nn; p++)
-    for (int k = 0; k < 3; k++) (*perm)[3 * p + k] = 3 * nperm[p] + k;
-  rc = 0;
-done:
-  if (rc) {
-    free(*perm);
-    *perm = NULL;
-    cm->status = CHOLMOD_OK;
-  }
+  free(mark);
+  memset(G, 0, sizeof(*G));
+  G->nrow = G->ncol = (size_t)nn;
+  G->nzmax = nz;
+  G->p = np;
+  G->i = ni;
+  G->stype = 1;
+  G->itype = CHOLMOD_INT;
+  G->xtype = CHOLMOD_PATTERN;
+  G->dtype = CHOLMOD_DOUBLE;
+  G->sorted = 0;
+  G->packed = 1;
+  return 0;
+fail:
   free(mark);
   free(np);
   free(ni);
+  return -1;
+}
+
+/* A fill-reducing permutation of the dofs from METIS nested dissection of the node graph G, each
+ * node p expanded to dofs 3p, 3p+1, 3p+2. Returns the permutation (malloc'd) or NULL. */
+static int *node_ordering(cholmod_sparse *G, cholmod_common *cm) {
+  const int nn = (int)G->nrow;
+  int *nperm = malloc(sizeof(int) * (size_t)nn), *perm = malloc(sizeof(int) * 3 * (size_t)nn);
+  int ok = nperm && perm && cholmod_metis(G, NULL, 0, 0, nperm, cm);
+  if (ok)
+    for (int p = 0; p < nn; p++)
+      for (int k = 0; k < 3; k++) perm[3 * p + k] = 3 * nperm[p] + k;
   free(nperm);
-  return rc;
+  if (!ok) {
+    free(perm);
+    cm->status = CHOLMOD_OK;
+    return NULL;
+  }
+  return perm;
+}
+
+void ff_linsol_park_blas(void) {
+  /* OpenBLAS's own fork handler stops the pool this way; OpenBLAS restarts it by itself at the
+   * next call that wants threads (exec_blas: "lazy re-init of the thread-pool"). */
+  void (*shutdown)(void) = (void (*)(void))dlsym(RTLD_DEFAULT, "blas_thread_shutdown_");
+  if (shutdown) shutdown();
 }
 
 int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out, ff_ctx *ctx) {
@@ -98,6 +110,11 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
   struct ff_linsol_private *ls = NULL;
   *out = NULL;
   FF_CALLOC(ctx, ls, 1);
+  /* CHOLMOD's large blocks (the factor above all) on transparent huge pages, as footfe's own
+   * (ff_calloc in footfe/core.h). Only if nobody else has installed allocators. */
+  if (SuiteSparse_config.malloc_func == malloc) SuiteSparse_config.malloc_func = ff_malloc;
+  if (SuiteSparse_config.calloc_func == calloc) SuiteSparse_config.calloc_func = ff_calloc;
+  if (SuiteSparse_config.realloc_func == realloc) SuiteSparse_config.realloc_func = ff_realloc;
   cholmod_start(&ls->cm);
   ls->cm.print = 0;
   ls->cm.supernodal = CHOLMOD_SUPERNODAL;
@@ -131,19 +148,26 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
   double t0 = ff_wtime();
   /* METIS nested dissection of the node graph, expanded to the three dofs of each node: the
    * same ordering quality as METIS on the dof graph (which has nine times the edges) at a
-   * fraction of the time, and no AMD run beside it (CHOLMOD's default tries both). Should that
-   * fail (a pattern not in 3-dof blocks, METIS missing), CHOLMOD's default choice. */
+   * fraction of the time, and no AMD run beside it (CHOLMOD's default tries both; on meshes
+   * AMD orders far worse, e.g. a 10x10x10 block: 4.8e8 flops against 2.7e8). Should that fail
+   * (a pattern not in 3-dof blocks, METIS missing), CHOLMOD's default choice. */
   ls->L = NULL;
-  if (n % 3 == 0 && n > 0 && node_ordering(n, colptr, rowind, &ls->perm, &ls->cm) == 0) {
+  const char *ordering = NULL;
+  cholmod_sparse G;
+  if (n % 3 == 0 && n > 0 && node_graph(n, colptr, rowind, &G) == 0) {
     ls->cm.nmethods = 1;
     ls->cm.method[0].ordering = CHOLMOD_GIVEN;
-    ls->L = cholmod_analyze_p(A, ls->perm, NULL, 0, &ls->cm);
-    if (!ls->L) {
+    ls->perm = node_ordering(&G, &ls->cm);
+    free(G.p);
+    free(G.i);
+    ls->cm.status = CHOLMOD_OK;
+    if (ls->perm) ls->L = cholmod_analyze_p(A, ls->perm, NULL, 0, &ls->cm);
+    if (ls->L) {
+      ls->st.flops = ls->cm.fl;
+      ls->st.nnz_factor = ls->cm.lnz;
+      ordering = "METIS (node graph)";
+    } else {
       free(ls->perm);
-  if (ls->blas_threads > 1) {
-    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set) set(ls->blas_threads);
-  }
       ls->perm = NULL;
     }
   }
@@ -151,11 +175,14 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
     ls->cm.nmethods = 0;
     ls->cm.status = CHOLMOD_OK;
     ls->L = cholmod_analyze(A, &ls->cm);
+    if (ls->L) {
+      ls->st.flops = ls->cm.fl;
+      ls->st.nnz_factor = ls->cm.lnz;
+      ordering = ordering_name(ls->L->ordering);
+    }
   }
   FF_CHECK(ctx, ls->L != NULL, FF_ERR_MEMORY, "CHOLMOD analysis failed (status %d)", ls->cm.status);
   ls->st.t_analyse = ff_wtime() - t0;
-  ls->st.nnz_factor = ls->cm.lnz;
-  ls->st.flops = ls->cm.fl;
   /* Small factorisations run on one BLAS thread: below about 1e10 flops a second OpenBLAS
    * thread does not speed the factorisation up (the 8k cantilever of ffbench, 6e9 flops: 0.51 s
    * with one thread or two), and after each call it spins on the core the OpenMP assembly wants
@@ -167,12 +194,13 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
   {
     int (*get)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
     void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (get && set && ls->cm.fl < 1e10 && !getenv("OPENBLAS_NUM_THREADS") && get() > 1) {
+    if (get && set && ls->st.flops < 1e10 && !getenv("OPENBLAS_NUM_THREADS") && get() > 1) {
       ls->blas_threads = get();
       set(1);
+      ff_linsol_park_blas(); /* setting the count restarts the pool */
     }
   }
-  ls->st.ordering = ordering_name(ls->L->ordering);
+  ls->st.ordering = ordering;
   ls->B = cholmod_allocate_dense((size_t)n, 1, (size_t)n, CHOLMOD_REAL, &ls->cm);
   FF_CHECK(ctx, ls->B != NULL, FF_ERR_MEMORY, "out of memory (CHOLMOD work vector)");
   *out = ls;
@@ -218,8 +246,8 @@ static int factor_damped(struct ff_linsol_private *ls, const double *val, double
   return FF_ERR_NUMERIC;
 }
 
-int ff_linsol_factor(ff_linsol ls, const double *val, int allow_damped, ff_linsol_status *status, int *bad_dof,
-                     double *beta_used, ff_ctx *ctx) {
+static int factor(struct ff_linsol_private *ls, const double *val, int allow_damped, ff_linsol_status *status,
+                  int *bad_dof, double *beta_used, ff_ctx *ctx) {
   int err = FF_OK;
   *status = FF_LINSOL_OK;
   *bad_dof = -1;
@@ -302,6 +330,13 @@ cleanup:
   return err;
 }
 
+int ff_linsol_factor(ff_linsol ls, const double *val, int allow_damped, ff_linsol_status *status, int *bad_dof,
+                     double *beta_used, ff_ctx *ctx) {
+  int rc = factor(ls, val, allow_damped, status, bad_dof, beta_used, ctx);
+  ff_linsol_park_blas();
+  return rc;
+}
+
 int ff_linsol_solve(ff_linsol ls, const double *b, double *x, ff_ctx *ctx) {
   int err = FF_OK;
   double t0 = ff_wtime();
@@ -322,6 +357,7 @@ int ff_linsol_solve(ff_linsol ls, const double *b, double *x, ff_ctx *ctx) {
   cholmod_free_dense(&X, &ls->cm);
   ls->st.t_solve += ff_wtime() - t0;
 cleanup:
+  ff_linsol_park_blas();
   return err;
 }
 
@@ -336,6 +372,7 @@ void ff_linsol_destroy(ff_linsol *p) {
   if (ls->blas_threads > 1) {
     void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
     if (set) set(ls->blas_threads);
+    ff_linsol_park_blas();
   }
   if (ls->B) cholmod_free_dense(&ls->B, &ls->cm);
   free(ls->scale);

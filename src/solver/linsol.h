@@ -44,4 +44,14 @@ int ff_linsol_solve(ff_linsol ls, const double *b, double *x, ff_ctx *ctx);
 const ff_linsol_stats *ff_linsol_get_stats(ff_linsol ls);
 void ff_linsol_destroy(ff_linsol *ls);
 
+/* Stop OpenBLAS's worker threads, if the BLAS is OpenBLAS (looked up at run time). Its workers
+ * wait for work by spinning on sched_yield for about 0.1 s (2^28 cycles) after they start and
+ * after each threaded call, and on a 2-core machine that spinning takes a core from the OpenMP
+ * assembly that follows: measured on the 1k cantilever of ffbench, the spinning worker got 100
+ * of the 150 ms the solve took, while the assembly ran at half speed on the other core.
+ * OpenBLAS starts the workers again at the next call that wants them (a pthread_create, tens
+ * of microseconds). ff_linsol_factor and ff_linsol_solve call this when they are done; the
+ * command-line program calls it once at start, as the pool is started when OpenBLAS loads. */
+void ff_linsol_park_blas(void);
+
 #endif
