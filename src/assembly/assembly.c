@@ -116,7 +116,7 @@ int ff_system_create(const ff_model *m, ff_system *S, ff_ctx *ctx) {
   }
 
   FF_CALLOC(ctx, S->elem_energy, ne);
-  S->chunk = FF_ASSEMBLY_CHUNK;
+  S->chunk = ne < FF_ASSEMBLY_CHUNK ? (ne > 0 ? ne : 1) : FF_ASSEMBLY_CHUNK;
   FF_CALLOC(ctx, S->Kbuf, (size_t)S->chunk * 576);
   FF_CALLOC(ctx, S->fbuf, (size_t)S->chunk * 24);
   FF_CALLOC(ctx, S->status, S->chunk);

@@ -10,7 +10,10 @@
 #include "footfe/model.h"
 #include "footfe/result.h"
 
-enum { FF_ASSEMBLY_CHUNK = 4096 };
+/* Elements evaluated per parallel chunk before the serial scatter. 512 element tangents are
+ * 2.4 MB, which stay in cache between the two; 4096 (19 MB, allocated and touched by every
+ * solve however small) made the 8k cantilever's assembly no faster. */
+enum { FF_ASSEMBLY_CHUNK = 512 };
 
 typedef struct ff_system {
   int n;          /* number of dofs, 3*nnode */

@@ -55,41 +55,69 @@ cleanup:
   return err;
 }
 
-/* A table written atomically: the header line, then the rows rows() writes. */
-static int write_table(const char *path, const ff_model *m, const ff_result *r, const char *header,
-                       void (*rows)(FILE *fp, const ff_model *m, const ff_result *r), ff_ctx *ctx) {
-  int err = FF_OK;
+/* A table written atomically: the header line, then rows 0..nrows-1 as row() writes them.
+ * Rows are formatted in parallel, a block of rows at a time into memory, and written in order,
+ * so the file is the same whatever the number of threads (formatting the numbers is most of
+ * the cost of the table: 9 ms of the 11 ms the two tables of the 1k cantilever of ffbench took
+ * on one thread). */
+enum { CSV_BLOCK = 2048 };
+
+static int write_table(const char *path, const ff_model *m, const ff_result *r, const char *header, int nrows,
+                       void (*row)(FILE *fp, const ff_model *m, const ff_result *r, int i), ff_ctx *ctx) {
+  int err = FF_OK, nblk = (nrows + CSV_BLOCK - 1) / CSV_BLOCK, failed = 0;
+  char **text = NULL;
+  size_t *len = NULL;
   ff_outfile of;
   memset(&of, 0, sizeof(of));
   FF_TRY(check_result(path, m, r, ctx));
+  FF_CALLOC(ctx, text, nblk);
+  FF_CALLOC(ctx, len, nblk);
+#pragma omp parallel for schedule(dynamic, 1) if (nblk > 1)
+  for (int b = 0; b < nblk; b++) {
+    FILE *mf = open_memstream(&text[b], &len[b]);
+    if (!mf) {
+#pragma omp atomic write
+      failed = 1;
+      continue;
+    }
+    const int hi = (b + 1) * CSV_BLOCK < nrows ? (b + 1) * CSV_BLOCK : nrows;
+    for (int i = b * CSV_BLOCK; i < hi; i++) row(mf, m, r, i);
+    if (fclose(mf) != 0) {
+#pragma omp atomic write
+      failed = 1;
+    }
+  }
+  FF_CHECK(ctx, !failed, FF_ERR_MEMORY, "%s: out of memory formatting the table", path);
   FF_TRY(ff_outfile_open(&of, path, ctx));
   fputs(header, of.fp);
-  rows(of.fp, m, r);
+  for (int b = 0; b < nblk; b++) fwrite(text[b], 1, len[b], of.fp);
   FF_TRY(ff_outfile_commit(&of, ctx));
 cleanup:
   if (err) ff_outfile_abort(&of);
+  for (int b = 0; text && b < nblk; b++) free(text[b]);
+  free(text);
+  free(len);
   return err;
 }
 
-static void node_rows(FILE *fp, const ff_model *m, const ff_result *r) {
-  for (int n = 0; n < m->nnode; n++) {
-    fprintf(fp, "%d", m->node_id ? m->node_id[n] : n + 1);
-    put_nums(fp, m->x + 3 * n, 3);
-    put_nums(fp, r ? r->u + 3 * n : NULL, 3);
-    put_nums(fp, r ? r->rf + 3 * n : NULL, 3);
-    fputc('\n', fp);
-  }
+static void node_row(FILE *fp, const ff_model *m, const ff_result *r, int n) {
+  fprintf(fp, "%d", m->node_id ? m->node_id[n] : n + 1);
+  put_nums(fp, m->x + 3 * n, 3);
+  put_nums(fp, r ? r->u + 3 * n : NULL, 3);
+  put_nums(fp, r ? r->rf + 3 * n : NULL, 3);
+  fputc('\n', fp);
 }
 
-static void element_rows(FILE *fp, const ff_model *m, const ff_result *r) {
-  for (int e = 0; e < m->nhex; e++) {
+/* Row e: hexes first, then rods. */
+static void element_row(FILE *fp, const ff_model *m, const ff_result *r, int e) {
+  if (e < m->nhex) {
     fprintf(fp, "%d,C3D8,", m->hex_id ? m->hex_id[e] : e + 1);
     put_text(fp, material_name(m, m->hex_mat, e));
     put_nums(fp, r ? r->hex_vm + e : NULL, 1);
     put_nums(fp, r ? r->hex_stress + 6 * e : NULL, 6);
     fputs(",\n", fp);
-  }
-  for (int e = 0; e < m->nrod; e++) {
+  } else {
+    e -= m->nhex;
     fprintf(fp, "%d,T3D2,", m->rod_id ? m->rod_id[e] : m->nhex + e + 1);
     put_text(fp, material_name(m, m->rod_mat, e));
     fputs(",,,,,,,", fp);
@@ -99,11 +127,12 @@ static void element_rows(FILE *fp, const ff_model *m, const ff_result *r) {
 }
 
 int ff_csv_write_nodes(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
-  return write_table(path, m, r, "id,x,y,z,ux,uy,uz,rfx,rfy,rfz\n", node_rows, ctx);
+  return write_table(path, m, r, "id,x,y,z,ux,uy,uz,rfx,rfy,rfz\n", m ? m->nnode : 0, node_row, ctx);
 }
 
 int ff_csv_write_elements(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx) {
-  return write_table(path, m, r, "id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force\n", element_rows, ctx);
+  return write_table(path, m, r, "id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force\n",
+                     m ? m->nhex + m->nrod : 0, element_row, ctx);
 }
 
 /* The file name of request q of step s: node_print_<SET>.csv or el_print_<SET>.csv, SET being the

@@ -112,16 +112,28 @@ static int write_body(vtu_writer *w, const char *name, size_t n) {
   size_t nblocks = (n + VTU_BLOCK - 1) / VTU_BLOCK;
   size_t last = n % VTU_BLOCK;
   FF_TRY(grow(w, (void **)&w->zsize, &w->zsize_cap, nblocks + 1, sizeof(uint64_t)));
-  size_t ztotal = 0;
+  /* Blocks are compressed in parallel, each into its own slot, then packed in order: the bytes
+   * are the same whatever the number of threads. */
+  const size_t slot = compressBound(VTU_BLOCK);
+  FF_TRY(grow(w, (void **)&w->z, &w->z_cap, nblocks * slot, 1));
+  int zfail = Z_OK;
+#pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1)
   for (size_t b = 0; b < nblocks; b++) {
     size_t len = (b + 1 < nblocks || last == 0) ? VTU_BLOCK : last;
-    uLongf zlen = compressBound((uLong)len);
-    FF_TRY(grow(w, (void **)&w->z, &w->z_cap, ztotal + zlen, 1));
-    int zerr = compress2(w->z + ztotal, &zlen, w->raw + b * (size_t)VTU_BLOCK, (uLong)len, VTU_ZLEVEL);
-    FF_CHECK(w->ctx, zerr == Z_OK, FF_ERR_INTERNAL, "%s: zlib compress2 failed (%d) on array %s",
-             w->path, zerr, name);
+    uLongf zlen = (uLongf)slot;
+    int zerr = compress2(w->z + b * slot, &zlen, w->raw + b * (size_t)VTU_BLOCK, (uLong)len, VTU_ZLEVEL);
     w->zsize[b] = zlen;
-    ztotal += zlen;
+    if (zerr != Z_OK) {
+#pragma omp atomic write
+      zfail = zerr;
+    }
+  }
+  FF_CHECK(w->ctx, zfail == Z_OK, FF_ERR_INTERNAL, "%s: zlib compress2 failed (%d) on array %s", w->path, zfail,
+           name);
+  size_t ztotal = 0;
+  for (size_t b = 0; b < nblocks; b++) {
+    memmove(w->z + ztotal, w->z + b * slot, w->zsize[b]);
+    ztotal += w->zsize[b];
   }
   size_t hlen = 8 * (3 + nblocks);
   FF_CALLOC(w->ctx, hdr, hlen);
