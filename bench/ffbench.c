@@ -7,8 +7,11 @@
  * on footfe's own assembled tangent of each case (analysis once, then factorisations) and
  * compares footfe's factorisation rate with it. This prints figures; it asserts nothing.
  *
- * usage: ffbench [--quick] [--all] [--only TEXT] [--method M] [--tol R E] [--threads N] [--footfe PATH] [--keep DIR]
+ * usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method M] [--tol R E] [--threads N]
+ *                [--footfe PATH] [--keep DIR]
  *   --quick   small cases only (seconds), to check the benchmark itself runs
+ *   --repeat N run footfe and ccx N times each, alternating, and report the fastest run of each:
+ *             on a shared or virtual machine a single sub-second run varies by tens of percent
  *   --only    only the cases whose name contains TEXT
  *   --all     include the NLGEOM 64k-element block (ccx needs about 20 minutes for it here)
  *   --tol R E footfe's Newton tolerances (--tol-force R --tol-energy E; default footfe's own)
@@ -161,7 +164,7 @@ typedef struct bcase {
 
 int main(int argc, char **argv) {
   const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL, *method = NULL;
-  int quick = 0, all = 0;
+  int quick = 0, all = 0, repeat = 1;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
     else if (!strcmp(argv[i], "--all")) all = 1;
@@ -169,13 +172,14 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--footfe") && i + 1 < argc) footfe = argv[++i];
     else if (!strcmp(argv[i], "--keep") && i + 1 < argc) keep = argv[++i];
     else if (!strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!strcmp(argv[i], "--repeat") && i + 1 < argc && atoi(argv[i + 1]) > 0) repeat = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--method") && i + 1 < argc) method = argv[++i];
     else if (!strcmp(argv[i], "--tol") && i + 2 < argc) {
       tolf = argv[++i];
       tole = argv[++i];
     }
     else {
-      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--method newton|bfgs] [--tol R E] [--threads N] "
+      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method newton|bfgs] [--tol R E] [--threads N] "
               "[--footfe PATH] [--keep DIR]\n");
       return 1;
     }
@@ -222,9 +226,9 @@ int main(int argc, char **argv) {
   int ncase = quick ? (int)(sizeof(small) / sizeof(small[0])) : (int)(sizeof(full) / sizeof(full[0]));
 
   fflush(stdout);
-  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, tolerances %s %s, decks in %s\n",
+  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, tolerances %s %s, best of %d run%s, decks in %s\n",
          have_ccx ? "ccx found" : "ccx NOT found", threads, method ? method : "default", tolf ? tolf : "default",
-         tole ? tole : "", dir);
+         tole ? tole : "", repeat, repeat > 1 ? "s each" : "", dir);
   printf("%-22s %7s %7s | %8s %7s %5s %4s | %8s %7s %5s | %7s %9s | %9s %9s %6s\n", "case", "hex8", "dofs",
          "footfe s", "MiB", "iters", "fact", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s",
          "ratio");
@@ -247,7 +251,17 @@ int main(int argc, char **argv) {
     if (tolf) fargv[na++] = "--tol-force", fargv[na++] = (char *)tolf, fargv[na++] = "--tol-energy", fargv[na++] = (char *)tole;
     fargv[na] = NULL;
     fflush(stdout);
-    run_stat rf = run_child(dir, fargv, log, threads);
+    char ccx_log[1024];
+    snprintf(ccx_log, sizeof(ccx_log), "%s/%s.ccx.log", dir, job);
+    char *cargv[] = {"ccx", "-i", job, NULL};
+    run_stat rf = {0, 0, -1}, rc = {0, 0, -1};
+    for (int r = 0; r < repeat; r++) {
+      run_stat f1 = run_child(dir, fargv, log, threads);
+      if (r == 0 || (f1.status == 0 && f1.wall < rf.wall)) rf = f1;
+      if (!have_ccx) continue;
+      run_stat c1 = run_child(dir, cargv, ccx_log, threads);
+      if (r == 0 || (c1.status == 0 && c1.wall < rc.wall)) rc = c1;
+    }
     double iters = -1, dofs = -1, tfac = 0, flops = 0, nfac = 0;
     snprintf(path, sizeof(path), "%s/summary.json", out);
     json_int(path, "newton_iterations", &iters);
@@ -259,13 +273,9 @@ int main(int argc, char **argv) {
     snprintf(path, sizeof(path), "%s/node_print_TIP.csv", out);
     double af = b->cube ? box_footfe_sum(path, "rfz", &n1) : box_footfe_tip_uz(path, &n1);
 
-    run_stat rc = {0, 0, -1};
     int ci = -1;
     double ac = 0.0 / 0.0;
     if (have_ccx) {
-      snprintf(log, sizeof(log), "%s/%s.ccx.log", dir, job);
-      char *cargv[] = {"ccx", "-i", job, NULL};
-      rc = run_child(dir, cargv, log, threads);
       snprintf(path, sizeof(path), "%s/%s.sta", dir, job);
       ci = ccx_iterations(path);
       if (ci <= 0 && !b->nlgeom) ci = 1;
@@ -288,6 +298,7 @@ int main(int argc, char **argv) {
   }
   printf("iters: iterations of every kind (footfe) and Newton iterations (ccx); fact: footfe's tangent factorisations\n"
          "(fewer than its iterations with BFGS). "
+         "footfe s, ccx s: wall time of the whole program run (best of --repeat runs). "
          "ccx/ff: ccx wall time over footfe wall time (higher is faster footfe). rel.diff: |footfe - ccx| / |ccx| of\n"
          "the mean tip deflection (cantilevers) or total reaction (blocks). ff GF/s: footfe's factorisation rate over the\n"
          "whole solve (CHOLMOD flop count x factorisations / factorisation time); bare GF/s: plain\n"

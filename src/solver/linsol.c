@@ -183,18 +183,17 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
   }
   FF_CHECK(ctx, ls->L != NULL, FF_ERR_MEMORY, "CHOLMOD analysis failed (status %d)", ls->cm.status);
   ls->st.t_analyse = ff_wtime() - t0;
-  /* Small factorisations run on one BLAS thread: below about 1e10 flops a second OpenBLAS
-   * thread does not speed the factorisation up (the 8k cantilever of ffbench, 6e9 flops: 0.51 s
-   * with one thread or two), and after each call it spins on the core the OpenMP assembly wants
-   * next (1k cantilever NLGEOM: assembly 0.33 -> 0.15 s, whole solve 0.76 -> 0.46 s; switching
-   * back and forth around each call wakes it again, so the count is set for the solver's life
-   * and restored by ff_linsol_destroy). Larger ones keep OpenBLAS's own count (27k cantilever,
-   * 5e10 flops: 2.2 s on one thread, 1.7 s on two). Only when the BLAS is OpenBLAS (looked up
-   * at run time) and OPENBLAS_NUM_THREADS is not set. */
+  /* Small factorisations run on one BLAS thread: below a few 1e9 flops a second OpenBLAS
+   * thread does not make the factorisation faster (measured, repeated factorisations with one
+   * and two threads: a 14^3 block, 1.7e9 flops, 148 and 146 ms; the 1k cantilever of ffbench,
+   * 1.4e8 flops, slower with two), from there on it does (the 8k cantilever, 6.0e9 flops: 380
+   * and 310 ms; the 27k one, 5.1e10 flops: 2.2 and 1.7 s). The count is set for the solver's
+   * life and restored by ff_linsol_destroy. Only when the BLAS is OpenBLAS (looked up at run
+   * time) and OPENBLAS_NUM_THREADS is not set. */
   {
     int (*get)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
     void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (get && set && ls->st.flops < 1e10 && !getenv("OPENBLAS_NUM_THREADS") && get() > 1) {
+    if (get && set && ls->st.flops < 3e9 && !getenv("OPENBLAS_NUM_THREADS") && get() > 1) {
       ls->blas_threads = get();
       set(1);
       ff_linsol_park_blas(); /* setting the count restarts the pool */
