@@ -110,14 +110,6 @@ void *ff_calloc(size_t n, size_t size);
 void *ff_malloc(size_t size);
 void *ff_realloc(void *p, size_t size);
 
-/* Let OpenMP's idle worker threads go: libgomp keeps them spinning for a while after each
- * parallel region (unless OMP_WAIT_POLICY=PASSIVE), which on a 2-core machine takes a core
- * from the serial work that follows (a factorisation, or OpenBLAS's own threads); measured on
- * the 1k NLGEOM cantilever of ffbench: 0.535 s a solve with spinning workers, 0.47 s without.
- * The next parallel region starts the team again (tens of microseconds). Call it from outside
- * any parallel region, after a parallel phase that is followed by a long serial one. */
-void ff_park_threads(void);
-
 /* Wall-clock seconds since an arbitrary origin, and peak resident memory in bytes. */
 double ff_wtime(void);
 size_t ff_peak_rss(void);

@@ -284,6 +284,5 @@ int ff_system_assemble(ff_system *S, const ff_model *m, const ff_assembly_args *
   double sum = 0;
   for (int e = 0; e < ne; e++) sum += S->elem_energy[e];
   *energy = sum;
-  ff_park_threads();
   return FF_OK;
 }

@@ -5,7 +5,6 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <malloc.h>
-#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -156,8 +155,6 @@ void *ff_realloc(void *p, size_t size) {
   free(p);
   return q;
 }
-
-void ff_park_threads(void) { omp_pause_resource_all(omp_pause_soft); }
 
 double ff_wtime(void) {
   struct timespec ts;

@@ -2,11 +2,15 @@
 #include "solver/linsol.h"
 
 #include <dlfcn.h>
+#include <omp.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <cholmod.h>
+
+/* Systems up to this many dofs count as small (supernode amalgamation, see ff_linsol_create). */
+#define FF_SMALL_SYSTEM 15000
 
 struct ff_linsol_private {
   cholmod_common cm;
@@ -123,13 +127,18 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
   /* Relaxed supernode amalgamation twice CHOLMOD's default (nrelax 4/16/48, zrelax
    * 0.8/0.1/0.05): bigger dense blocks for BLAS at the price of a few explicit zeros. Measured
    * with one thread on footfe tangents: 15 % faster factorisation on the 8k cantilever of
-   * ffbench, 7 % on the 27k one, 20 % on the standing foot at h = 4, the same at h = 2. */
-  ls->cm.nrelax[0] = 8;
-  ls->cm.nrelax[1] = 32;
-  ls->cm.nrelax[2] = 128;
-  ls->cm.zrelax[0] = 0.8;
-  ls->cm.zrelax[1] = 0.2;
-  ls->cm.zrelax[2] = 0.1;
+   * ffbench, 7 % on the 27k one, 20 % on the standing foot at h = 4, the same at h = 2. Small
+   * systems, whose supernodes are all small and whose factorisation is dominated by the cost of
+   * each BLAS call, amalgamate eight times as much (nrelax 32/128/512, zrelax 0.9/0.4/0.3):
+   * repeated factorisations of the 1k cantilever's tangent 25 -> 20.4 ms (both in two runs of
+   * 25); on the 8k one it makes no difference repeated and costs memory the first time. */
+  const int small = n <= FF_SMALL_SYSTEM;
+  ls->cm.nrelax[0] = small ? 32 : 8;
+  ls->cm.nrelax[1] = small ? 128 : 32;
+  ls->cm.nrelax[2] = small ? 512 : 128;
+  ls->cm.zrelax[0] = small ? 0.9 : 0.8;
+  ls->cm.zrelax[1] = small ? 0.4 : 0.2;
+  ls->cm.zrelax[2] = small ? 0.3 : 0.1;
   ls->n = n;
   cholmod_sparse *A = &ls->A;
   A->nrow = A->ncol = (size_t)n;
@@ -329,9 +338,23 @@ cleanup:
   return err;
 }
 
+/* CHOLMOD of SuiteSparse 5 opens OpenMP parallel regions of a fixed four threads inside its
+ * factorisation: to clear a work array and to zero each supernode of more than 1024 entries
+ * before the numbers are copied in, hundreds of regions a factorisation. On two cores four
+ * threads a region, each woken and joined for a few microseconds of memory clearing, cost more
+ * than the clearing; footfe runs these regions on the calling thread alone (OpenMP's
+ * max-active-levels 0 while CHOLMOD works). OpenBLAS's own threads are not affected. */
+static int cholmod_regions_serial(void) {
+  int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(0);
+  return levels;
+}
+
 int ff_linsol_factor(ff_linsol ls, const double *val, int allow_damped, ff_linsol_status *status, int *bad_dof,
                      double *beta_used, ff_ctx *ctx) {
+  int levels = cholmod_regions_serial();
   int rc = factor(ls, val, allow_damped, status, bad_dof, beta_used, ctx);
+  omp_set_max_active_levels(levels);
   ff_linsol_park_blas();
   return rc;
 }
@@ -344,7 +367,9 @@ int ff_linsol_solve(ff_linsol ls, const double *b, double *x, ff_ctx *ctx) {
     for (int i = 0; i < ls->n; i++) bx[i] = ls->scale[i] * b[i];
   else
     memcpy(bx, b, sizeof(double) * (size_t)ls->n);
+  int levels = cholmod_regions_serial();
   cholmod_dense *X = cholmod_solve(CHOLMOD_A, ls->use_ldl ? ls->Ldl : ls->L, ls->B, &ls->cm);
+  omp_set_max_active_levels(levels);
   FF_CHECK(ctx, X != NULL, FF_ERR_MEMORY, "CHOLMOD solve failed (status %d)", ls->cm.status);
   {
     const double *xx = X->x;
