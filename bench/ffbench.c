@@ -10,8 +10,10 @@
  * usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method M] [--tol R E] [--threads N]
  *                [--footfe PATH] [--keep DIR]
  *   --quick   small cases only (seconds), to check the benchmark itself runs
- *   --repeat N run footfe and ccx N times each, alternating, and report the fastest run of each:
- *             on a shared or virtual machine a single sub-second run varies by tens of percent
+ *   --repeat N run footfe and ccx N times each, alternating, and report the fastest run of each.
+ *             Default: three times for a case whose first runs both took under 10 s, once
+ *             otherwise (on a shared or virtual machine a single sub-second run varies by tens
+ *             of percent; a minutes-long one by a few)
  *   --only    only the cases whose name contains TEXT
  *   --all     include the NLGEOM 64k-element block (ccx needs about 20 minutes for it here)
  *   --tol R E footfe's Newton tolerances (--tol-force R --tol-energy E; default footfe's own)
@@ -164,7 +166,7 @@ typedef struct bcase {
 
 int main(int argc, char **argv) {
   const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL, *method = NULL;
-  int quick = 0, all = 0, repeat = 1;
+  int quick = 0, all = 0, repeat = 0; /* 0: by case, see --repeat */
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
     else if (!strcmp(argv[i], "--all")) all = 1;
@@ -226,12 +228,12 @@ int main(int argc, char **argv) {
   int ncase = quick ? (int)(sizeof(small) / sizeof(small[0])) : (int)(sizeof(full) / sizeof(full[0]));
 
   fflush(stdout);
-  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, tolerances %s %s, best of %d run%s, decks in %s\n",
+  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, tolerances %s %s, decks in %s\n",
          have_ccx ? "ccx found" : "ccx NOT found", threads, method ? method : "default", tolf ? tolf : "default",
-         tole ? tole : "", repeat, repeat > 1 ? "s each" : "", dir);
-  printf("%-22s %7s %7s | %8s %7s %5s %4s | %8s %7s %5s | %7s %9s | %9s %9s %6s\n", "case", "hex8", "dofs",
+         tole ? tole : "", dir);
+  printf("%-22s %7s %7s | %8s %7s %5s %4s | %8s %7s %5s | %7s %9s | %9s %9s %6s | %4s\n", "case", "hex8", "dofs",
          "footfe s", "MiB", "iters", "fact", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s",
-         "ratio");
+         "ratio", "runs");
   for (int c = 0; c < ncase; c++) {
     const box_deck *b = &cases[c].b;
     if (only && !strstr(cases[c].name, only)) continue;
@@ -255,12 +257,14 @@ int main(int argc, char **argv) {
     snprintf(ccx_log, sizeof(ccx_log), "%s/%s.ccx.log", dir, job);
     char *cargv[] = {"ccx", "-i", job, NULL};
     run_stat rf = {0, 0, -1}, rc = {0, 0, -1};
-    for (int r = 0; r < repeat; r++) {
+    int runs = repeat > 0 ? repeat : 1;
+    for (int r = 0; r < runs; r++) {
       run_stat f1 = run_child(dir, fargv, log, threads);
       if (r == 0 || (f1.status == 0 && f1.wall < rf.wall)) rf = f1;
       if (!have_ccx) continue;
       run_stat c1 = run_child(dir, cargv, ccx_log, threads);
       if (r == 0 || (c1.status == 0 && c1.wall < rc.wall)) rc = c1;
+      if (r == 0 && repeat == 0 && rf.wall < 10 && (!have_ccx || rc.wall < 10)) runs = 3;
     }
     double iters = -1, dofs = -1, tfac = 0, flops = 0, nfac = 0;
     snprintf(path, sizeof(path), "%s/summary.json", out);
@@ -289,20 +293,21 @@ int main(int argc, char **argv) {
      * nfac - 1 repeated ones at the best repeated time. */
     double t_same = tl + (nfac - 1) * tb;
     double rate_bare = t_same > 0 ? fb * nfac / t_same / 1e9 : 0;
-    printf("%-22s %7d %7.0f | %8.2f %7.0f %5.0f %4.0f | %8.2f %7.0f %5d | %7.2f %9.2e | %9.1f %9.1f %6.2f%s%s\n",
+    printf("%-22s %7d %7.0f | %8.2f %7.0f %5.0f %4.0f | %8.2f %7.0f %5d | %7.2f %9.2e | %9.1f %9.1f %6.2f | %4d%s%s\n",
            cases[c].name, b->nx * b->ny * b->nz, dofs, rf.wall, rf.rss_mb, iters, nfac, rc.wall, rc.rss_mb, ci,
            rc.wall > 0 ? rc.wall / rf.wall : 0.0, fabs(af - ac) / fabs(ac), rate_ff, rate_bare,
-           rate_bare > 0 ? rate_ff / rate_bare : 0.0, rf.status ? "  [footfe failed]" : "",
+           rate_bare > 0 ? rate_ff / rate_bare : 0.0, runs, rf.status ? "  [footfe failed]" : "",
            (have_ccx && rc.status) ? "  [ccx failed]" : "");
     fflush(stdout);
   }
   printf("iters: iterations of every kind (footfe) and Newton iterations (ccx); fact: footfe's tangent factorisations\n"
          "(fewer than its iterations with BFGS). "
-         "footfe s, ccx s: wall time of the whole program run (best of --repeat runs). "
+         "footfe s, ccx s: wall time of the whole program run, the fastest of `runs` runs of each (alternating).\n"
          "ccx/ff: ccx wall time over footfe wall time (higher is faster footfe). rel.diff: |footfe - ccx| / |ccx| of\n"
          "the mean tip deflection (cantilevers) or total reaction (blocks). ff GF/s: footfe's factorisation rate over the\n"
          "whole solve (CHOLMOD flop count x factorisations / factorisation time); bare GF/s: plain\n"
-         "cholmod_factorize calls on the same matrix doing the same work: a first call, which pays for the factor's\n"
+         "cholmod_factorize calls with CHOLMOD's default settings (its ordering, amalgamation and OpenMP regions) on\n"
+         "the same matrix doing the same work: a first call, which pays for the factor's\n"
          "memory as footfe's first does, and fact - 1 calls at the best time of three calls.\n");
   if (!keep) {
     char cmd[600];
