@@ -39,7 +39,8 @@ static void usage(FILE *f) {
 /* The heap on transparent huge pages: glibc is asked to grow its heap 64 MiB at a time and keep
  * what it has (instead of giving pages back and faulting them in again), and the first 64 MiB are
  * advised as huge. Blocks of 1 MiB and up are placed on huge pages anyway (ff_malloc in
- * footfe/core.h); this covers the many small ones of CHOLMOD's analysis and METIS. */
+ * footfe/core.h); this covers the many small ones of CHOLMOD's analysis and METIS (measured on the
+ * 1k cantilever of ffbench: 2460 -> about 1300 page faults, best of 10 runs 0.099 -> 0.080 s). */
 static void heap_on_huge_pages(void) {
   const uintptr_t huge = (uintptr_t)2 << 20;
   mallopt(M_TOP_PAD, 64 << 20);
