@@ -51,7 +51,9 @@ void ff_linsol_destroy(ff_linsol *ls);
  * of the 150 ms the solve took, while the assembly ran at half speed on the other core.
  * OpenBLAS starts the workers again at the next call that wants them (a pthread_create, tens
  * of microseconds). ff_linsol_factor and ff_linsol_solve call this when they are done; the
- * command-line program calls it once at start, as the pool is started when OpenBLAS loads. */
+ * command-line program calls it once at start, as the pool is started when OpenBLAS loads.
+ * Not to be called while another thread of the process is inside a BLAS call: a program that
+ * calls BLAS from threads of its own while footfe factorises should set OPENBLAS_NUM_THREADS=1. */
 void ff_linsol_park_blas(void);
 
 #endif
