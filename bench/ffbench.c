@@ -257,20 +257,23 @@ int main(int argc, char **argv) {
     snprintf(ccx_log, sizeof(ccx_log), "%s/%s.ccx.log", dir, job);
     char *cargv[] = {"ccx", "-i", job, NULL};
     run_stat rf = {0, 0, -1}, rc = {0, 0, -1};
+    double tfac = 0; /* the factorisation time of the run kept, not of the last one */
     int runs = repeat > 0 ? repeat : 1;
+    snprintf(path, sizeof(path), "%s/summary.json", out);
     for (int r = 0; r < runs; r++) {
       run_stat f1 = run_child(dir, fargv, log, threads);
-      if (r == 0 || (f1.status == 0 && f1.wall < rf.wall)) rf = f1;
+      if (r == 0 || (f1.status == 0 && f1.wall < rf.wall)) {
+        rf = f1;
+        json_int(path, "wall_time_s.factorisation", &tfac);
+      }
       if (!have_ccx) continue;
       run_stat c1 = run_child(dir, cargv, ccx_log, threads);
       if (r == 0 || (c1.status == 0 && c1.wall < rc.wall)) rc = c1;
       if (r == 0 && repeat == 0 && rf.wall < 10 && (!have_ccx || rc.wall < 10)) runs = 3;
     }
-    double iters = -1, dofs = -1, tfac = 0, flops = 0, nfac = 0;
-    snprintf(path, sizeof(path), "%s/summary.json", out);
+    double iters = -1, dofs = -1, flops = 0, nfac = 0; /* the same in every run */
     json_int(path, "newton_iterations", &iters);
     json_int(path, "free_dofs", &dofs);
-    json_int(path, "wall_time_s.factorisation", &tfac);
     json_int(path, "factor_flops", &flops);
     if (json_int(path, "factorisations", &nfac) != 0 || nfac <= 0) nfac = iters > 0 ? iters : 1;
     int n1;

@@ -102,10 +102,11 @@ int ff_strcasecmp(const char *a, const char *b);
 /* strdup that reports failure through ctx. */
 int ff_strdup(const char *s, char **out, ff_ctx *ctx);
 
-/* calloc, malloc and realloc that ask the kernel to back a large block (4 MiB and up) with
- * transparent huge pages (madvise MADV_HUGEPAGE; a no-op where THP is off). A fresh block is
- * faulted in 2 MiB at a time instead of 4 KiB: measured, the first factorisation of the 27k
- * cantilever's tangent 3.2 -> 2.8 s and repeated ones 1.9 -> 1.7 s. Free with free(). */
+/* calloc, malloc and realloc that place a large block (1 MiB and up) on whole 2 MiB pages and
+ * ask the kernel to back it with transparent huge pages (madvise MADV_HUGEPAGE; a no-op where
+ * THP is off), so that a fresh block is faulted in 2 MiB at a time instead of 4 KiB (see
+ * src/core/ctx.c for the measurements). Smaller blocks are plain calloc/malloc/realloc. Free
+ * with free(). */
 void *ff_calloc(size_t n, size_t size);
 void *ff_malloc(size_t size);
 void *ff_realloc(void *p, size_t size);

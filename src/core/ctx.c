@@ -2,14 +2,13 @@
 #include "footfe/core.h"
 
 #include <ctype.h>
+#include <malloc.h>
 #include <stdint.h>
 #include <stdio.h>
-#include <malloc.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
-#include <unistd.h>
 #include <time.h>
 
 void ff_ctx_init(ff_ctx *ctx) {

@@ -309,8 +309,7 @@ int ff_csv_write_requests(const char *dir, const ff_model *m, int s, const ff_re
   const char *d = (dir && dir[0]) ? dir : ".";
   FF_TRY(check_result(d, m, r, ctx));
   FF_CHECK(ctx, r != NULL, FF_ERR_INTERNAL, "%s: output requests need a result", d);
-  FF_CHECK(ctx, s >= 0 && s < m->nstep, FF_ERR_INTERNAL, "%s: step %d of %d", d, s, m->nstep);
-  FF_TRY(ff_csv_requests_open(d, m, s, &w, ctx));
+  FF_TRY(ff_csv_requests_open(d, m, s, &w, ctx)); /* which checks s */
   /* The state is written as given (its own step and increment in the rows), whatever the
    * requests' frequency. */
   for (int q = 0; q < w->n; q++) write_block(w->file[q].fp, m, &m->step[s].req[q], r);

@@ -3,6 +3,7 @@
 
 #include <dlfcn.h>
 #include <omp.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,11 +103,33 @@ static int *node_ordering(cholmod_sparse *G, cholmod_common *cm) {
   return perm;
 }
 
+/* OpenBLAS's thread controls, looked up once at run time (NULL when the BLAS is another). */
+static struct {
+  pthread_once_t once;
+  int (*get_threads)(void);
+  void (*set_threads)(int);
+  void (*shutdown)(void);
+} openblas = {.once = PTHREAD_ONCE_INIT};
+
+static void openblas_lookup(void) {
+  *(void **)&openblas.get_threads = dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
+  *(void **)&openblas.set_threads = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+  *(void **)&openblas.shutdown = dlsym(RTLD_DEFAULT, "blas_thread_shutdown_");
+}
+
 void ff_linsol_park_blas(void) {
   /* OpenBLAS's own fork handler stops the pool this way; OpenBLAS restarts it by itself at the
    * next call that wants threads (exec_blas: "lazy re-init of the thread-pool"). */
-  void (*shutdown)(void) = (void (*)(void))dlsym(RTLD_DEFAULT, "blas_thread_shutdown_");
-  if (shutdown) shutdown();
+  pthread_once(&openblas.once, openblas_lookup);
+  if (openblas.shutdown) openblas.shutdown();
+}
+
+/* Set OpenBLAS's thread count (which restarts its pool) and park the pool again. */
+static void blas_set_threads(int n) {
+  pthread_once(&openblas.once, openblas_lookup);
+  if (!openblas.set_threads) return;
+  openblas.set_threads(n);
+  ff_linsol_park_blas();
 }
 
 int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out, ff_ctx *ctx) {
@@ -161,7 +184,6 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
    * AMD orders far worse, e.g. a 10x10x10 block: 4.8e8 flops against 2.7e8). Should that fail
    * (a pattern not in 3-dof blocks, METIS missing), CHOLMOD's default choice. */
   ls->L = NULL;
-  const char *ordering = NULL;
   cholmod_sparse G;
   if (n % 3 == 0 && n > 0 && node_graph(n, colptr, rowind, &G) == 0) {
     ls->cm.nmethods = 1;
@@ -171,11 +193,7 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
     free(G.i);
     ls->cm.status = CHOLMOD_OK;
     if (ls->perm) ls->L = cholmod_analyze_p(A, ls->perm, NULL, 0, &ls->cm);
-    if (ls->L) {
-      ls->st.flops = ls->cm.fl;
-      ls->st.nnz_factor = ls->cm.lnz;
-      ordering = "METIS (node graph)";
-    } else {
+    if (!ls->L) {
       free(ls->perm);
       ls->perm = NULL;
     }
@@ -184,14 +202,12 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
     ls->cm.nmethods = 0;
     ls->cm.status = CHOLMOD_OK;
     ls->L = cholmod_analyze(A, &ls->cm);
-    if (ls->L) {
-      ls->st.flops = ls->cm.fl;
-      ls->st.nnz_factor = ls->cm.lnz;
-      ordering = ordering_name(ls->L->ordering);
-    }
   }
   FF_CHECK(ctx, ls->L != NULL, FF_ERR_MEMORY, "CHOLMOD analysis failed (status %d)", ls->cm.status);
   ls->st.t_analyse = ff_wtime() - t0;
+  ls->st.flops = ls->cm.fl; /* of the analysis kept: the last one */
+  ls->st.nnz_factor = ls->cm.lnz;
+  ls->st.ordering = ls->perm ? "METIS (node graph)" : ordering_name(ls->L->ordering);
   /* Small factorisations run on one BLAS thread: below a few 1e9 flops a second OpenBLAS
    * thread does not make the factorisation faster (measured, repeated factorisations with one
    * and two threads: a 14^3 block, 1.7e9 flops, 148 and 146 ms; the 1k cantilever of ffbench,
@@ -199,16 +215,12 @@ int ff_linsol_create(int n, const int *colptr, const int *rowind, ff_linsol *out
    * and 310 ms; the 27k one, 5.1e10 flops: 2.2 and 1.7 s). The count is set for the solver's
    * life and restored by ff_linsol_destroy. Only when the BLAS is OpenBLAS (looked up at run
    * time) and OPENBLAS_NUM_THREADS is not set. */
-  {
-    int (*get)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
-    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (get && set && ls->st.flops < 3e9 && !getenv("OPENBLAS_NUM_THREADS") && get() > 1) {
-      ls->blas_threads = get();
-      set(1);
-      ff_linsol_park_blas(); /* setting the count restarts the pool */
-    }
+  pthread_once(&openblas.once, openblas_lookup);
+  if (openblas.get_threads && openblas.set_threads && ls->st.flops < 3e9 && !getenv("OPENBLAS_NUM_THREADS") &&
+      openblas.get_threads() > 1) {
+    ls->blas_threads = openblas.get_threads();
+    blas_set_threads(1);
   }
-  ls->st.ordering = ordering;
   ls->B = cholmod_allocate_dense((size_t)n, 1, (size_t)n, CHOLMOD_REAL, &ls->cm);
   FF_CHECK(ctx, ls->B != NULL, FF_ERR_MEMORY, "out of memory (CHOLMOD work vector)");
   *out = ls;
@@ -393,11 +405,7 @@ void ff_linsol_destroy(ff_linsol *p) {
   if (ls->L) cholmod_free_factor(&ls->L, &ls->cm);
   if (ls->Ldl) cholmod_free_factor(&ls->Ldl, &ls->cm);
   free(ls->perm);
-  if (ls->blas_threads > 1) {
-    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set) set(ls->blas_threads);
-    ff_linsol_park_blas();
-  }
+  if (ls->blas_threads > 1) blas_set_threads(ls->blas_threads);
   if (ls->B) cholmod_free_dense(&ls->B, &ls->cm);
   free(ls->scale);
   free(ls->sval);
