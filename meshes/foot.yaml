@@ -52,7 +52,8 @@ articulations:
   - [metatarsal_5, toe_5]
 
 fat_pad:
-  # the plantar soft tissue fills from the ground up to the plantar aspects of these bones
+  # the plantar soft tissue fills from the ground up to the plantar aspects of these bones,
+  # and lies as a layer of the given thickness (mm) under the toes (docs/mesher.md 3.4)
   covers:
     - {bone: calcaneus, aspect: plantar}
     - {bone: metatarsal_4, aspect: plantar}
@@ -62,6 +63,11 @@ fat_pad:
     - {bone: metatarsal_3, aspect: plantar_head}
     - {bone: metatarsal_4, aspect: plantar_head}
     - {bone: metatarsal_5, aspect: plantar_head}
+    - {bone: toe_1, aspect: plantar_layer, thickness: 6.0}
+    - {bone: toe_2, aspect: plantar_layer, thickness: 5.0}
+    - {bone: toe_3, aspect: plantar_layer, thickness: 5.0}
+    - {bone: toe_4, aspect: plantar_layer, thickness: 5.0}
+    - {bone: toe_5, aspect: plantar_layer, thickness: 5.0}
   ground_z: 0.0
   x_range: [-10.12, 193.14]   # posterior skin to just past the metatarsal heads
   side_margin: 10.0        # soft tissue beyond the bony outline medially, laterally, posteriorly

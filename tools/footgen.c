@@ -1164,6 +1164,8 @@ static void put_part(FILE *fp, int bone_id, vec3 at, double radius, double weigh
 }
 
 #define SIDE_MARGIN 10.0 /* soft tissue beyond the bony outline (mm), see docs/foot_model.md */
+/* plantar soft tissue under the hallux and the lesser toes (mm), docs/mesher.md 3.4 */
+static const double TOE_PAD[5] = {6.0, 5.0, 5.0, 5.0, 5.0};
 
 static int write_yaml(const char *dir, const mesh *m)
 {
@@ -1194,12 +1196,14 @@ static int write_yaml(const char *dir, const mesh *m)
 
   /* fat pad */
   fprintf(fp, "\nfat_pad:\n");
-  fprintf(fp, "  # the plantar soft tissue fills from the ground up to the plantar aspects of these bones\n");
+  fprintf(fp, "  # the plantar soft tissue fills from the ground up to the plantar aspects of these bones,\n");
+  fprintf(fp, "  # and lies as a layer of the given thickness (mm) under the toes (docs/mesher.md 3.4)\n");
   fprintf(fp, "  covers:\n");
   fprintf(fp, "    - {bone: calcaneus, aspect: plantar}\n");
   fprintf(fp, "    - {bone: metatarsal_4, aspect: plantar}\n");
   fprintf(fp, "    - {bone: metatarsal_5, aspect: plantar}\n");
   for (int k = 0; k < 5; k++) fprintf(fp, "    - {bone: metatarsal_%d, aspect: plantar_head}\n", k + 1);
+  for (int k = 0; k < 5; k++) fprintf(fp, "    - {bone: toe_%d, aspect: plantar_layer, thickness: %.1f}\n", k + 1, TOE_PAD[k]);
   double xlo = mesh_min(&m[CALCANEUS], 0) - SIDE_MARGIN, xhi = -1e30;
   for (int k = 0; k < 5; k++) xhi = fmax(xhi, mesh_max(&m[MT1 + k], 0));
   fprintf(fp, "  ground_z: 0.0\n");

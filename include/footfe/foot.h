@@ -52,11 +52,13 @@ typedef struct ff_foot_ligament {
   int fascia;        /* 1 for the plantar aponeurosis components */
 } ff_foot_ligament;
 
-enum { FF_ASPECT_PLANTAR = 0, FF_ASPECT_PLANTAR_HEAD = 1 };
+enum { FF_ASPECT_PLANTAR = 0, FF_ASPECT_PLANTAR_HEAD = 1, FF_ASPECT_PLANTAR_LAYER = 2 };
 
 typedef struct ff_foot_cover {
   int bone;
-  int aspect;        /* FF_ASPECT_PLANTAR (whole bone) or FF_ASPECT_PLANTAR_HEAD (distal quarter) */
+  int aspect;        /* FF_ASPECT_PLANTAR (whole bone) or FF_ASPECT_PLANTAR_HEAD (distal quarter): filled
+                        from the ground; FF_ASPECT_PLANTAR_LAYER: a layer under the bone (toes) */
+  double thickness;  /* mm, the layer's (plantar_layer only) */
 } ff_foot_cover;
 
 typedef struct ff_foot_fatpad {

@@ -139,16 +139,30 @@ enum {
   FF_NODE_SKIN = 1u,         /* on the outer boundary of the meshed body */
   FF_NODE_BONE_SURFACE = 2u, /* on the boundary of a bone's elements (skin or interface) */
   FF_NODE_INTERFACE = 4u,    /* shared by elements of different tissue or owner */
-  FF_NODE_GROUND = 8u,       /* fat-pad node on the ground plane z = z_ground (kept there) */
+  FF_NODE_GROUND = 8u,       /* fat-pad node on the flat sole: on the ground plane z = z_ground
+                                where the skin is that plane (kept there); the nodes of the
+                                rounded edges that leave the ground are not flagged */
   FF_NODE_MOVED = 16u        /* moved by the smoothing */
 };
 
-/* A part of a bone's plantar aspect covered by the fat pad: the bone's voxels whose centre lies
- * in the fraction [from, to] of the bone's x extent (0 = posterior end, 1 = anterior end), e.g.
- * {calcaneus, 0, 1} or a metatarsal head {metatarsal_1, 0.75, 1}. */
+/* Kinds of soft-tissue part (docs/mesher.md 3.4). */
+enum {
+  FF_FATPAD_FILL = 0,  /* the soft tissue fills from the ground up to the part (heel, metatarsal pads) */
+  FF_FATPAD_LAYER = 1  /* a layer of constant thickness under the part, following it wherever it is (toes) */
+};
+
+/* A part of a bone's plantar aspect covered by the plantar soft tissue: the bone's voxels whose
+ * centre lies in the fraction [from, to] of the bone's x extent (0 = posterior end, 1 = anterior
+ * end), e.g. {calcaneus, 0, 1} or a metatarsal head {metatarsal_1, 0.75, 1}. The fields after
+ * `to` may be left 0: a FILL part whose ground edge is rounded with the default radius. */
 typedef struct ff_fatpad_part {
   int bone;
   double from, to;
+  int kind;          /* FF_FATPAD_FILL (0) or FF_FATPAD_LAYER */
+  double thickness;  /* LAYER: thickness of the layer under the bone's plantar surface (mm, > 0) */
+  double radius;     /* FILL: radius (mm) of the skin's rounded edge where it leaves the ground;
+                        <= 0: the part's own pad thickness (its lowest point above the ground, at
+                        least h), e.g. 17 mm under the calcaneus */
 } ff_fatpad_part;
 
 typedef struct ff_mesh_input {
@@ -166,9 +180,14 @@ typedef struct ff_mesh_opts {
   double z_ground;           /* ground plane (mm), default 0; a grid plane of voxel faces */
   double cartilage_slack;    /* cartilage fills voxels with d_a + d_b <= gap + slack (mm); default h */
   double cartilage_max_gap;  /* max distance (mm) of a cartilage voxel from either bone; default 8 */
-  double fatpad_margin;      /* sideways dilation of the pad's footprint (mm); default 4 */
-  double fatpad_xrange[2];   /* the pad only where xmin <= x (voxel centre) <= xmax (foot.yaml's
-                                fat_pad.x_range); default unbounded */
+  double fatpad_margin;      /* soft tissue beyond the bony outline of FILL parts (mm): the skin's
+                                side walls stand this far outside it; default 4 */
+  double fatpad_xrange[2];   /* FILL parts anchor the pad only in columns whose centre has
+                                xmin <= x <= xmax (foot.yaml's fat_pad.x_range); the skin then
+                                ends fatpad_margin beyond them, rounded; default unbounded */
+  int fatpad_blur;           /* passes of the (1,2,1)/4 filter over the skin's distance field
+                                (removes the voxel staircase from it); default 2, 0 = none */
+  int fatpad_project;        /* 1 (default): move the pad's free skin nodes onto the smooth skin */
   int smooth_iters;          /* Taubin iterations (each one lambda and one mu step); default 6 */
   double smooth_lambda;      /* default 0.5 */
   double smooth_mu;          /* default -0.53 (Taubin 1995: 1/lambda + 1/mu ~ 0.1) */
@@ -211,6 +230,10 @@ typedef struct ff_hexmesh_stats {
   int project_moved;         /* bone boundary nodes moved towards their surface */
   int project_partial;       /* of which not all the way (the last step accepted was 1/2 or 1/4) */
   int project_rejected;      /* never moved (every step would have degraded an element) */
+  int skin_moved;            /* free skin nodes of the pad moved onto the smooth skin */
+  int skin_partial;          /* of which not all the way (1/2 or 1/4 of the step accepted) */
+  int skin_rejected;         /* never moved */
+  double skin_max_off;       /* largest distance (mm) of a free pad skin node from the smooth skin */
   /* wall-clock seconds per stage (time_smooth includes the projection) and in all */
   double time_voxelise, time_cartilage, time_fatpad, time_extract, time_smooth, time_total;
   size_t peak_rss;           /* bytes, at the end of the run */

@@ -581,9 +581,12 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
   FF_CALLOC(ctx, fat, f->fat.ncover);
   for (int k = 0; k < f->fat.ncover; k++) {
     fat[k].bone = f->fat.cover[k].bone;
-    /* plantar: the whole bone's underside; plantar_head: its distal quarter (docs/mesher.md 3.4) */
+    /* plantar: the whole bone's underside; plantar_head: its distal quarter; plantar_layer: a
+     * layer under the whole bone (docs/mesher.md 3.4) */
     fat[k].from = f->fat.cover[k].aspect == FF_ASPECT_PLANTAR_HEAD ? 0.75 : 0.0;
     fat[k].to = 1.0;
+    fat[k].kind = f->fat.cover[k].aspect == FF_ASPECT_PLANTAR_LAYER ? FF_FATPAD_LAYER : FF_FATPAD_FILL;
+    fat[k].thickness = f->fat.cover[k].thickness;
   }
   ff_mesh_opts mo = o->mesh;
   mo.z_ground = f->fat.ground_z;

@@ -284,9 +284,9 @@ static int read_fatpad(yrd *r, ff_foot *f, const yaml_node_t *m) {
   int n = seq_len(v[0]);
   fp->cover = calloc((size_t)n + 1, sizeof(*fp->cover));
   if (!fp->cover) return ff_error(r->ctx, FF_ERR_MEMORY, __FILE__, __LINE__, "out of memory");
-  static const char *const ckeys[] = {"bone", "aspect", NULL};
+  static const char *const ckeys[] = {"bone", "aspect", "thickness", NULL};
   for (int i = 0; i < n; i++) {
-    yaml_node_t *e = seq_at(r, v[0], i), *c[2];
+    yaml_node_t *e = seq_at(r, v[0], i), *c[3];
     if ((err = map_keys(r, e, "a fat-pad cover", ckeys, c))) return err;
     if ((err = required(r, e, c[0], "bone", "a fat-pad cover")) || (err = required(r, e, c[1], "aspect", "a fat-pad cover")))
       return err;
@@ -295,7 +295,12 @@ static int read_fatpad(yrd *r, ff_foot *f, const yaml_node_t *m) {
     if ((err = get_string(r, c[1], "an aspect", &a))) return err;
     if (!strcmp(a, "plantar")) fp->cover[i].aspect = FF_ASPECT_PLANTAR;
     else if (!strcmp(a, "plantar_head")) fp->cover[i].aspect = FF_ASPECT_PLANTAR_HEAD;
-    else return yerr(r, c[1], "unknown aspect '%s' (expected plantar or plantar_head)", a);
+    else if (!strcmp(a, "plantar_layer")) fp->cover[i].aspect = FF_ASPECT_PLANTAR_LAYER;
+    else return yerr(r, c[1], "unknown aspect '%s' (expected plantar, plantar_head or plantar_layer)", a);
+    if ((fp->cover[i].aspect == FF_ASPECT_PLANTAR_LAYER) != (c[2] != NULL))
+      return yerr(r, c[2] ? c[2] : e, "a 'thickness' goes with aspect plantar_layer, and only there");
+    if (c[2] && ((err = get_double(r, c[2], "the layer's 'thickness'", &fp->cover[i].thickness)))) return err;
+    if (c[2] && !(fp->cover[i].thickness > 0)) return yerr(r, c[2], "expected a 'thickness' > 0, found %g", fp->cover[i].thickness);
     fp->ncover++;
   }
   fp->side_margin = 10.0;

@@ -37,6 +37,73 @@ void ffm_closest_on_tri(const double *p, const double *a, const double *b, const
  * of articulation a, nbone + nart for the fat pad. */
 #define FFM_EMPTY (-1)
 
+/* The working voxel grid of the mesher: n voxels per axis, corner (0,0,0) at o, edge h, one
+ * label per voxel (x fastest). */
+typedef struct ffm_grid {
+  int n[3];
+  double o[3], h;
+  size_t nvox;
+  int *lab;
+  size_t par_min; /* opts->parallel_min */
+} ffm_grid;
+
+static inline size_t ffm_vid(const ffm_grid *g, int i, int j, int k) {
+  return ((size_t)k * g->n[1] + j) * g->n[0] + i;
+}
+
+/* In-place squared Euclidean distance transform (voxel units) of f on an n[0] x n[1] x n[2] box:
+ * f is 0 on the sites and FFM_EDT_INF elsewhere (voxel.c; Felzenszwalb & Huttenlocher 2012). */
+#define FFM_EDT_INF 1e20
+int ffm_edt_3d(double *f, const int n[3], size_t par_min, ff_ctx *ctx);
+
+/* Triangles of a surface binned in a uniform grid of cells of edge r over its box grown by r;
+ * each triangle is listed in every cell its own box grown by r touches, so the triangles within
+ * r of a point are all listed in the point's cell (surface.c). */
+typedef struct ffm_trigrid {
+  const ff_surface *s;
+  double r, lo[3];
+  int dim[3];
+  int *start, *list; /* CSR: cell c holds list[start[c] .. start[c+1]) */
+} ffm_trigrid;
+int ffm_trigrid_build(ffm_trigrid *tg, const ff_surface *s, double r, ff_ctx *ctx);
+void ffm_trigrid_free(ffm_trigrid *tg);
+/* Closest point q of the surface to p among the triangles of p's cell, if closer than r:
+ * returns the squared distance, or r*r with q = p when none is (or p is outside the grid). */
+double ffm_trigrid_closest(const ffm_trigrid *tg, const double p[3], double q[3]);
+
+/* A bounding-box tree over the triangles of a surface (median splits, leaves of <= 4
+ * triangles) for exact closest-point queries at any distance (surface.c). */
+typedef struct ffm_tritree {
+  const ff_surface *s;
+  int nnode;
+  double *box;    /* 6 per node: lo[3], hi[3] */
+  int *right;     /* per node: index of the second child (the first is node + 1), -1 for a leaf */
+  int *first, *count; /* per node: its triangles are tri[first .. first + count) */
+  int *tri;
+} ffm_tritree;
+int ffm_tritree_build(ffm_tritree *tt, const ff_surface *s, ff_ctx *ctx);
+void ffm_tritree_free(ffm_tritree *tt);
+/* Squared distance from p to the surface if below cap2 (q = the closest point), else cap2 and
+ * q = p. */
+double ffm_tritree_closest(const ffm_tritree *tt, const double p[3], double cap2, double q[3]);
+
+/* The smooth skin of the plantar soft tissue (skin.c): a distance-like field phi at the voxel
+ * centres, < 0 inside the envelope, whose zero level is the skin. */
+typedef struct ffm_skin {
+  double *phi;       /* nvox values (mm); NULL if there is no pad */
+  int n[3];
+  double o[3], h, zg;
+} ffm_skin;
+/* Build phi for the fat-pad parts of in and label every empty voxel at or above the ground whose
+ * centre lies inside it as fat pad (label nbone + nart). */
+int ffm_skin_build(ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int kground, ffm_skin *sk,
+                   ff_ctx *ctx);
+void ffm_skin_free(ffm_skin *sk);
+/* phi at p by trilinear interpolation of the centre values (linear extrapolation beyond the
+ * outermost centres, so the flat sole stays exact down to the ground); grad (may be NULL) gets
+ * the gradient of the interpolant. */
+double ffm_skin_eval(const ffm_skin *sk, const double p[3], double grad[3]);
+
 /* Taubin smoothing of the surface and interface nodes (smooth.c). lab is the voxel label grid
  * of dims d; node_of_corner maps grid corner index to node or -1. */
 int ffm_smooth(ff_hexmesh *m, const int *lab, const int *node_of_corner, const ff_mesh_opts *o, int kground,
@@ -45,6 +112,9 @@ int ffm_smooth(ff_hexmesh *m, const int *lab, const int *node_of_corner, const f
 /* Move the boundary nodes of each bone onto its surface (closest point), with the same
  * Jacobian guard (smooth.c). */
 int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, ff_ctx *ctx);
+/* Move the free skin nodes of the pad (on the outer boundary, fat pad only, not on the flat
+ * sole) onto the zero level of sk, with the same guard (smooth.c). */
+int ffm_skin_project(ff_hexmesh *m, const ffm_skin *sk, const ff_mesh_opts *o, ff_ctx *ctx);
 /* Set FF_NODE_MOVED on nodes whose x differs from x0. */
 void ffm_mark_moved(ff_hexmesh *m);
 

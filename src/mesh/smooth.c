@@ -6,14 +6,16 @@
  * Each node is classified by the labels of the 8 voxels around it: one label = interior (fixed);
  * two = a surface node, smoothed with its neighbours along grid edges that lie on that surface;
  * three or more = a junction (where surfaces meet): smoothed along the junction curve if exactly
- * two of its edges lie on junctions, fixed otherwise (corners). Ground nodes keep z = z_ground.
+ * two of its edges lie on junctions, fixed otherwise (corners). Ground nodes (the flat sole) keep
+ * z = z_ground; no node of the ground plane goes below it.
  * Displacements of one half-step are computed from the same positions (Jacobi) and then applied
  * node by node in index order, so the result does not depend on threads.
  *
  * Then (ffm_project) every node on a bone's boundary is moved onto that bone's triangle
  * surface, at its closest point, so that bone volume and the articular gaps come from the
  * geometry rather than from the voxel staircase; again a move that would degrade an element
- * below the threshold is halved, twice, and then undone. */
+ * below the threshold is halved, twice, and then undone. ffm_skin_project does the same for the
+ * free skin nodes of the fat pad and the smooth skin of skin.c. */
 #include "footfe/mesh.h"
 #include "mesh/mesh_internal.h"
 
@@ -142,6 +144,8 @@ int ffm_smooth(ff_hexmesh *m, const int *lab, const int *node_of, const ff_mesh_
           disp[3 * n + d] = step * (s / nnbr[n] - m->x[3 * n + d]);
         }
         if (m->node_flags[n] & FF_NODE_GROUND) disp[3 * n + 2] = 0.0;
+        /* nodes on the ground plane off the flat sole may rise onto the rounded edge, not sink */
+        else if (m->x0[3 * n + 2] == zg && m->x[3 * n + 2] + disp[3 * n + 2] < zg) disp[3 * n + 2] = zg - m->x[3 * n + 2];
       }
       for (int n = 0; n < nn; n++) {
         if (!nnbr[n]) continue;
@@ -160,10 +164,22 @@ cleanup:
   return err;
 }
 
+/* Apply the displacements disp of nodes[0..nnod) in order, each with the guard, retried at 1/2
+ * and 1/4 of the way; pst[n] becomes 2 (all the way) or 1 (part way), unchanged if refused. */
+static void apply_guarded(ff_hexmesh *m, const int *nodes, int nnod, const double *disp, const int *estart,
+                          const int *elist, double *sj, double thr, int *pst) {
+  for (int q = 0; q < nnod; q++) {
+    int n = nodes[q], ok = 0, tries = 0;
+    for (; tries < 3 && !ok; tries++) ok = try_move(m, n, disp + 3 * n, ldexp(1.0, -tries), estart, elist, sj, thr);
+    if (ok && pst[n] < 2) pst[n] = tries == 1 ? 2 : 1;
+  }
+}
+
 int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, ff_ctx *ctx) {
   int err = FF_OK;
-  int *estart = NULL, *elist = NULL, *cstart = NULL, *clist = NULL, *nodes = NULL, *pst = NULL;
+  int *estart = NULL, *elist = NULL, *nodes = NULL, *pst = NULL;
   double *sj = NULL, *disp = NULL;
+  ffm_trigrid tg = {0};
   FF_TRY(node_elements(m, &estart, &elist, ctx));
   FF_CALLOC(ctx, sj, m->nhex);
   FF_CALLOC(ctx, disp, 3 * (size_t)m->nnode);
@@ -174,90 +190,25 @@ int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, f
    * sqrt(3) h of it, smoothing moves it by less than h. */
   double r = 3.0 * m->h;
   for (int b = 0; b < in->nbone; b++) {
-    const ff_surface *s = &in->bone[b];
     int nnod = 0;
     for (int n = 0; n < m->nnode; n++)
       if (m->node_bone[n] == b && (m->node_flags[n] & FF_NODE_BONE_SURFACE)) nodes[nnod++] = n;
     if (nnod == 0) continue;
-    /* uniform grid of cell r over the bone's box grown by r; each triangle in the cells its
-     * grown box touches, so a query looks at its own cell only */
-    double bb[6];
-    ff_surface_bbox(s, bb);
-    int dim[3];
-    double lo[3];
-    for (int d = 0; d < 3; d++) {
-      lo[d] = bb[d] - r;
-      dim[d] = (int)((bb[3 + d] - bb[d] + 2 * r) / r) + 1;
-    }
-    size_t ncell = (size_t)dim[0] * dim[1] * dim[2];
-    free(cstart);
-    cstart = NULL;
-    FF_CALLOC(ctx, cstart, ncell + 1);
-    for (int pass = 0; pass < 2; pass++) {
-      if (pass == 1) {
-        for (size_t c = 0; c < ncell; c++) cstart[c + 1] += cstart[c];
-        free(clist);
-        clist = NULL;
-        FF_CALLOC(ctx, clist, cstart[ncell]);
-      }
-      for (int t = 0; t < s->ntri; t++) {
-        int a[3], z[3];
-        for (int d = 0; d < 3; d++) {
-          double tlo = 1e300, thi = -1e300;
-          for (int k = 0; k < 3; k++) {
-            double v = s->x[3 * s->tri[3 * t + k] + d];
-            tlo = fmin(tlo, v), thi = fmax(thi, v);
-          }
-          a[d] = (int)floor((tlo - r - lo[d]) / r), z[d] = (int)floor((thi + r - lo[d]) / r);
-          if (a[d] < 0) a[d] = 0;
-          if (z[d] > dim[d] - 1) z[d] = dim[d] - 1;
-        }
-        for (int k = a[2]; k <= z[2]; k++)
-          for (int j = a[1]; j <= z[1]; j++)
-            for (int i = a[0]; i <= z[0]; i++) {
-              size_t c = ((size_t)k * dim[1] + j) * dim[0] + i;
-              if (pass == 0) cstart[c + 1]++;
-              else clist[cstart[c]++] = t;
-            }
-      }
-      if (pass == 1)
-        for (size_t c = ncell; c > 0; c--) cstart[c] = cstart[c - 1]; /* undo the fill shift */
-      if (pass == 1) cstart[0] = 0;
-    }
+    ffm_trigrid_free(&tg);
+    FF_TRY(ffm_trigrid_build(&tg, &in->bone[b], r, ctx));
     /* Rounds: a node that could not go all the way may, once its neighbours have moved. */
     for (int q = 0; q < nnod; q++) pst[nodes[q]] = 0;
     for (int round = 0; round < o->project_rounds; round++) {
 #pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) if ((size_t)nnod > o->parallel_min / 64)
-    for (int q = 0; q < nnod; q++) {
-      int n = nodes[q];
-      const double *p = m->x + 3 * n;
-      double best = r * r, bq[3] = {p[0], p[1], p[2]};
-      int ci[3], inside = 1;
-      for (int d = 0; d < 3; d++) {
-        ci[d] = (int)floor((p[d] - lo[d]) / r);
-        if (ci[d] < 0 || ci[d] >= dim[d]) inside = 0;
+      for (int q = 0; q < nnod; q++) {
+        int n = nodes[q];
+        const double *p = m->x + 3 * n;
+        double bq[3];
+        ffm_trigrid_closest(&tg, p, bq);
+        for (int d = 0; d < 3; d++) disp[3 * n + d] = bq[d] - p[d];
+        if (m->node_flags[n] & FF_NODE_GROUND) disp[3 * n + 2] = 0.0;
       }
-      disp[3 * n] = disp[3 * n + 1] = disp[3 * n + 2] = 0.0;
-      if (!inside) continue;
-      size_t c = ((size_t)ci[2] * dim[1] + ci[1]) * dim[0] + ci[0];
-      for (int k = cstart[c]; k < cstart[c + 1]; k++) {
-        int t = clist[k];
-        double cq[3];
-        ffm_closest_on_tri(p, s->x + 3 * s->tri[3 * t], s->x + 3 * s->tri[3 * t + 1], s->x + 3 * s->tri[3 * t + 2], cq);
-        double d2 = (cq[0] - p[0]) * (cq[0] - p[0]) + (cq[1] - p[1]) * (cq[1] - p[1]) + (cq[2] - p[2]) * (cq[2] - p[2]);
-        if (d2 < best) best = d2, bq[0] = cq[0], bq[1] = cq[1], bq[2] = cq[2];
-      }
-      for (int d = 0; d < 3; d++) disp[3 * n + d] = bq[d] - p[d];
-    }
-    for (int q = 0; q < nnod; q++) {
-      int n = nodes[q];
-      if (pst[n] == 2) continue;
-      if (m->node_flags[n] & FF_NODE_GROUND) disp[3 * n + 2] = 0.0;
-      int ok = 0, tries = 0;
-      for (; tries < 3 && !ok; tries++)
-        ok = try_move(m, n, disp + 3 * n, ldexp(1.0, -tries), estart, elist, sj, o->min_scaled_jacobian);
-      if (ok) pst[n] = tries == 1 ? 2 : 1;
-    }
+      apply_guarded(m, nodes, nnod, disp, estart, elist, sj, o->min_scaled_jacobian, pst);
     }
     for (int q = 0; q < nnod; q++) {
       int n = nodes[q];
@@ -267,12 +218,156 @@ int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, f
     }
   }
 cleanup:
+  ffm_trigrid_free(&tg);
   free(estart);
   free(elist);
-  free(cstart);
-  free(clist);
   free(nodes);
   free(pst);
+  free(sj);
+  free(disp);
+  return err;
+}
+
+#define SKIN_RELAX 4 /* tangential relaxation passes of the pad's free skin (ffm_skin_project) */
+
+/* The target of a free skin node of the pad: the zero level of phi, by Newton steps along the
+ * gradient of the interpolant from x (phi is close to a distance, |grad| ~ 1); d = target - x,
+ * 0 if the level set is farther than 2h (then it is not this node's). */
+static void skin_target(const ffm_skin *sk, const double *x, double h, double *d) {
+  double p[3] = {x[0], x[1], x[2]}, g[3];
+  d[0] = d[1] = d[2] = 0.0;
+  for (int it = 0; it < 12; it++) {
+    double f = ffm_skin_eval(sk, p, g), gg = ffm_dot(g, g);
+    if (fabs(f) < 1e-6 * h) break;
+    if (!(gg > 1e-12)) return;
+    for (int k = 0; k < 3; k++) p[k] -= f * g[k] / gg;
+  }
+  double dd[3] = {p[0] - x[0], p[1] - x[1], p[2] - x[2]};
+  if (ffm_dot(dd, dd) > 4.0 * h * h) return;
+  memcpy(d, dd, sizeof(dd));
+}
+
+static int cmp_long(const void *a, const void *b) {
+  long u = *(const long *)a, v = *(const long *)b;
+  return (u > v) - (u < v);
+}
+
+/* Neighbours of each node along the edges of the pad's free skin faces (exterior faces of
+ * fat-pad elements), CSR in nstart / nlist, sorted. */
+static int skin_edges(const ff_hexmesh *m, int **nstart_out, int **nlist_out, ff_ctx *ctx) {
+  static const int face[6][4] = {{0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 3, 2, 1}, {4, 5, 6, 7}};
+  static const int dir[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+  int err = FF_OK;
+  int *vox = NULL, *nstart = NULL, *nlist = NULL;
+  long *pairs = NULL;
+  size_t nv = (size_t)m->dims[0] * m->dims[1] * m->dims[2], np = 0;
+  FF_CALLOC(ctx, vox, nv);
+  for (size_t v = 0; v < nv; v++) vox[v] = -1;
+  for (int e = 0; e < m->nhex; e++) vox[((size_t)m->ijk[3 * e + 2] * m->dims[1] + m->ijk[3 * e + 1]) * m->dims[0] + m->ijk[3 * e]] = e;
+  for (int pass = 0; pass < 2; pass++) {
+    if (pass == 1) {
+      FF_CALLOC(ctx, pairs, np + 1);
+      np = 0;
+    }
+    for (int e = 0; e < m->nhex; e++) {
+      if (m->tissue[e] != FF_TISSUE_FAT_PAD) continue;
+      for (int f = 0; f < 6; f++) {
+        int x = m->ijk[3 * e] + dir[f][0], y = m->ijk[3 * e + 1] + dir[f][1], z = m->ijk[3 * e + 2] + dir[f][2];
+        if (x >= 0 && y >= 0 && z >= 0 && x < m->dims[0] && y < m->dims[1] && z < m->dims[2] &&
+            vox[((size_t)z * m->dims[1] + y) * m->dims[0] + x] >= 0)
+          continue;
+        for (int c = 0; c < 4; c++) {
+          long a = m->hex[8 * e + face[f][c]], b = m->hex[8 * e + face[f][(c + 1) % 4]];
+          if (pass == 1) pairs[np] = a * m->nnode + b, pairs[np + 1] = b * m->nnode + a;
+          np += 2;
+        }
+      }
+    }
+  }
+  qsort(pairs, np, sizeof(long), cmp_long);
+  FF_CALLOC(ctx, nstart, (size_t)m->nnode + 1);
+  FF_CALLOC(ctx, nlist, np + 1);
+  size_t k = 0;
+  for (size_t i = 0; i < np; i++) {
+    if (i > 0 && pairs[i] == pairs[i - 1]) continue;
+    nstart[pairs[i] / m->nnode + 1]++;
+    nlist[k++] = (int)(pairs[i] % m->nnode);
+  }
+  for (int n = 0; n < m->nnode; n++) nstart[n + 1] += nstart[n];
+  *nstart_out = nstart, *nlist_out = nlist;
+  nstart = nlist = NULL;
+cleanup:
+  free(vox);
+  free(pairs);
+  free(nstart);
+  free(nlist);
+  return err;
+}
+
+int ffm_skin_project(ff_hexmesh *m, const ffm_skin *sk, const ff_mesh_opts *o, ff_ctx *ctx) {
+  int err = FF_OK;
+  int *estart = NULL, *elist = NULL, *nodes = NULL, *pst = NULL, *nstart = NULL, *nlist = NULL;
+  unsigned char *pad = NULL;
+  double *sj = NULL, *disp = NULL;
+  if (!sk->phi) return FF_OK;
+  FF_TRY(node_elements(m, &estart, &elist, ctx));
+  FF_TRY(skin_edges(m, &nstart, &nlist, ctx));
+  FF_CALLOC(ctx, sj, m->nhex);
+  FF_CALLOC(ctx, disp, 3 * (size_t)m->nnode);
+  FF_CALLOC(ctx, nodes, m->nnode);
+  FF_CALLOC(ctx, pst, m->nnode);
+  FF_CALLOC(ctx, pad, m->nnode);
+  for (int e = 0; e < m->nhex; e++) {
+    sj[e] = ff_hex8_min_scaled_jacobian(m->x, m->hex + 8 * e);
+    if (m->tissue[e] == FF_TISSUE_FAT_PAD)
+      for (int c = 0; c < 8; c++) pad[m->hex[8 * e + c]] = 1;
+  }
+  /* the free skin nodes: on the outer boundary, used by fat-pad elements only (not on a bone or
+   * cartilage), not on the flat sole */
+  int nnod = 0;
+  for (int n = 0; n < m->nnode; n++) {
+    unsigned f = m->node_flags[n];
+    if (pad[n] && (f & FF_NODE_SKIN) && !(f & (FF_NODE_INTERFACE | FF_NODE_BONE_SURFACE | FF_NODE_GROUND)))
+      nodes[nnod++] = n;
+  }
+  double thr = o->min_scaled_jacobian;
+  /* Onto the skin, three times: a node held back by an element may go once its neighbours have
+   * moved. Then the voxel staircase's uneven spacing of the nodes over the skin (quads folded
+   * along a diagonal where a step was) is relaxed: each node goes to the centroid of its skin
+   * neighbours brought back onto the skin, i.e. moves tangentially (SKIN_RELAX times). */
+  for (int round = 0; round < 3 + SKIN_RELAX; round++) {
+    int relax = round >= 3;
+#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) if ((size_t)nnod > o->parallel_min / 64)
+    for (int q = 0; q < nnod; q++) {
+      int n = nodes[q];
+      double c[3] = {m->x[3 * n], m->x[3 * n + 1], m->x[3 * n + 2]}, d[3];
+      if (relax && nstart[n + 1] > nstart[n]) {
+        c[0] = c[1] = c[2] = 0.0;
+        for (int k = nstart[n]; k < nstart[n + 1]; k++)
+          for (int i = 0; i < 3; i++) c[i] += m->x[3 * nlist[k] + i] / (nstart[n + 1] - nstart[n]);
+      }
+      skin_target(sk, c, m->h, d);
+      for (int i = 0; i < 3; i++) disp[3 * n + i] = c[i] + d[i] - m->x[3 * n + i];
+    }
+    apply_guarded(m, nodes, nnod, disp, estart, elist, sj, thr, pst);
+  }
+  m->stats.skin_max_off = 0.0;
+  for (int q = 0; q < nnod; q++) {
+    int n = nodes[q];
+    if (pst[n] > 0) m->stats.skin_moved++;
+    if (pst[n] == 1) m->stats.skin_partial++;
+    if (pst[n] == 0) m->stats.skin_rejected++;
+    double off = fabs(ffm_skin_eval(sk, m->x + 3 * n, NULL));
+    if (off > m->stats.skin_max_off) m->stats.skin_max_off = off;
+  }
+cleanup:
+  free(estart);
+  free(elist);
+  free(nodes);
+  free(pst);
+  free(nstart);
+  free(nlist);
+  free(pad);
   free(sj);
   free(disp);
   return err;

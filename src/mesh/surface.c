@@ -197,6 +197,195 @@ double ff_surface_closest(const ff_surface *s, const double p[3], double q[3], i
   return sqrt(best);
 }
 
+/* ---- triangles binned in cells (closest-point queries within a radius) ---- */
+
+int ffm_trigrid_build(ffm_trigrid *tg, const ff_surface *s, double r, ff_ctx *ctx) {
+  int err = FF_OK;
+  memset(tg, 0, sizeof(*tg));
+  tg->s = s;
+  tg->r = r;
+  double bb[6];
+  ff_surface_bbox(s, bb);
+  for (int d = 0; d < 3; d++) {
+    tg->lo[d] = bb[d] - r;
+    tg->dim[d] = (int)((bb[3 + d] - bb[d] + 2 * r) / r) + 1;
+  }
+  size_t ncell = (size_t)tg->dim[0] * tg->dim[1] * tg->dim[2];
+  FF_CALLOC(ctx, tg->start, ncell + 1);
+  /* two passes: count per cell, then fill in triangle order */
+  for (int pass = 0; pass < 2; pass++) {
+    if (pass == 1) {
+      for (size_t c = 0; c < ncell; c++) tg->start[c + 1] += tg->start[c];
+      FF_CALLOC(ctx, tg->list, tg->start[ncell] + 1);
+    }
+    for (int t = 0; t < s->ntri; t++) {
+      int a[3], z[3];
+      for (int d = 0; d < 3; d++) {
+        double tlo = 1e300, thi = -1e300;
+        for (int k = 0; k < 3; k++) {
+          double v = s->x[3 * s->tri[3 * t + k] + d];
+          tlo = fmin(tlo, v), thi = fmax(thi, v);
+        }
+        a[d] = (int)floor((tlo - r - tg->lo[d]) / r), z[d] = (int)floor((thi + r - tg->lo[d]) / r);
+        if (a[d] < 0) a[d] = 0;
+        if (z[d] > tg->dim[d] - 1) z[d] = tg->dim[d] - 1;
+      }
+      for (int k = a[2]; k <= z[2]; k++)
+        for (int j = a[1]; j <= z[1]; j++)
+          for (int i = a[0]; i <= z[0]; i++) {
+            size_t c = ((size_t)k * tg->dim[1] + j) * tg->dim[0] + i;
+            if (pass == 0) tg->start[c + 1]++;
+            else tg->list[tg->start[c]++] = t;
+          }
+    }
+  }
+  for (size_t c = ncell; c > 0; c--) tg->start[c] = tg->start[c - 1]; /* the fill moved each start to the next */
+  tg->start[0] = 0;
+cleanup:
+  if (err) ffm_trigrid_free(tg);
+  return err;
+}
+
+void ffm_trigrid_free(ffm_trigrid *tg) {
+  free(tg->start);
+  free(tg->list);
+  tg->start = tg->list = NULL;
+}
+
+double ffm_trigrid_closest(const ffm_trigrid *tg, const double p[3], double q[3]) {
+  double best = tg->r * tg->r;
+  q[0] = p[0], q[1] = p[1], q[2] = p[2];
+  int ci[3];
+  for (int d = 0; d < 3; d++) {
+    ci[d] = (int)floor((p[d] - tg->lo[d]) / tg->r);
+    if (ci[d] < 0 || ci[d] >= tg->dim[d]) return best;
+  }
+  const ff_surface *s = tg->s;
+  size_t c = ((size_t)ci[2] * tg->dim[1] + ci[1]) * tg->dim[0] + ci[0];
+  for (int k = tg->start[c]; k < tg->start[c + 1]; k++) {
+    int t = tg->list[k];
+    double cq[3];
+    ffm_closest_on_tri(p, s->x + 3 * s->tri[3 * t], s->x + 3 * s->tri[3 * t + 1], s->x + 3 * s->tri[3 * t + 2], cq);
+    double d2 = (cq[0] - p[0]) * (cq[0] - p[0]) + (cq[1] - p[1]) * (cq[1] - p[1]) + (cq[2] - p[2]) * (cq[2] - p[2]);
+    if (d2 < best) best = d2, q[0] = cq[0], q[1] = cq[1], q[2] = cq[2];
+  }
+  return best;
+}
+
+/* ---- bounding-box tree of triangles ---- */
+
+typedef struct {
+  double key;
+  int t;
+} tt_key;
+
+static int tt_cmp(const void *a, const void *b) {
+  const tt_key *u = a, *v = b;
+  if (u->key != v->key) return u->key < v->key ? -1 : 1;
+  return (u->t > v->t) - (u->t < v->t); /* ties by index: the tree does not depend on qsort's order */
+}
+
+static int tt_split(ffm_tritree *tt, const double *cen, tt_key *keys, int first, int count) {
+  int nd = tt->nnode++;
+  const ff_surface *s = tt->s;
+  double *bx = tt->box + 6 * nd, clo[3] = {1e300, 1e300, 1e300}, chi[3] = {-1e300, -1e300, -1e300};
+  for (int d = 0; d < 3; d++) bx[d] = 1e300, bx[3 + d] = -1e300;
+  for (int q = first; q < first + count; q++) {
+    int t = tt->tri[q];
+    for (int k = 0; k < 3; k++)
+      for (int d = 0; d < 3; d++) {
+        double v = s->x[3 * s->tri[3 * t + k] + d];
+        bx[d] = fmin(bx[d], v), bx[3 + d] = fmax(bx[3 + d], v);
+      }
+    for (int d = 0; d < 3; d++) clo[d] = fmin(clo[d], cen[3 * t + d]), chi[d] = fmax(chi[d], cen[3 * t + d]);
+  }
+  tt->first[nd] = first, tt->count[nd] = count, tt->right[nd] = -1;
+  if (count <= 4) return nd;
+  int axis = 0;
+  for (int d = 1; d < 3; d++)
+    if (chi[d] - clo[d] > chi[axis] - clo[axis]) axis = d;
+  for (int q = 0; q < count; q++) keys[q].t = tt->tri[first + q], keys[q].key = cen[3 * keys[q].t + axis];
+  qsort(keys, (size_t)count, sizeof(*keys), tt_cmp);
+  for (int q = 0; q < count; q++) tt->tri[first + q] = keys[q].t;
+  int half = count / 2;
+  tt_split(tt, cen, keys, first, half);
+  tt->right[nd] = tt_split(tt, cen, keys, first + half, count - half);
+  return nd;
+}
+
+int ffm_tritree_build(ffm_tritree *tt, const ff_surface *s, ff_ctx *ctx) {
+  int err = FF_OK;
+  double *cen = NULL;
+  tt_key *keys = NULL;
+  memset(tt, 0, sizeof(*tt));
+  tt->s = s;
+  int n = s->ntri, maxnode = 2 * (n > 0 ? n : 1);
+  FF_CALLOC(ctx, cen, 3 * (size_t)(n > 0 ? n : 1));
+  FF_CALLOC(ctx, tt->box, 6 * (size_t)maxnode);
+  FF_CALLOC(ctx, tt->right, maxnode);
+  FF_CALLOC(ctx, tt->first, maxnode);
+  FF_CALLOC(ctx, tt->count, maxnode);
+  FF_CALLOC(ctx, tt->tri, n > 0 ? n : 1);
+  FF_CALLOC(ctx, keys, n > 0 ? n : 1);
+  for (int t = 0; t < n; t++) {
+    tt->tri[t] = t;
+    for (int d = 0; d < 3; d++)
+      cen[3 * t + d] = (s->x[3 * s->tri[3 * t] + d] + s->x[3 * s->tri[3 * t + 1] + d] + s->x[3 * s->tri[3 * t + 2] + d]) / 3.0;
+  }
+  if (n > 0) tt_split(tt, cen, keys, 0, n);
+cleanup:
+  free(cen);
+  free(keys);
+  if (err) ffm_tritree_free(tt);
+  return err;
+}
+
+void ffm_tritree_free(ffm_tritree *tt) {
+  free(tt->box);
+  free(tt->right);
+  free(tt->first);
+  free(tt->count);
+  free(tt->tri);
+  memset(tt, 0, sizeof(*tt));
+}
+
+static double box_dist2(const double *bx, const double *p) {
+  double d2 = 0.0;
+  for (int d = 0; d < 3; d++) {
+    double e = p[d] < bx[d] ? bx[d] - p[d] : p[d] > bx[3 + d] ? p[d] - bx[3 + d] : 0.0;
+    d2 += e * e;
+  }
+  return d2;
+}
+
+double ffm_tritree_closest(const ffm_tritree *tt, const double p[3], double cap2, double q[3]) {
+  double best = cap2;
+  q[0] = p[0], q[1] = p[1], q[2] = p[2];
+  if (tt->nnode == 0) return best;
+  int stack[128], ns = 0; /* depth <= log2(ntri) + 1 */
+  stack[ns++] = 0;
+  const ff_surface *s = tt->s;
+  while (ns > 0) {
+    int nd = stack[--ns];
+    if (box_dist2(tt->box + 6 * nd, p) >= best) continue;
+    if (tt->right[nd] < 0) {
+      for (int k = tt->first[nd]; k < tt->first[nd] + tt->count[nd]; k++) {
+        int t = tt->tri[k];
+        double c[3];
+        ffm_closest_on_tri(p, s->x + 3 * s->tri[3 * t], s->x + 3 * s->tri[3 * t + 1], s->x + 3 * s->tri[3 * t + 2], c);
+        double d2 = (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]) + (c[2] - p[2]) * (c[2] - p[2]);
+        if (d2 < best) best = d2, q[0] = c[0], q[1] = c[1], q[2] = c[2];
+      }
+      continue;
+    }
+    int a = nd + 1, b = tt->right[nd]; /* the nearer child is searched first */
+    if (box_dist2(tt->box + 6 * a, p) < box_dist2(tt->box + 6 * b, p)) a = b, b = nd + 1;
+    stack[ns++] = a;
+    stack[ns++] = b;
+  }
+  return best;
+}
+
 /* ---- weld ---- */
 
 typedef struct {

@@ -1,5 +1,5 @@
 /* The voxel hex8 mesher: bones by voxel-centre inclusion, bones kept one voxel apart, cartilage
- * in the joint space of each articulation, the plantar fat pad down to the ground plane, then
+ * in the joint space of each articulation, the plantar fat pad inside its smooth skin (skin.c), then
  * one hex8 per voxel (smoothed in smooth.c, graded in quality.c). See docs/mesher.md.
  *
  * Every stage is deterministic: parallel loops only write their own voxels or columns, and
@@ -23,6 +23,8 @@ void ff_mesh_opts_default(ff_mesh_opts *o) {
   o->fatpad_margin = 4.0;
   o->fatpad_xrange[0] = -HUGE_VAL;
   o->fatpad_xrange[1] = HUGE_VAL;
+  o->fatpad_blur = 2;
+  o->fatpad_project = 1;
   o->smooth_iters = 6;
   o->smooth_lambda = 0.5;
   o->smooth_mu = -0.53;
@@ -60,16 +62,9 @@ void ff_hexmesh_free(ff_hexmesh *m) {
   memset(m, 0, sizeof(*m));
 }
 
-/* The working grid. */
-typedef struct {
-  int n[3];
-  double o[3], h;
-  size_t nvox;
-  int *lab;
-  size_t par_min; /* opts->parallel_min */
-} grid;
+typedef ffm_grid grid;
 
-static inline size_t vid(const grid *g, int i, int j, int k) { return ((size_t)k * g->n[1] + j) * g->n[0] + i; }
+static inline size_t vid(const grid *g, int i, int j, int k) { return ffm_vid(g, i, j, k); }
 
 static const char *bone_name(const ff_mesh_input *in, int b) {
   if (in->bone_name && in->bone_name[b]) return in->bone_name[b];
@@ -290,7 +285,7 @@ cleanup:
 
 /* ---- Euclidean distance transform (Felzenszwalb & Huttenlocher 2012), squared, voxel units ---- */
 
-#define EDT_INF 1e20
+#define EDT_INF FFM_EDT_INF
 
 static void edt_1d(const double *f, int n, double *d, int *v, double *z) {
   int k = 0;
@@ -323,8 +318,7 @@ static void edt_1d(const double *f, int n, double *d, int *v, double *z) {
   }
 }
 
-/* In-place squared EDT of f (0 on sources, EDT_INF elsewhere) on an nx*ny*nz box. */
-static int edt_3d(double *f, const int n[3], size_t par_min, ff_ctx *ctx) {
+int ffm_edt_3d(double *f, const int n[3], size_t par_min, ff_ctx *ctx) {
   int err = FF_OK;
   int nmax = n[0] > n[1] ? n[0] : n[1];
   if (n[2] > nmax) nmax = n[2];
@@ -402,8 +396,8 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
         da[BID(i, j, k)] = l == p ? 0.0 : EDT_INF;
         db[BID(i, j, k)] = l == q ? 0.0 : EDT_INF;
       }
-  FF_TRY(edt_3d(da, n, g->par_min, ctx));
-  FF_TRY(edt_3d(db, n, g->par_min, ctx));
+  FF_TRY(ffm_edt_3d(da, n, g->par_min, ctx));
+  FF_TRY(ffm_edt_3d(db, n, g->par_min, ctx));
   /* Candidates: empty voxels within max_gap of both bones and not touching a third bone. */
   double maxg = o->cartilage_max_gap / g->h, gmin = EDT_INF;
   for (int k = 0; k < n[2]; k++)
@@ -498,75 +492,44 @@ cleanup:
 
 /* ---- fat pad ---- */
 
-static int fat_pad(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int kground, ff_ctx *ctx) {
+/* Pad voxels that touch no bone or cartilage voxel through a face, even through other pad
+ * voxels, would be loose bodies (a bit of skin envelope beyond a bone's edge): emptied. */
+static int drop_loose_pad(grid *g, int lfat, int *ndropped, ff_ctx *ctx) {
   int err = FF_OK;
-  int nx = g->n[0], ny = g->n[1];
-  int *kmin = NULL, *top = NULL, *padtop = NULL;
-  FF_CALLOC(ctx, kmin, (size_t)nx * ny);
-  FF_CALLOC(ctx, top, (size_t)nx * ny);
-  FF_CALLOC(ctx, padtop, (size_t)nx * ny);
-  for (int c = 0; c < nx * ny; c++) kmin[c] = INT_MAX, top[c] = INT_MAX;
-  for (int j = 0; j < ny; j++)
-    for (int i = 0; i < nx; i++)
-      for (int k = 0; k < g->n[2]; k++)
-        if (g->lab[vid(g, i, j, k)] != FFM_EMPTY) {
-          kmin[j * nx + i] = k;
-          break;
+  int *comp = NULL, *csize = NULL, ncomp = 0;
+  unsigned char *held = NULL;
+  FF_CALLOC(ctx, comp, g->nvox);
+  FF_TRY(label_components(g, g->lab, lfat, lfat, comp, &csize, &ncomp, ctx));
+  FF_CALLOC(ctx, held, (size_t)ncomp + 1);
+  for (int k = 0; k < g->n[2]; k++)
+    for (int j = 0; j < g->n[1]; j++)
+      for (int i = 0; i < g->n[0]; i++) {
+        int c = comp[vid(g, i, j, k)];
+        if (c < 0 || held[c]) continue;
+        const int nb[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+        for (int f = 0; f < 6; f++) {
+          int x = i + nb[f][0], y = j + nb[f][1], z = k + nb[f][2];
+          if (x < 0 || y < 0 || z < 0 || x >= g->n[0] || y >= g->n[1] || z >= g->n[2]) continue;
+          int l = g->lab[vid(g, x, y, z)];
+          if (l != FFM_EMPTY && l != lfat) held[c] = 1;
         }
-  /* Footprint: columns holding a voxel of a listed part; the pad reaches up to the lowest
-   * solid voxel of the column. */
-  for (int f = 0; f < in->nfat; f++) {
-    int b = in->fat[f].bone;
-    double bb[6];
-    ff_surface_bbox(&in->bone[b], bb);
-    double x0 = bb[0] + in->fat[f].from * (bb[3] - bb[0]), x1 = bb[0] + in->fat[f].to * (bb[3] - bb[0]);
-    for (int j = 0; j < ny; j++)
-      for (int i = 0; i < nx; i++) {
-        double xc = g->o[0] + (i + 0.5) * g->h;
-        if (xc < x0 || xc > x1) continue;
-        for (int k = 0; k < g->n[2]; k++)
-          if (g->lab[vid(g, i, j, k)] == b) {
-            top[j * nx + i] = kmin[j * nx + i];
-            break;
-          }
       }
-  }
-  /* Dilate sideways by the margin. */
-  double R = o->fatpad_margin / g->h;
-  int r = (int)floor(R);
-#pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) \
-    if ((size_t)nx * ny * (2 * r + 1) * (2 * r + 1) > g->par_min)
-  for (int j = 0; j < ny; j++)
-    for (int i = 0; i < nx; i++) {
-      int t = INT_MAX;
-      for (int dj = -r; dj <= r; dj++)
-        for (int di = -r; di <= r; di++) {
-          int x = i + di, y = j + dj;
-          if (x < 0 || y < 0 || x >= nx || y >= ny || (double)(di * di + dj * dj) > R * R + 1e-9) continue;
-          if (top[y * nx + x] < t) t = top[y * nx + x];
-        }
-      /* a footprint column fills up to its bone; a column beside it up to the lowest footprint top
-       * within reach (capped by its own solid); no footprint within reach: no pad */
-      int c = j * nx + i;
-      if (top[c] != INT_MAX) padtop[c] = top[c];
-      else padtop[c] = t == INT_MAX ? INT_MAX : (t < kmin[c] ? t : kmin[c]);
-    }
-  int lfat = in->nbone + in->nart;
-  for (int j = 0; j < ny; j++)
-    for (int i = 0; i < nx; i++) {
-      int t = padtop[j * nx + i];
-      double xc = g->o[0] + (i + 0.5) * g->h;
-      if (t == INT_MAX || xc < o->fatpad_xrange[0] || xc > o->fatpad_xrange[1]) continue;
-      for (int k = kground; k < t; k++) g->lab[vid(g, i, j, k)] = lfat;
-    }
+  *ndropped = 0;
+  for (size_t v = 0; v < g->nvox; v++)
+    if (comp[v] >= 0 && !held[comp[v]]) g->lab[v] = FFM_EMPTY, (*ndropped)++;
 cleanup:
-  free(kmin);
-  free(top);
-  free(padtop);
+  free(comp);
+  free(csize);
+  free(held);
   return err;
 }
 
 /* ---- the driver ---- */
+
+/* A node of the ground plane is on the flat sole (FF_NODE_GROUND, kept on the plane) when the
+ * skin there is within this fraction of h of the plane: where the rounded edge leaves the ground
+ * it rises as d^2 / 2R, so the nodes it flags lie within sqrt(0.1 R h) of the flat part. */
+#define FLAT_SOLE_TOL 0.05
 
 static int alloc_stats(ff_hexmesh *m, ff_ctx *ctx) {
   int err = FF_OK;
@@ -592,6 +555,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   grid g;
   memset(&g, 0, sizeof(g));
   int *node_of = NULL, (*blo)[3] = NULL, (*bhi)[3] = NULL;
+  ffm_skin sk = {0};
   ff_hexmesh m;
   ff_hexmesh_init(&m);
   ff_hexmesh_init(out);
@@ -614,9 +578,14 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
                "articulation %d (%s - %s) repeats articulation %d", a, bone_name(in, p), bone_name(in, q), c);
     }
   }
-  for (int f = 0; f < in->nfat; f++)
-    FF_CHECK(ctx, in->fat[f].bone >= 0 && in->fat[f].bone < nb && in->fat[f].from <= in->fat[f].to, FF_ERR_INPUT,
-             "fat-pad part %d: bone %d must be in 0..%d and from <= to", f, in->fat[f].bone, nb - 1);
+  for (int f = 0; f < in->nfat; f++) {
+    const ff_fatpad_part *fp = &in->fat[f];
+    FF_CHECK(ctx, fp->bone >= 0 && fp->bone < nb && fp->from <= fp->to, FF_ERR_INPUT,
+             "fat-pad part %d: bone %d must be in 0..%d and from <= to", f, fp->bone, nb - 1);
+    FF_CHECK(ctx, fp->kind == FF_FATPAD_FILL || (fp->kind == FF_FATPAD_LAYER && fp->thickness > 0.0), FF_ERR_INPUT,
+             "fat-pad part %d (%s): kind %d must be FF_FATPAD_FILL or FF_FATPAD_LAYER with a thickness > 0 (got %g)", f,
+             bone_name(in, fp->bone), fp->kind, fp->thickness);
+  }
   m.nbone = nb;
   m.nart = na;
   m.h = o.h;
@@ -696,7 +665,12 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
 
   /* 3. fat pad */
   t = ff_wtime();
-  if (in->nfat > 0) FF_TRY(fat_pad(&g, in, &o, kground, ctx));
+  if (in->nfat > 0) {
+    int nloose = 0;
+    FF_TRY(ffm_skin_build(&g, in, &o, kground, &sk, ctx));
+    FF_TRY(drop_loose_pad(&g, nb + na, &nloose, ctx));
+    if (nloose) ff_log(ctx, FF_LOG_INFO, "fat pad: %d voxels touching no bone or cartilage dropped", nloose);
+  }
   m.stats.time_fatpad = ff_wtime() - t;
 
   /* 4. hexes and nodes */
@@ -755,7 +729,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
         if (empty) fl |= FF_NODE_SKIN;
         if (nsolid >= 2) fl |= FF_NODE_INTERFACE;
         if (bone && nl >= 2) fl |= FF_NODE_BONE_SURFACE;
-        if (fat && k == kground) fl |= FF_NODE_GROUND;
+        if (fat && k == kground && ffm_skin_eval(&sk, m.x0 + 3 * n, NULL) <= FLAT_SOLE_TOL * o.h) fl |= FF_NODE_GROUND;
         m.node_flags[n] = fl;
       }
   {
@@ -788,6 +762,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   t = ff_wtime();
   FF_TRY(ffm_smooth(&m, g.lab, node_of, &o, kground, ctx));
   if (o.project_bones) FF_TRY(ffm_project(&m, in, &o, ctx));
+  if (o.fatpad_project) FF_TRY(ffm_skin_project(&m, &sk, &o, ctx));
   ffm_mark_moved(&m);
   m.stats.time_smooth = ff_wtime() - t;
 
@@ -812,6 +787,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
 cleanup:
   ff_hexmesh_free(&m);
   free(g.lab);
+  ffm_skin_free(&sk);
   free(node_of);
   free(blo);
   free(bhi);
