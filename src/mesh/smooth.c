@@ -228,8 +228,6 @@ cleanup:
   return err;
 }
 
-#define SKIN_RELAX 4 /* tangential relaxation passes of the pad's free skin (ffm_skin_project) */
-
 /* The target of a free skin node of the pad: the zero level of phi, by Newton steps along the
  * gradient of the interpolant from x (phi is close to a distance, |grad| ~ 1); d = target - x,
  * 0 if the level set is farther than 2h (then it is not this node's). */
@@ -247,71 +245,13 @@ static void skin_target(const ffm_skin *sk, const double *x, double h, double *d
   memcpy(d, dd, sizeof(dd));
 }
 
-static int cmp_long(const void *a, const void *b) {
-  long u = *(const long *)a, v = *(const long *)b;
-  return (u > v) - (u < v);
-}
-
-/* Neighbours of each node along the edges of the pad's free skin faces (exterior faces of
- * fat-pad elements), CSR in nstart / nlist, sorted. */
-static int skin_edges(const ff_hexmesh *m, int **nstart_out, int **nlist_out, ff_ctx *ctx) {
-  static const int face[6][4] = {{0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 3, 2, 1}, {4, 5, 6, 7}};
-  static const int dir[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
-  int err = FF_OK;
-  int *vox = NULL, *nstart = NULL, *nlist = NULL;
-  long *pairs = NULL;
-  size_t nv = (size_t)m->dims[0] * m->dims[1] * m->dims[2], np = 0;
-  FF_CALLOC(ctx, vox, nv);
-  for (size_t v = 0; v < nv; v++) vox[v] = -1;
-  for (int e = 0; e < m->nhex; e++) vox[((size_t)m->ijk[3 * e + 2] * m->dims[1] + m->ijk[3 * e + 1]) * m->dims[0] + m->ijk[3 * e]] = e;
-  for (int pass = 0; pass < 2; pass++) {
-    if (pass == 1) {
-      FF_CALLOC(ctx, pairs, np + 1);
-      np = 0;
-    }
-    for (int e = 0; e < m->nhex; e++) {
-      if (m->tissue[e] != FF_TISSUE_FAT_PAD) continue;
-      for (int f = 0; f < 6; f++) {
-        int x = m->ijk[3 * e] + dir[f][0], y = m->ijk[3 * e + 1] + dir[f][1], z = m->ijk[3 * e + 2] + dir[f][2];
-        if (x >= 0 && y >= 0 && z >= 0 && x < m->dims[0] && y < m->dims[1] && z < m->dims[2] &&
-            vox[((size_t)z * m->dims[1] + y) * m->dims[0] + x] >= 0)
-          continue;
-        for (int c = 0; c < 4; c++) {
-          long a = m->hex[8 * e + face[f][c]], b = m->hex[8 * e + face[f][(c + 1) % 4]];
-          if (pass == 1) pairs[np] = a * m->nnode + b, pairs[np + 1] = b * m->nnode + a;
-          np += 2;
-        }
-      }
-    }
-  }
-  qsort(pairs, np, sizeof(long), cmp_long);
-  FF_CALLOC(ctx, nstart, (size_t)m->nnode + 1);
-  FF_CALLOC(ctx, nlist, np + 1);
-  size_t k = 0;
-  for (size_t i = 0; i < np; i++) {
-    if (i > 0 && pairs[i] == pairs[i - 1]) continue;
-    nstart[pairs[i] / m->nnode + 1]++;
-    nlist[k++] = (int)(pairs[i] % m->nnode);
-  }
-  for (int n = 0; n < m->nnode; n++) nstart[n + 1] += nstart[n];
-  *nstart_out = nstart, *nlist_out = nlist;
-  nstart = nlist = NULL;
-cleanup:
-  free(vox);
-  free(pairs);
-  free(nstart);
-  free(nlist);
-  return err;
-}
-
 int ffm_skin_project(ff_hexmesh *m, const ffm_skin *sk, const ff_mesh_opts *o, ff_ctx *ctx) {
   int err = FF_OK;
-  int *estart = NULL, *elist = NULL, *nodes = NULL, *pst = NULL, *nstart = NULL, *nlist = NULL;
+  int *estart = NULL, *elist = NULL, *nodes = NULL, *pst = NULL;
   unsigned char *pad = NULL;
   double *sj = NULL, *disp = NULL;
   if (!sk->phi) return FF_OK;
   FF_TRY(node_elements(m, &estart, &elist, ctx));
-  FF_TRY(skin_edges(m, &nstart, &nlist, ctx));
   FF_CALLOC(ctx, sj, m->nhex);
   FF_CALLOC(ctx, disp, 3 * (size_t)m->nnode);
   FF_CALLOC(ctx, nodes, m->nnode);
@@ -330,26 +270,13 @@ int ffm_skin_project(ff_hexmesh *m, const ffm_skin *sk, const ff_mesh_opts *o, f
     if (pad[n] && (f & FF_NODE_SKIN) && !(f & (FF_NODE_INTERFACE | FF_NODE_BONE_SURFACE | FF_NODE_GROUND)))
       nodes[nnod++] = n;
   }
-  double thr = o->min_scaled_jacobian;
-  /* Onto the skin, three times: a node held back by an element may go once its neighbours have
-   * moved. Then the voxel staircase's uneven spacing of the nodes over the skin (quads folded
-   * along a diagonal where a step was) is relaxed: each node goes to the centroid of its skin
-   * neighbours brought back onto the skin, i.e. moves tangentially (SKIN_RELAX times). */
-  for (int round = 0; round < 3 + SKIN_RELAX; round++) {
-    int relax = round >= 3;
+  /* Three rounds: a node held back by an element may go once its neighbours have moved. How far
+   * a node gets is set by the guard: where the skin crosses the voxels obliquely, an element with
+   * two faces on the skin cannot lie flat across it (docs/mesher.md 3.4). */
+  for (int round = 0; round < 3; round++) {
 #pragma omp parallel for schedule(static) num_threads(ffm_threads(ctx)) if ((size_t)nnod > o->parallel_min / 64)
-    for (int q = 0; q < nnod; q++) {
-      int n = nodes[q];
-      double c[3] = {m->x[3 * n], m->x[3 * n + 1], m->x[3 * n + 2]}, d[3];
-      if (relax && nstart[n + 1] > nstart[n]) {
-        c[0] = c[1] = c[2] = 0.0;
-        for (int k = nstart[n]; k < nstart[n + 1]; k++)
-          for (int i = 0; i < 3; i++) c[i] += m->x[3 * nlist[k] + i] / (nstart[n + 1] - nstart[n]);
-      }
-      skin_target(sk, c, m->h, d);
-      for (int i = 0; i < 3; i++) disp[3 * n + i] = c[i] + d[i] - m->x[3 * n + i];
-    }
-    apply_guarded(m, nodes, nnod, disp, estart, elist, sj, thr, pst);
+    for (int q = 0; q < nnod; q++) skin_target(sk, m->x + 3 * nodes[q], m->h, disp + 3 * nodes[q]);
+    apply_guarded(m, nodes, nnod, disp, estart, elist, sj, o->min_scaled_jacobian, pst);
   }
   m->stats.skin_max_off = 0.0;
   for (int q = 0; q < nnod; q++) {
@@ -365,8 +292,6 @@ cleanup:
   free(elist);
   free(nodes);
   free(pst);
-  free(nstart);
-  free(nlist);
   free(pad);
   free(sj);
   free(disp);
