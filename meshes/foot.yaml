@@ -63,11 +63,11 @@ fat_pad:
     - {bone: metatarsal_3, aspect: plantar_head}
     - {bone: metatarsal_4, aspect: plantar_head}
     - {bone: metatarsal_5, aspect: plantar_head}
-    - {bone: toe_1, aspect: plantar_layer, thickness: 6.0}
-    - {bone: toe_2, aspect: plantar_layer, thickness: 5.0}
-    - {bone: toe_3, aspect: plantar_layer, thickness: 5.0}
-    - {bone: toe_4, aspect: plantar_layer, thickness: 5.0}
-    - {bone: toe_5, aspect: plantar_layer, thickness: 5.0}
+    - {bone: toe_1, aspect: plantar_layer, thickness: 6.5}
+    - {bone: toe_2, aspect: plantar_layer, thickness: 6.0}
+    - {bone: toe_3, aspect: plantar_layer, thickness: 6.0}
+    - {bone: toe_4, aspect: plantar_layer, thickness: 6.0}
+    - {bone: toe_5, aspect: plantar_layer, thickness: 6.0}
   ground_z: 0.0
   x_range: [-10.12, 193.14]   # posterior skin to just past the metatarsal heads
   side_margin: 10.0        # soft tissue beyond the bony outline medially, laterally, posteriorly

@@ -34,7 +34,7 @@ static void check_shipped(const char *src) {
   CHECK(ff_foot_nrods(&f) == 240, "%d rods", ff_foot_nrods(&f));
   CHECK(f.nregion == 15, "%d load regions", f.nregion);
   CHECK(f.nplantar == 12, "%d plantar regions", f.nplantar);
-  CHECK(f.fat.ncover == 8 && f.fat.has_x_range && fabs(f.fat.side_margin - 10.0) < 1e-12, "fat pad");
+  CHECK(f.fat.ncover == 13 && f.fat.has_x_range && fabs(f.fat.side_margin - 10.0) < 1e-12, "fat pad");
   CHECK(f.pos.nmtp == 5 && f.pos.ankle.set && f.pos.heel_pivot.set && f.pos.forefoot_pivot.set, "positioning");
   int c = ff_foot_find_bone(&f, "calcaneus");
   char want[1100];

@@ -2,7 +2,9 @@
  * h = 1.5, 2 (default) and 2.5 mm: the articulation gives one connected cartilage layer that
  * shares a face with each bone; no two bones share a face or even a node; every bone is one piece and the whole is one
  * body; the fat pad reaches the ground plane, its ground nodes stay exactly on z = 0 after
- * smoothing, and it is bonded to the bone by faces; no element is inverted. Also: an
+ * smoothing, it is bonded to the bone by faces and fills the columns of its flat sole from the
+ * ground up to the bone; no element is inverted; an x range bounds the pad's footprint (the pad
+ * ends fatpad_margin beyond it); a LAYER part with no thickness is FF_ERR_INPUT. Also: an
  * articulation between far-apart bones, and one listed twice, are FF_ERR_INPUT naming them.
  * ctest-label: verification */
 #include "footfe/mesh.h"
@@ -27,7 +29,9 @@ int main(void) {
   if (ff_surface_make_sphere(&b[0], c1, 10, 4, &ctx) || ff_surface_make_sphere(&b[1], c2, 10, 4, &ctx))
     FAIL("%s", ctx.err_msg);
   const int art[2] = {0, 1};
-  const ff_fatpad_part fp[2] = {{0, 0.0, 1.0}, {1, 0.8, 1.0}}; /* all of bone 0, x >= 28 of bone 1 */
+  /* all of bone 0, x >= 28 of bone 1; both filled from the ground, rounded with their own pad
+   * thickness (the spheres' lowest points are 5 mm up) */
+  const ff_fatpad_part fp[2] = {{0, 0.0, 1.0, FF_FATPAD_FILL, 0.0, 0.0}, {1, 0.8, 1.0, FF_FATPAD_FILL, 0.0, 0.0}};
   const char *names[2] = {"talus", "navicular"};
   ff_mesh_input in = {.nbone = 2, .bone = b, .bone_name = names, .nart = 1, .art = art, .nfat = 2, .fat = fp};
   ff_mesh_opts o;
@@ -108,9 +112,12 @@ int main(void) {
       nfat_far += xc > 28.0;
     }
     if (nfat_far == 0) FAIL("no fat pad under the anterior part of bone 1");
-    /* under bone 0 (wholly a fat-pad part) the pad fills each column from the ground up to the bone */
+    /* under bone 0 (wholly a fat-pad part) the pad fills each column of the flat sole (the
+     * footprint of radius 10 shrunk by R - m = 1 mm, less a voxel) from the ground up to the bone */
     for (int j = 0; j < m.dims[1]; j++)
       for (int i = 0; i < m.dims[0]; i++) {
+        double xc = m.origin[0] + (i + 0.5) * m.h, yc = m.origin[1] + (j + 0.5) * m.h;
+        if (hypot(xc, yc) > 9.0 - m.h) continue;
         int klow = -1, kfat = -1;
         for (int k = 0; k < m.dims[2]; k++) {
           int e = elem_at(&m, vox, i, j, k);
@@ -120,8 +127,13 @@ int main(void) {
         }
         if (klow < 0) continue;
         int e = elem_at(&m, vox, i, j, klow);
-        if (m.tissue[e] == FF_TISSUE_BONE && m.owner[e] == 0 && kfat != klow - 1)
-          FAIL("column (%d, %d): pad top at %d, bone 0 starts at %d", i, j, kfat, klow);
+        int kground = (int)lround(-m.origin[2] / m.h), full = 1;
+        for (int k = kground; k < klow; k++) {
+          int w = elem_at(&m, vox, i, j, k);
+          full &= w >= 0 && m.tissue[w] == FF_TISSUE_FAT_PAD;
+        }
+        if (m.tissue[e] == FF_TISSUE_BONE && m.owner[e] == 0 && (!full || kfat != klow - 1))
+          FAIL("column (%d, %d): the pad does not fill it from the ground up to bone 0 at %d", i, j, klow);
       }
     /* nearest bone-surface node of bone 1 to a point on its far side lies on bone 1's surface */
     {
@@ -142,19 +154,29 @@ int main(void) {
     free(nbone);
     ff_hexmesh_free(&m);
   }
-  /* an x range clips the pad */
+  /* an x range bounds the pad's footprint: the pad ends fatpad_margin beyond it (and a voxel) */
   o.fatpad_xrange[0] = -5.0;
   o.fatpad_xrange[1] = 5.0;
   if (ff_hexmesh_build(&in, &o, &m, &ctx)) FAIL("build with x range: %s", ctx.err_msg);
   for (int e = 0; e < m.nhex; e++) {
-    double xc = m.origin[0] + (m.ijk[3 * e] + 0.5) * m.h;
-    if (m.tissue[e] == FF_TISSUE_FAT_PAD && (xc < -5.0 || xc > 5.0)) FAIL("fat pad at x = %g outside [-5, 5]", xc);
+    double xc = m.origin[0] + (m.ijk[3 * e] + 0.5) * m.h, lim = 5.0 + o.fatpad_margin + m.h;
+    if (m.tissue[e] == FF_TISSUE_FAT_PAD && (xc < -lim || xc > lim)) FAIL("fat pad at x = %g outside [-%g, %g]", xc, lim, lim);
   }
   if (m.stats.nhex_tissue[FF_TISSUE_FAT_PAD] <= 0) FAIL("x range left no fat pad");
   ff_hexmesh_free(&m);
   o.fatpad_xrange[0] = -HUGE_VAL;
   o.fatpad_xrange[1] = HUGE_VAL;
 
+  /* a layer needs a thickness */
+  {
+    const ff_fatpad_part bad[1] = {{1, 0.0, 1.0, FF_FATPAD_LAYER, 0.0, 0.0}};
+    ff_mesh_input in1 = in;
+    in1.nfat = 1, in1.fat = bad;
+    ff_error_clear(&ctx);
+    int rc1 = ff_hexmesh_build(&in1, &o, &m, &ctx);
+    if (rc1 != FF_ERR_INPUT || !strstr(ctx.err_msg, "fat-pad part 0 (navicular)") || !strstr(ctx.err_msg, "thickness"))
+      FAIL("layer without thickness: rc %d, %s", rc1, ctx.err_msg);
+  }
   /* far apart: an error naming the articulation */
   ff_surface_free(&b[1]);
   const double c3[3] = {40, 0, 15};

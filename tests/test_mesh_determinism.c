@@ -1,4 +1,5 @@
-/* Determinism: meshing three bones (two articulations, a fat pad) with 1 and with 2 OpenMP
+/* Determinism: meshing three bones (two articulations, a fat pad of two parts filled from the
+ * ground, one with its own rounding radius, and a layer under the third bone) with 1 and with 2 OpenMP
  * threads (and with ctx->nthreads = 2), every loop forced parallel, gives identical arrays, bit
  * for bit.
  * ctest-label: unit */
@@ -19,8 +20,9 @@ int main(void) {
   for (int i = 0; i < 3; i++)
     if (ff_surface_make_sphere(&b[i], c[i], r[i], 4, &ctx)) FAIL("%s", ctx.err_msg);
   const int art[4] = {0, 1, 0, 2};
-  const ff_fatpad_part fp[2] = {{0, 0.0, 1.0}, {1, 0.6, 1.0}};
-  ff_mesh_input in = {.nbone = 3, .bone = b, .nart = 2, .art = art, .nfat = 2, .fat = fp};
+  const ff_fatpad_part fp[3] = {{0, 0.0, 1.0, FF_FATPAD_FILL, 0.0, 0.0}, {1, 0.6, 1.0, FF_FATPAD_FILL, 0.0, 6.0},
+                                {2, 0.0, 1.0, FF_FATPAD_LAYER, 3.0, 0.0}};
+  ff_mesh_input in = {.nbone = 3, .bone = b, .nart = 2, .art = art, .nfat = 3, .fat = fp};
   ff_mesh_opts o;
   ff_mesh_opts_default(&o);
   o.h = 1.7;
@@ -51,6 +53,7 @@ int main(void) {
       memcmp(m[0].node_bone, m[1].node_bone, nn * sizeof(int)))
     FAIL("node flags differ");
   if (m[0].stats.nhex_art[0] <= 0 || m[0].stats.nhex_art[1] <= 0) FAIL("an articulation has no cartilage");
+  if (m[0].stats.nhex_tissue[FF_TISSUE_FAT_PAD] <= 0 || m[0].stats.skin_moved <= 0) FAIL("no fat pad, or no skin node moved");
   for (int t = 0; t < 2; t++) ff_hexmesh_free(&m[t]);
   for (int i = 0; i < 3; i++) ff_surface_free(&b[i]);
   return 0;

@@ -44,8 +44,9 @@ int main(void) {
   if (ff_surfaces_validate(17, s, &ctx)) FAIL("%s", ctx.err_msg);
   int art[2 * NART];
   for (int a = 0; a < NART; a++) art[2 * a] = A[a][0], art[2 * a + 1] = A[a][1];
-  const ff_fatpad_part fp[6] = {{0, 0.0, 1.0}, {10, 0.0, 1.0}, {11, 0.0, 1.0},
-                                {7, 0.75, 1.0}, {8, 0.75, 1.0}, {9, 0.75, 1.0}};
+  const ff_fatpad_part fp[6] = {{0, 0.0, 1.0, FF_FATPAD_FILL, 0, 0},  {10, 0.0, 1.0, FF_FATPAD_FILL, 0, 0},
+                                {11, 0.0, 1.0, FF_FATPAD_FILL, 0, 0}, {7, 0.75, 1.0, FF_FATPAD_FILL, 0, 0},
+                                {8, 0.75, 1.0, FF_FATPAD_FILL, 0, 0}, {9, 0.75, 1.0, FF_FATPAD_FILL, 0, 0}};
   ff_mesh_input in = {.nbone = 17, .bone = s, .bone_name = B, .nart = NART, .art = art, .nfat = 6, .fat = fp};
   ff_mesh_opts o;
   ff_mesh_opts_default(&o);

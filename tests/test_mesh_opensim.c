@@ -103,8 +103,9 @@ int main(void) {
     ff_surface_bbox(&s[b], bb);
     zmin = fmin(zmin, bb[2]);
   }
-  ff_fatpad_part fp[6] = {{map[0], 0, 1},       {map[10], 0, 1},      {map[11], 0, 1},
-                          {map[7], 0.75, 1.0},  {map[8], 0.75, 1.0},  {map[9], 0.75, 1.0}};
+  ff_fatpad_part fp[6] = {{map[0], 0, 1, FF_FATPAD_FILL, 0, 0},     {map[10], 0, 1, FF_FATPAD_FILL, 0, 0},
+                          {map[11], 0, 1, FF_FATPAD_FILL, 0, 0},    {map[7], 0.75, 1.0, FF_FATPAD_FILL, 0, 0},
+                          {map[8], 0.75, 1.0, FF_FATPAD_FILL, 0, 0}, {map[9], 0.75, 1.0, FF_FATPAD_FILL, 0, 0}};
   for (int f = 0; f < 6; f++)
     if (fp[f].bone < 0) FAIL("a fat-pad bone is not closed");
   ff_mesh_input in = {.nbone = nb, .bone = s, .bone_name = names, .nart = na, .art = art, .nfat = 6, .fat = fp};

@@ -1165,7 +1165,7 @@ static void put_part(FILE *fp, int bone_id, vec3 at, double radius, double weigh
 
 #define SIDE_MARGIN 10.0 /* soft tissue beyond the bony outline (mm), see docs/foot_model.md */
 /* plantar soft tissue under the hallux and the lesser toes (mm), docs/mesher.md 3.4 */
-static const double TOE_PAD[5] = {6.0, 5.0, 5.0, 5.0, 5.0};
+static const double TOE_PAD[5] = {6.5, 6.0, 6.0, 6.0, 6.0};
 
 static int write_yaml(const char *dir, const mesh *m)
 {

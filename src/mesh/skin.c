@@ -1,24 +1,27 @@
 /* The plantar soft tissue ("fat pad") and its skin: a field phi at the voxel centres, close to a
- * signed distance (mm, < 0 inside), whose zero level is a smooth skin; the empty voxels inside it
- * become fat pad, and smooth.c later moves the pad's free skin nodes onto phi = 0 (see
- * docs/mesher.md 3.4).
+ * signed distance (mm, < 0 inside), whose zero level is a smooth skin; the empty voxels whose
+ * centre lies inside it become fat pad, and smooth.c later moves the pad's free skin nodes onto
+ * phi = 0 (docs/mesher.md 3.4). The pad is the union (minimum) of two kinds of field, clipped by
+ * the ground (phi >= z_g - z):
  *
- * Each part gives its own field, the pad is their union (the minimum), clipped by the ground:
+ *  - FILL parts (heel, metatarsal pads), all together: the core is the prism of voxel columns
+ *    under the parts' footprints, from each column's lowest solid voxel down through the ground;
+ *    the union of the footprints is closed by 2m (m the side margin; bridges the lateral column
+ *    between the heel and the fifth metatarsal, as the margins of the voxel pad did) and shrunk
+ *    by R - m, R the rounding radius (each part's pad thickness, blended between parts with
+ *    weights exp(-(d/m)^2)). phi = sqrt(D^2 + max(z_g + R - z, 0)^2) - R, D the Euclidean
+ *    distance to the core: a flat sole exactly on z = z_g over the core, a quarter circle of
+ *    radius R from the sole up to side walls m outside the bony outline, and a cap of radius R
+ *    over the top of the walls, all tangent-continuous.
+ *  - LAYER parts (toes): phi = smax(d - t, D_s - (t + 1.5 h)), d the exact distance to the
+ *    bone's triangles, D_s the distance to its bottom voxels (each column's lowest voxel of the
+ *    bone): a layer of thickness t under the bone, however the bone is turned, that ends a little
+ *    above its sides where the D_s term (rounded by construction) takes over. Joined to the rest
+ *    by a smooth minimum (blend 2h), which also fills the slits between neighbouring toes.
  *
- *  - FILL (heel, metatarsal pads): the core is the prism of voxel columns under the part, from
- *    its lowest voxel down through the ground, over the part's footprint shrunk by R - m (R the
- *    rounding radius, m the side margin). phi = sqrt(D^2 + max(z_g + R - z, 0)^2) - R, with D
- *    the Euclidean distance to the core: a flat sole exactly on z = z_g over the core, a quarter
- *    circle of radius R from the sole to vertical side walls m outside the footprint, and a cap
- *    of radius R over the top of the walls. All tangent-continuous.
- *  - LAYER (toes): phi = smax(d - t, D_s - (t + 1.5 h)), d the exact distance to the bone's
- *    triangles, D_s the distance to its bottom voxels (each column's lowest voxel of the bone): a
- *    layer of thickness t under the bone, following it however it is turned, that ends a little
- *    above the bone's sides where the D_s term (rounded by construction) takes over.
- *
- * The union is then blurred by a few passes of the (1,2,1)/4 filter, which removes the voxel
- * staircase of the cores from the field (a linear field, such as z_g - z under the flat sole, is
- * left unchanged), and the pad is clipped by the ground (phi >= z_g - z).
+ * The union is then blurred by a few passes of the (1,2,1)/4 filter, which takes the voxel
+ * staircase of the cores out of the field (a linear field, such as z_g - z under the flat sole,
+ * is left unchanged).
  *
  * Deterministic: every parallel loop writes only its own voxels. */
 #include "footfe/mesh.h"
@@ -270,15 +273,14 @@ cleanup:
 
 /* ---- LAYER parts ---- */
 
-static int part_layer(const ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, const ff_fatpad_part *fp,
-                      int nblur, double *phi, ff_ctx *ctx) {
+static int part_layer(const ffm_grid *g, const ff_mesh_input *in, const ff_fatpad_part *fp, int nblur, double *phi,
+                      ff_ctx *ctx) {
   int err = FF_OK;
   int b = fp->bone;
   unsigned char *site = NULL;
   double *f = NULL;
   ffm_tritree tt = {0};
   double bb[6], h = g->h, t = fp->thickness;
-  (void)o;
   ff_surface_bbox(&in->bone[b], bb);
   double x0 = bb[0] + fp->from * (bb[3] - bb[0]), x1 = bb[0] + fp->to * (bb[3] - bb[0]);
   int lo[3] = {INT_MAX, INT_MAX, INT_MAX}, hi[3] = {-1, -1, -1};
@@ -377,7 +379,7 @@ int ffm_skin_build(ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, 
   for (size_t v = 0; v < g->nvox; v++) sk->phi[v] = PHI_FAR;
   FF_TRY(fill_parts(g, in, o, nblur, sk->zg, sk->phi, ctx));
   for (int p = 0; p < in->nfat; p++)
-    if (in->fat[p].kind == FF_FATPAD_LAYER) FF_TRY(part_layer(g, in, o, &in->fat[p], nblur, sk->phi, ctx));
+    if (in->fat[p].kind == FF_FATPAD_LAYER) FF_TRY(part_layer(g, in, &in->fat[p], nblur, sk->phi, ctx));
   for (int it = 0; it < nblur; it++) FF_TRY(blur(g, sk->phi, ctx));
   int lfat = in->nbone + in->nart;
   for (int k = 0; k < g->n[2]; k++) {

@@ -1,4 +1,4 @@
-# expect: 8:25: unknown aspect 'dorsal' (expected plantar or plantar_head)
+# expect: 8:25: unknown aspect 'dorsal' (expected plantar, plantar_head or plantar_layer)
 format: footfe-foot-1
 bones:
   - {name: a, file: a.obj}
