@@ -63,11 +63,11 @@ fat_pad:
     - {bone: metatarsal_3, aspect: plantar_head}
     - {bone: metatarsal_4, aspect: plantar_head}
     - {bone: metatarsal_5, aspect: plantar_head}
-    - {bone: toe_1, aspect: plantar_layer, thickness: 6.5}
-    - {bone: toe_2, aspect: plantar_layer, thickness: 6.0}
-    - {bone: toe_3, aspect: plantar_layer, thickness: 6.0}
-    - {bone: toe_4, aspect: plantar_layer, thickness: 6.0}
-    - {bone: toe_5, aspect: plantar_layer, thickness: 6.0}
+    - {bone: toe_1, aspect: plantar_layer, thickness: 7.0}
+    - {bone: toe_2, aspect: plantar_layer, thickness: 6.5}
+    - {bone: toe_3, aspect: plantar_layer, thickness: 6.5}
+    - {bone: toe_4, aspect: plantar_layer, thickness: 6.5}
+    - {bone: toe_5, aspect: plantar_layer, thickness: 6.5}
   ground_z: 0.0
   x_range: [-10.12, 193.14]   # posterior skin to just past the metatarsal heads
   side_margin: 10.0        # soft tissue beyond the bony outline medially, laterally, posteriorly
@@ -357,11 +357,11 @@ plantar_regions:
   - {name: metatarsal_head_3, x: [163.50, 182.18], y: [-16.50, -2.25]}
   - {name: metatarsal_head_4, x: [149.00, 167.19], y: [-30.50, -16.50]}
   - {name: metatarsal_head_5, x: [139.50, 157.93], y: [-53.50, -30.50]}
-  - {name: toe_1, x: [189.79, 263.85], y: [14.50, 44.00]}
-  - {name: toe_2, x: [190.14, 253.77], y: [-2.25, 14.50]}
-  - {name: toe_3, x: [182.18, 242.29], y: [-16.50, -2.25]}
-  - {name: toe_4, x: [167.19, 222.75], y: [-30.50, -16.50]}
-  - {name: toe_5, x: [157.93, 208.06], y: [-53.50, -30.50]}
+  - {name: toe_1, x: [189.79, 263.85], y: [8.41, 44.00]}
+  - {name: toe_2, x: [190.14, 253.77], y: [-10.79, 8.41]}
+  - {name: toe_3, x: [182.18, 242.29], y: [-26.91, -10.79]}
+  - {name: toe_4, x: [167.19, 222.75], y: [-42.07, -26.91]}
+  - {name: toe_5, x: [157.93, 208.06], y: [-53.50, -42.07]}
 
 # pivots for the stance subphases: rotate a toe about its MTP axis (right-hand rule; a
 # positive angle about a medially pointing axis lowers the toe tip) and the whole foot about

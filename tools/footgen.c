@@ -1165,7 +1165,7 @@ static void put_part(FILE *fp, int bone_id, vec3 at, double radius, double weigh
 
 #define SIDE_MARGIN 10.0 /* soft tissue beyond the bony outline (mm), see docs/foot_model.md */
 /* plantar soft tissue under the hallux and the lesser toes (mm), docs/mesher.md 3.4 */
-static const double TOE_PAD[5] = {6.5, 6.0, 6.0, 6.0, 6.0};
+static const double TOE_PAD[5] = {7.0, 6.5, 6.5, 6.5, 6.5};
 
 static int write_yaml(const char *dir, const mesh *m)
 {
@@ -1356,10 +1356,20 @@ static int write_yaml(const char *dir, const mesh *m)
       fprintf(fp, "  - {name: metatarsal_head_%d, x: [%.2f, %.2f], y: [%.2f, %.2f]}\n", k + 1,
               mt_des[k].H.x - 12.0, tip + 2.0, ymid[k + 1], ymid[k]);
     }
+    /* the toes deviate laterally: their boxes split halfway between neighbouring toe tips */
+    double ytip[5], ytoe[6] = {ymid[0], 0, 0, 0, 0, ymid[5]};
+    for (int k = 0; k < 5; k++) {
+      const mesh *t = &m[TOE1 + k];
+      int vmax = 0;
+      for (int v = 1; v < t->nv; v++)
+        if (t->v[v].x > t->v[vmax].x) vmax = v;
+      ytip[k] = t->v[vmax].y;
+    }
+    for (int k = 1; k < 5; k++) ytoe[k] = 0.5 * (ytip[k - 1] + ytip[k]);
     for (int k = 0; k < 5; k++) {
       double tip = mesh_max(&m[MT1 + k], 0);
       fprintf(fp, "  - {name: toe_%d, x: [%.2f, %.2f], y: [%.2f, %.2f]}\n", k + 1, tip + 2.0,
-              mesh_max(&m[TOE1 + k], 0) + 8.0, ymid[k + 1], ymid[k]);
+              mesh_max(&m[TOE1 + k], 0) + 8.0, ytoe[k + 1], ytoe[k]);
     }
   }
 
