@@ -17,8 +17,12 @@
  *    point of the whole mesh is a pad node on that arc (not on the flat sole) and the skin
  *    within 6 mm of it is smooth;
  *  - every toe has soft tissue of its layer's thickness under its plantar surface, measured from
- *    the mesh (bone node to the pad's skin), and still so with every toe turned 20 deg up about
- *    its MTP axis (the layer follows the toe, not a fill down to the ground).
+ *    the mesh (bone node to the pad's skin), and still so with the toes realigned by 20 deg
+ *    relative to the metatarsals: turned 20 deg up about their MTP axes in the neutral frame (as
+ *    the stance subphases realign them before meshing; all the checks above but the heel's), and
+ *    placed by ff_foot_build_opts' toes_flat with incline_deg = 20 about the forefoot pivot (the
+ *    toes then come 2 mm nearer the ground, so the mesher's ground is put 20 mm lower for this
+ *    one; toe layers only): the layer follows the toe, it is not a fill down to the ground.
  * FF_VERBOSE=1 prints the measured figures. Skipped (77) without meshes/foot.yaml.
  * ctest-label: verification */
 #include "footfe/foot.h"
@@ -32,6 +36,7 @@
 #include <sys/stat.h>
 
 #include "ff_test_util.h"
+#include "test_mesh_foot_input.h"
 
 static int fails = 0;
 #define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
@@ -45,64 +50,6 @@ static int fails = 0;
 #define SMOOTH_HEEL 35.0  /* deg, within 6 mm of the first contact at 15 deg heel down (measured 28) */
 #define STEEP_NZ (-0.5)   /* faces within 2 mm of the ground: normal at least 30 deg below the
                              horizontal (a rounded edge of radius R >= 9 mm has n_z < -0.78 there) */
-
-typedef struct {
-  ff_foot foot;
-  ff_surface *surf;
-  const char **names;
-  ff_fatpad_part *fat;
-  ff_mesh_input in;
-  ff_mesh_opts o;
-} setup;
-
-/* The default foot's bones and pad, as ff_foot_build maps them (toes optionally turned by deg
- * about their MTP axes, + lowers the tips). */
-static int load(const char *path, double toe_deg, setup *S, ff_ctx *ctx) {
-  memset(S, 0, sizeof(*S));
-  ff_foot_init(&S->foot);
-  if (ff_foot_read(path, &S->foot, ctx)) return 1;
-  ff_foot *f = &S->foot;
-  ff_foot_build_opts bo;
-  ff_foot_build_opts_default(&bo);
-  S->surf = calloc(f->nbone, sizeof(*S->surf));
-  S->names = calloc(f->nbone, sizeof(*S->names));
-  S->fat = calloc(f->fat.ncover, sizeof(*S->fat));
-  if (ff_foot_place_bones(f, &bo, S->surf, NULL, ctx)) return 1;
-  for (int k = 0; k < f->pos.nmtp && toe_deg != 0.0; k++) {
-    ff_surface *s = &S->surf[f->pos.mtp_toe[k]];
-    const double *c = f->pos.mtp[k].point, *a = f->pos.mtp[k].axis;
-    double th = toe_deg * M_PI / 180.0, co = cos(th), si = sin(th);
-    for (int v = 0; v < s->nvert; v++) { /* Rodrigues about the axis through c */
-      double p[3] = {s->x[3 * v] - c[0], s->x[3 * v + 1] - c[1], s->x[3 * v + 2] - c[2]}, axp[3], ad = 0.0;
-      ffm_cross(a, p, axp);
-      for (int d = 0; d < 3; d++) ad += a[d] * p[d];
-      for (int d = 0; d < 3; d++) s->x[3 * v + d] = c[d] + p[d] * co + axp[d] * si + a[d] * ad * (1.0 - co);
-    }
-  }
-  if (toe_deg != 0.0 && ff_surfaces_validate(f->nbone, S->surf, ctx)) return 1;
-  for (int b = 0; b < f->nbone; b++) S->names[b] = f->bone[b].name;
-  for (int k = 0; k < f->fat.ncover; k++) {
-    const ff_foot_cover *cv = &f->fat.cover[k];
-    S->fat[k] = (ff_fatpad_part){cv->bone, cv->aspect == FF_ASPECT_PLANTAR_HEAD ? 0.75 : 0.0, 1.0,
-                                 cv->aspect == FF_ASPECT_PLANTAR_LAYER ? FF_FATPAD_LAYER : FF_FATPAD_FILL,
-                                 cv->thickness, 0.0};
-  }
-  S->in = (ff_mesh_input){.nbone = f->nbone, .bone = S->surf, .bone_name = S->names, .nart = f->nart,
-                          .art = f->art, .nfat = f->fat.ncover, .fat = S->fat};
-  ff_mesh_opts_default(&S->o);
-  S->o.z_ground = f->fat.ground_z;
-  S->o.fatpad_margin = f->fat.side_margin;
-  if (f->fat.has_x_range) S->o.fatpad_xrange[0] = f->fat.x_range[0], S->o.fatpad_xrange[1] = f->fat.x_range[1];
-  return 0;
-}
-
-static void unload(setup *S) {
-  for (int b = 0; b < S->foot.nbone && S->surf; b++) ff_surface_free(&S->surf[b]);
-  free(S->surf);
-  free(S->names);
-  free(S->fat);
-  ff_foot_free(&S->foot);
-}
 
 /* ---- the pad's free skin: exterior faces of fat-pad elements ---- */
 
@@ -373,9 +320,10 @@ static int cmp_dbl(const void *a, const void *b) {
 }
 
 /* Under each LAYER part's bone: for its bone-surface nodes on the plantar side (below its long
- * axis by more than 0.6 of the spread) in the distal 70 % of its length, the distance to the
+ * axis by more than 0.6 of the spread) in the distal 60 % of its length (the proximal part joins
+ * the forefoot pad under the MTP joint, thicker by design), the distance to the
  * pad's skin; median and 10 / 90 percentiles within the tolerance of the stated thickness. */
-static void check_toes(const ff_hexmesh *m, const faces *F, const setup *S, const char *what) {
+static void check_toes(const ff_hexmesh *m, const faces *F, const tmf_setup *S, const char *what) {
   ff_surface sk;
   ff_surface_init(&sk);
   int *tri = malloc(6 * (size_t)F->n * sizeof(int));
@@ -429,14 +377,16 @@ static void check_toes(const ff_hexmesh *m, const faces *F, const setup *S, cons
       if (m->node_bone[n] != b || !(m->node_flags[n] & FF_NODE_BONE_SURFACE)) continue;
       double a = 0.0, z = 0.0, q[3];
       for (int k = 0; k < 3; k++) a += (m->x[3 * n + k] - c[k]) * e1[k], z += (m->x[3 * n + k] - c[k]) * e3[k];
-      if (z > -0.6 * s3 || a < amin + 0.3 * (amax - amin)) continue;
+      if (z > -0.6 * s3 || a < amin + 0.4 * (amax - amin)) continue;
       d[nd++] = sqrt(ffm_tritree_closest(&tt, m->x + 3 * n, 1e6, q));
     }
     qsort(d, nd, sizeof(double), cmp_dbl);
     double t = fp->thickness, med = nd ? d[nd / 2] : 0, p10 = nd ? d[nd / 10] : 0, p90 = nd ? d[(9 * nd) / 10] : 0;
-    /* the median within h/4 of t (nodes are projected onto the bone and the skin, the chords
-     * of 2 mm faces under a radius of ~10 mm sag by 0.05 mm); 80 % of the nodes within h/2 */
-    CHECK(nd >= 10 && fabs(med - t) < 0.25 * m->h && p10 > t - 0.5 * m->h && p90 < t + 0.5 * m->h,
+    /* the median within h/4 of t (bone nodes lie on the bone, skin nodes on the skin up to the
+     * guard's leftovers, stats.skin_max_off = 0.73 mm at h = 2); 80 % of the nodes within 0.6 h
+     * (those leftovers, the chords of 2 mm faces under radii of 5-10 mm, 0.05-0.1 mm, and the
+     * blur's rounding of the layer's edge, about 0.2 mm) */
+    CHECK(nd >= 10 && fabs(med - t) < 0.25 * m->h && p10 > t - 0.6 * m->h && p90 < t + 0.6 * m->h,
           "%s: %s: soft tissue under its plantar surface %.2f mm (10 %% %.2f, 90 %% %.2f, %d nodes), stated %.1f", what,
           S->names[b], med, p10, p90, nd, t);
     if (getenv("FF_VERBOSE"))
@@ -449,32 +399,33 @@ static void check_toes(const ff_hexmesh *m, const faces *F, const setup *S, cons
   ff_surface_free(&sk);
 }
 
-static int run(const char *path, double toe_deg, const char *what, ff_ctx *ctx) {
-  setup S;
+static int run(const char *path, double toe_deg, double incline_deg, const char *what, ff_ctx *ctx) {
+  tmf_setup S;
   ff_hexmesh m, bare;
   ff_hexmesh_init(&m), ff_hexmesh_init(&bare);
-  if (load(path, toe_deg, &S, ctx)) {
+  if (tmf_load(path, toe_deg, incline_deg, &S, ctx)) {
     fprintf(stderr, "%s: %s\n", what, ctx->err_msg);
-    unload(&S);
+    tmf_unload(&S);
     return 1;
   }
+  if (incline_deg != 0.0) S.o.z_ground -= 20.0;
   int rc = ff_hexmesh_build(&S.in, &S.o, &m, ctx);
   ff_mesh_input in0 = S.in;
   in0.nfat = 0;
-  if (!rc) rc = ff_hexmesh_build(&in0, &S.o, &bare, ctx);
+  if (!rc && incline_deg == 0.0) rc = ff_hexmesh_build(&in0, &S.o, &bare, ctx);
   if (rc) {
     fprintf(stderr, "%s: %s\n", what, ctx->err_msg);
-    unload(&S);
+    tmf_unload(&S);
     return 1;
   }
   faces F = pad_skin(&m);
-  check_quality(&m, &bare, what);
   check_toes(&m, &F, &S, what);
-  if (toe_deg == 0.0) {
+  if (incline_deg == 0.0) {
+    check_quality(&m, &bare, what);
     check_ground(&m, S.o.z_ground);
     check_smooth(&m, &F, S.o.z_ground);
-    check_heel(&m, &F, &S.foot, S.foot.fat.thickness_heel);
   }
+  if (toe_deg == 0.0 && incline_deg == 0.0) check_heel(&m, &F, &S.foot, S.foot.fat.thickness_heel);
   if (getenv("FF_VERBOSE"))
     printf("%s: %d hex8 (fat pad %d), min SJ %.3f; skin nodes %d moved (%d part way), %d left, largest offset %.2f mm; "
            "%.2f s (fat pad %.2f, smoothing %.2f)\n", what, m.nhex, m.stats.nhex_tissue[FF_TISSUE_FAT_PAD],
@@ -483,7 +434,7 @@ static int run(const char *path, double toe_deg, const char *what, ff_ctx *ctx) 
   faces_free(&F);
   ff_hexmesh_free(&m);
   ff_hexmesh_free(&bare);
-  unload(&S);
+  tmf_unload(&S);
   return 0;
 }
 
@@ -499,7 +450,8 @@ int main(void) {
   }
   ff_ctx ctx;
   ff_ctx_init(&ctx);
-  if (run(path, 0.0, "neutral", &ctx)) return 1;
-  if (run(path, -20.0, "toes 20 deg up", &ctx)) return 1;
+  if (run(path, 0.0, 0.0, "neutral", &ctx)) return 1;
+  if (run(path, -20.0, 0.0, "toes turned 20 deg up", &ctx)) return 1;
+  if (run(path, 0.0, 20.0, "toes_flat, incline 20 deg", &ctx)) return 1;
   return fails ? 1 : 0;
 }

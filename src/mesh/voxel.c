@@ -621,7 +621,11 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
       if (b == 0 || bb[3 + d] > hi[d]) hi[d] = bb[3 + d];
     }
   }
-  double pad = o.fatpad_margin + 2.0 * o.h;
+  /* room for the pad's side walls and for the toe layers with their rounded edges */
+  double reach = o.fatpad_margin;
+  for (int f = 0; f < in->nfat; f++)
+    if (in->fat[f].kind == FF_FATPAD_LAYER) reach = fmax(reach, in->fat[f].thickness + 2.0 * o.h);
+  double pad = reach + 2.0 * o.h;
   g.h = o.h;
   g.par_min = o.parallel_min;
   for (int d = 0; d < 2; d++) {
