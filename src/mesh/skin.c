@@ -178,7 +178,9 @@ static int fill_core(const ffm_grid *g, const int *kmin, const int *top, const d
   for (size_t c = 0; c < nc; c++) site[c] = !(d2[c] <= cr * cr + tol); /* outside the dilation */
   FF_TRY(plan_edt(g, site, d2, ctx));
   for (size_t c = 0; c < nc; c++) {
-    int closed = d2[c] > cr * cr + tol;
+    /* a new column must lie more than cr + h from outside the dilation: on the lattice the
+     * erosion of the dilation would otherwise grow convex outlines by up to a voxel or two */
+    int closed = top[c] != INT_MAX || d2[c] > (cr + g->h) * (cr + g->h) + tol;
     ctopc[c] = !closed ? INT_MAX : top[c] != INT_MAX ? top[c] : top_within(g, top, kmin, (int)c, cr);
     site[c] = ctopc[c] == INT_MAX;
   }
