@@ -80,14 +80,46 @@ static int box_edt(const ffm_grid *g, const vbox *b, const unsigned char *site, 
 
 /* ---- FILL parts ---- */
 
-/* 2-D squared distances (mm^2) from each column to the nearest column with site[c] != 0. */
-static int plan_edt(const ffm_grid *g, const unsigned char *site, double *d2, ff_ctx *ctx) {
-  int n[3] = {g->n[0], g->n[1], 1};
-  size_t nc = (size_t)n[0] * n[1];
+/* 2-D squared distances (mm^2) from each column of an nx x ny lattice of spacing h to the
+ * nearest column with site[c] != 0. */
+static int plan_edt2(int nx, int ny, double h, size_t par_min, const unsigned char *site, double *d2, ff_ctx *ctx) {
+  int n[3] = {nx, ny, 1};
+  size_t nc = (size_t)nx * ny;
   for (size_t c = 0; c < nc; c++) d2[c] = site[c] ? 0.0 : FFM_EDT_INF;
-  int err = ffm_edt_3d(d2, n, g->par_min, ctx);
+  int err = ffm_edt_3d(d2, n, par_min, ctx);
   if (!err)
-    for (size_t c = 0; c < nc; c++) d2[c] *= g->h * g->h;
+    for (size_t c = 0; c < nc; c++) d2[c] *= h * h;
+  return err;
+}
+
+static int plan_edt(const ffm_grid *g, const unsigned char *site, double *d2, ff_ctx *ctx) {
+  return plan_edt2(g->n[0], g->n[1], g->h, g->par_min, site, d2, ctx);
+}
+
+/* closed[c] = 1 for the grid columns in the closing of the columns with top[c] != INT_MAX by cr
+ * (dilation then erosion, on a lattice padded by cr so that the grid's edge does not stop the
+ * dilation and leave the erosion nothing to erode from). A column not in the set must lie more
+ * than cr + h from outside the dilation: on the lattice the erosion of the dilation would
+ * otherwise grow convex outlines by a voxel or two. */
+static int plan_closing(const ffm_grid *g, const int *top, double cr, unsigned char *closed, ff_ctx *ctx) {
+  int err = FF_OK;
+  int P = (int)ceil(cr / g->h) + 2, nx = g->n[0], ny = g->n[1], ex = nx + 2 * P, ey = ny + 2 * P;
+  size_t ne = (size_t)ex * ey;
+  unsigned char *site = NULL;
+  double *d2 = NULL, tol = 1e-9 * g->h * g->h;
+  FF_CALLOC(ctx, site, ne);
+  FF_CALLOC(ctx, d2, ne);
+  for (int j = 0; j < ny; j++)
+    for (int i = 0; i < nx; i++) site[(size_t)(j + P) * ex + i + P] = top[j * nx + i] != INT_MAX;
+  FF_TRY(plan_edt2(ex, ey, g->h, g->par_min, site, d2, ctx));
+  for (size_t c = 0; c < ne; c++) site[c] = !(d2[c] <= cr * cr + tol); /* outside the dilation */
+  FF_TRY(plan_edt2(ex, ey, g->h, g->par_min, site, d2, ctx));
+  for (int j = 0; j < ny; j++)
+    for (int i = 0; i < nx; i++)
+      closed[j * nx + i] = top[j * nx + i] != INT_MAX || d2[(size_t)(j + P) * ex + i + P] > (cr + g->h) * (cr + g->h) + tol;
+cleanup:
+  free(site);
+  free(d2);
   return err;
 }
 
@@ -156,8 +188,8 @@ cleanup:
   return err;
 }
 
-/* The core of the FILL pad: the union of the footprints closed by the margin m (dilated, then
- * eroded by m: gaps narrower than 2m are bridged, as the lateral column under the cuboid, and
+/* The core of the FILL pad: the union of the footprints closed by cr (= 2m; dilated, then eroded
+ * by cr: gaps narrower than about 2 cr are bridged, as the lateral column under the cuboid, and
  * concave corners rounded), then shrunk by R - m (or grown by m - R). ctop[c] = top (exclusive)
  * of core column c, -1 outside. A new column ends at the lowest top of the columns within
  * reach, and never above its own lowest solid voxel. */
@@ -172,16 +204,9 @@ static int fill_core(const ffm_grid *g, const int *kmin, const int *top, const d
   FF_CALLOC(ctx, d2, nc);
   FF_CALLOC(ctx, sd, nc);
   FF_CALLOC(ctx, ctopc, nc);
-  double tol = 1e-9 * g->h * g->h;
-  for (size_t c = 0; c < nc; c++) site[c] = top[c] != INT_MAX;
-  FF_TRY(plan_edt(g, site, d2, ctx));
-  for (size_t c = 0; c < nc; c++) site[c] = !(d2[c] <= cr * cr + tol); /* outside the dilation */
-  FF_TRY(plan_edt(g, site, d2, ctx));
+  FF_TRY(plan_closing(g, top, cr, site, ctx));
   for (size_t c = 0; c < nc; c++) {
-    /* a new column must lie more than cr + h from outside the dilation: on the lattice the
-     * erosion of the dilation would otherwise grow convex outlines by up to a voxel or two */
-    int closed = top[c] != INT_MAX || d2[c] > (cr + g->h) * (cr + g->h) + tol;
-    ctopc[c] = !closed ? INT_MAX : top[c] != INT_MAX ? top[c] : top_within(g, top, kmin, (int)c, cr);
+    ctopc[c] = !site[c] ? INT_MAX : top[c] != INT_MAX ? top[c] : top_within(g, top, kmin, (int)c, cr);
     site[c] = ctopc[c] == INT_MAX;
   }
   /* signed depth in the closed footprint (> 0 inside) */
