@@ -140,7 +140,8 @@ static int top_within(const ffm_grid *g, const int *from, const int *kmin, int c
  * union of the footprints (the columns, centre x in the part's and the pad's x range, holding a
  * voxel of the part's bone), else INT_MAX; R[c] = the rounding radius there, the parts' radii
  * averaged with weights exp(-(d/m)^2), d the distance to each footprint, so that it changes
- * smoothly from the heel (17 mm in the default foot) to the forefoot (9.5 mm). */
+ * smoothly from the heel (17 mm in the default foot) to the forefoot (9.5 mm). A part's radius
+ * is at most m + 0.8 times its footprint's inscribed radius. */
 static int fill_footprints(const ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, double zg,
                            const int *kmin, int *top, double *R, double *Rmax, ff_ctx *ctx) {
   int err = FF_OK;
@@ -172,6 +173,15 @@ static int fill_footprints(const ffm_grid *g, const ff_mesh_input *in, const ff_
         site[c] = 1, top[c] = kmin[c], any = 1;
       }
     if (!any) continue; /* no voxel of the bone in its range: no pad from this part */
+    /* R - m shrinks the footprint: keep at least its inner fifth flat (a narrow part, e.g. a
+     * metatarsal high above the ground with a small margin, would otherwise vanish) */
+    for (size_t c = 0; c < nc; c++) site[c] = !site[c];
+    FF_TRY(plan_edt(g, site, d2, ctx));
+    double depth2 = 0.0;
+    for (size_t c = 0; c < nc; c++)
+      if (!site[c] && d2[c] > depth2) depth2 = d2[c];
+    Rk = fmin(Rk, o->fatpad_margin + 0.8 * sqrt(depth2));
+    for (size_t c = 0; c < nc; c++) site[c] = !site[c];
     FF_TRY(plan_edt(g, site, d2, ctx));
     for (size_t c = 0; c < nc; c++) {
       double w = exp(-d2[c] / (sig * sig));
