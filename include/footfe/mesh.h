@@ -162,7 +162,8 @@ typedef struct ff_fatpad_part {
   double thickness;  /* LAYER: thickness of the layer under the bone's plantar surface (mm, > 0) */
   double radius;     /* FILL: radius (mm) of the skin's rounded edge where it leaves the ground;
                         <= 0: the part's own pad thickness (its lowest point above the ground, at
-                        least h), e.g. 17 mm under the calcaneus */
+                        least h), e.g. 17 mm under the calcaneus; at most fatpad_margin + 0.8 x
+                        the inscribed radius of the part's footprint (docs/mesher.md 3.4) */
 } ff_fatpad_part;
 
 typedef struct ff_mesh_input {
