@@ -4,6 +4,7 @@
 #define FOOTFE_RESULT_H
 
 #include "footfe/model.h"
+#include "footfe/tensor.h" /* ff_stress_invariants, declared there since the element kernels use it too */
 
 #ifdef __cplusplus
 extern "C" {
@@ -39,9 +40,6 @@ typedef struct ff_result {
 
 int ff_result_alloc(ff_result *r, const ff_model *m, ff_ctx *ctx);
 void ff_result_free(ff_result *r);
-
-/* Von Mises stress and principal values (descending) of a symmetric stress s11 s22 s33 s12 s23 s13. */
-void ff_stress_invariants(const double s[6], double *von_mises, double principal[3]);
 
 #ifdef __cplusplus
 }

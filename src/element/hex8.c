@@ -10,12 +10,10 @@
  *           + (kappa / V) g_ai g_bk.
  * A law that is not split (or FF_HEX_FULL) is integrated pointwise with its total P and A. */
 #include "footfe/element.h"
-#include "footfe/result.h"
+#include "footfe/tensor.h"
 
 #include <math.h>
 #include <string.h>
-
-static const double gauss_abscissa = 0.57735026918962576451; /* 1/sqrt(3) */
 
 void ff_hex8_shape(const double xi[3], double N[8], double dN[24]) {
   static const double s[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
@@ -52,35 +50,34 @@ static double inv_transpose3(const double M[9], double Mit[9]) {
 
 /* Shape-function gradients G[8][3] with respect to X and weights at the 8 Gauss points.
  * Returns 0, or -1 if the reference element is inverted or degenerate. The reference-cube
- * derivatives are the same for every element, so they are computed once. */
+ * derivatives are the same for every element: a table fixed at compile time (constant, so
+ * threads share it without synchronisation), written with ff_hex8_shape's formula in its order
+ * of operations so that its entries are the same doubles ff_hex8_shape computes. */
 typedef struct {
   double dN[8][24];
 } hex8_ref;
 
-static const hex8_ref *hex8_reference(void) {
-  static hex8_ref ref;
-  static int ready = 0; /* idempotent initialisation of constants: a race writes the same values */
-  if (!ready) {
-    hex8_ref tmp;
-    for (int g = 0; g < 8; g++) {
-      double xi[3] = {(g & 1) ? gauss_abscissa : -gauss_abscissa, (g & 2) ? gauss_abscissa : -gauss_abscissa,
-                      (g & 4) ? gauss_abscissa : -gauss_abscissa};
-      double N[8];
-      ff_hex8_shape(xi, N, tmp.dN[g]);
-    }
-#pragma omp critical(ff_hex8_reference)
-    {
-      if (!ready) {
-        ref = tmp;
-        ready = 1;
-      }
-    }
-  }
-  return &ref;
-}
+/* Corner signs of node a (ff_hex8_shape's table s[a]) and coordinate k of Gauss point g (bit k of
+ * g: +1/sqrt(3) if set). */
+#define HEX8_S0(a) ((((a) + 1) >> 1 & 1) ? 1.0 : -1.0)
+#define HEX8_S1(a) (((a)&2) ? 1.0 : -1.0)
+#define HEX8_S2(a) (((a)&4) ? 1.0 : -1.0)
+#define HEX8_GAUSS 0.57735026918962576451 /* 1/sqrt(3): the 2-point Gauss abscissa */
+#define HEX8_XI(g, k) (((g) >> (k)&1) ? HEX8_GAUSS : -HEX8_GAUSS)
+#define HEX8_P(s, g, k) (1 + (s) * HEX8_XI(g, k))
+#define HEX8_DN(g, a)                                                     \
+  0.125 * HEX8_S0(a) * HEX8_P(HEX8_S1(a), g, 1) * HEX8_P(HEX8_S2(a), g, 2), \
+  0.125 * HEX8_P(HEX8_S0(a), g, 0) * HEX8_S1(a) * HEX8_P(HEX8_S2(a), g, 2), \
+  0.125 * HEX8_P(HEX8_S0(a), g, 0) * HEX8_P(HEX8_S1(a), g, 1) * HEX8_S2(a)
+#define HEX8_POINT(g)                                                                                  \
+  {HEX8_DN(g, 0), HEX8_DN(g, 1), HEX8_DN(g, 2), HEX8_DN(g, 3), HEX8_DN(g, 4), HEX8_DN(g, 5), HEX8_DN(g, 6), \
+   HEX8_DN(g, 7)}
+
+static const hex8_ref hex8_ref_table = {{HEX8_POINT(0), HEX8_POINT(1), HEX8_POINT(2), HEX8_POINT(3), HEX8_POINT(4),
+                                         HEX8_POINT(5), HEX8_POINT(6), HEX8_POINT(7)}};
 
 static int hex8_gradients(const double X[24], double G[8][24], double w[8]) {
-  const hex8_ref *ref = hex8_reference();
+  const hex8_ref *ref = &hex8_ref_table;
   for (int g = 0; g < 8; g++) {
     const double *dN = ref->dN[g];
     double J0[9] = {0}; /* J0[3A+j] = dX_A/dxi_j */

@@ -5,7 +5,7 @@
  * (1e-9 apart) and widely scaled spectra. Also: uniaxial (vm = |s|), pure shear (vm = sqrt(3) tau,
  * principal tau, 0, -tau), hydrostatic (vm = 0), the zero tensor, invariance of vm under rotation.
  * ctest-label: unit */
-#include "footfe/result.h"
+#include "footfe/tensor.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -14,7 +14,7 @@
 static int failures = 0;
 
 static void check(int ok, const char *what, int i, double got, double want) {
-  if (!ok && failures++ < 10) fprintf(stderr, "test_post_stress_invariants: %s (case %d): got %.17g, expected %.17g\n", what, i, got, want);
+  if (!ok && failures++ < 10) fprintf(stderr, "test_core_stress_invariants: %s (case %d): got %.17g, expected %.17g\n", what, i, got, want);
 }
 
 /* A deterministic uniform [0,1) generator (xorshift64*) so failures reproduce. */
@@ -141,7 +141,7 @@ int main(void) {
     check(fabs(vm - sqrt(3.0)) <= 1e-15 * 2, "vm with principal NULL", 0, vm, sqrt(3.0));
   }
   if (failures) {
-    fprintf(stderr, "test_post_stress_invariants: %d failures\n", failures);
+    fprintf(stderr, "test_core_stress_invariants: %d failures\n", failures);
     return 1;
   }
   return 0;

@@ -1,5 +1,5 @@
-/* Stress invariants of a symmetric 3x3 tensor (see footfe/result.h): von Mises stress and the
- * principal values.
+/* Stress invariants of a symmetric 3x3 tensor (see footfe/tensor.h): von Mises stress and the
+ * principal values. In core, below the element kernels that use it.
  *
  * Principal values come from the cyclic Jacobi method rather than the closed-form trigonometric
  * solution of the characteristic cubic: the closed form loses about half the digits when two
@@ -7,7 +7,7 @@
  * unbounded), which is common here (uniaxial and equibiaxial states), whereas Jacobi is accurate
  * to a few ulps of the tensor norm for any spectrum (Golub & Van Loan, Matrix Computations,
  * 4th ed., sec. 8.5, Algorithms 8.5.1-8.5.3) and converges quadratically, in 3-5 sweeps for 3x3. */
-#include "footfe/result.h"
+#include "footfe/tensor.h"
 
 #include <float.h>
 #include <math.h>
