@@ -41,6 +41,11 @@ set(FF_ASSIMP_SONAME ${CMAKE_MATCH_1})
 message(STATUS "assimp: ${ASSIMP_LIBRARY_FILE}, loaded at run time as ${FF_ASSIMP_SONAME}")
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+# UMFPACK (sparse LU, the second linear-solver backend) and AMD, which it calls; from the same
+# SuiteSparse as CHOLMOD (Debian's libsuitesparse-dev).
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(AMD_LIBRARY amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 
 # The library: every .c under src/ except the command-line front end.
@@ -49,12 +54,14 @@ list(FILTER FF_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
 add_library(footfe_lib STATIC ${FF_LIB_SOURCES})
 set_target_properties(footfe_lib PROPERTIES OUTPUT_NAME footfe)
 target_include_directories(footfe_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                      PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR} ${ASSIMP_INCLUDE_DIRS})
+                                      PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR} ${UMFPACK_INCLUDE_DIR}
+                                              ${ASSIMP_INCLUDE_DIRS})
 target_compile_definitions(footfe_lib PUBLIC FF_VERSION="${PROJECT_VERSION}"
                                        PRIVATE FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                FF_ASSIMP_SONAME="${FF_ASSIMP_SONAME}")
 target_link_libraries(footfe_lib PUBLIC OpenMP::OpenMP_C PkgConfig::YAML
-                      PkgConfig::CJSON ZLIB::ZLIB PNG::PNG ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY}
+                      PkgConfig::CJSON ZLIB::ZLIB PNG::PNG ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${AMD_LIBRARY}
+                      ${SUITESPARSECONFIG_LIBRARY}
                       ${CMAKE_DL_LIBS} m)
 
 file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)

@@ -19,7 +19,8 @@ foreach(src ${FF_TEST_SOURCES})
     separate_arguments(args UNIX_COMMAND "${args}")
   endif()
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
+                             ${CHOLMOD_INCLUDE_DIR})
   target_compile_definitions(${name} PRIVATE FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              FF_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_link_libraries(${name} PRIVATE footfe_lib)

@@ -1,15 +1,10 @@
 /* footfe command-line front end: argument parsing, logging to the terminal, and the
  * subcommands. Exit codes: 0 converged / done, 1 bad input, 2 did not converge, 3 internal error. */
-#include <malloc.h>
-#include <stdint.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
-#include <unistd.h>
 
 #include "cli/cli.h"
-#include "solver/linsol.h"
+#include "footfe/runtime.h"
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -24,6 +19,7 @@ static void usage(FILE *f) {
           "      updates of a factorised tangent (bfgs, the default) or a fresh tangent every iteration\n"
           "      (newton). An increment converges when ||R|| <= R * max(||f_ext||, ||reactions||) + 1e-9 N\n"
           "      (R default 1e-4) and |du . R| <= E * (the first iteration's) (E default 1e-6).\n"
+
           "  footfe mesh MODEL.yaml -o DIR [--h H] [--threads N] [--stand N] [--tissues FILE]\n"
           "              [--incline DEG [--pivot heel|ankle|forefoot] [--toes-flat]]\n"
           "              [--tolerate-self-crossing] [--quiet]\n"
@@ -36,27 +32,13 @@ static void usage(FILE *f) {
           FF_VERSION);
 }
 
-/* The heap on transparent huge pages: glibc is asked to grow its heap 64 MiB at a time and keep
- * what it has (instead of giving pages back and faulting them in again), and the first 64 MiB are
- * advised as huge. Blocks of 1 MiB and up are placed on huge pages anyway (ff_malloc in
- * footfe/core.h); this covers the many small ones of CHOLMOD's analysis and METIS (measured on the
- * 1k cantilever of ffbench: 2460 -> about 1300 page faults, best of 10 runs 0.099 -> 0.080 s). */
-static void heap_on_huge_pages(void) {
-  const uintptr_t huge = (uintptr_t)2 << 20;
-  mallopt(M_TOP_PAD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  char *probe = malloc(120 << 10); /* more than the initial heap has left: the heap grows by 64 MiB */
-  char *end = sbrk(0);
-  if (probe && end != (char *)-1 && end > probe) {
-    uintptr_t a = ((uintptr_t)probe + huge - 1) & ~(huge - 1), b = (uintptr_t)end & ~(huge - 1);
-    if (b > a) (void)madvise((void *)a, b - a, MADV_HUGEPAGE);
-  }
-  free(probe);
-}
-
 int main(int argc, char **argv) {
-  heap_on_huge_pages();
-  ff_linsol_park_blas(); /* OpenBLAS started its worker pool when it loaded (see linsol.h) */
+  /* The program owns its process: the heap on huge pages, SuiteSparse's allocators footfe's,
+   * OpenBLAS's threads and CHOLMOD's OpenMP regions as measured fastest (footfe/runtime.h). First
+   * thing, before the heap has grown. */
+  ff_runtime_opts rt;
+  ff_runtime_opts_default(&rt);
+  ff_runtime_tune(&rt, NULL);
   if (argc < 2) {
     usage(stderr);
     return FF_EXIT_INPUT;
