@@ -69,12 +69,13 @@ add_executable(footfe ${FF_CLI_SOURCES})
 target_include_directories(footfe PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(footfe PRIVATE footfe_lib)
 
-# Tools (generators, benchmarks): each tools/*.c and bench/*.c is one program.
+# Tools (generators, benchmarks): each tools/*.c and bench/*.c is one program. They see the public
+# headers only (include/footfe, plus CHOLMOD's for ffbench's bare-CHOLMOD baseline), not src/.
 file(GLOB FF_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.c ${PROJECT_SOURCE_DIR}/bench/*.c)
 foreach(src ${FF_TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
+  target_include_directories(${name} PRIVATE ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(${name} PRIVATE footfe_lib)
 endforeach()
 

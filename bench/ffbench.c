@@ -33,8 +33,9 @@
 #include <cjson/cJSON.h>
 
 #include "../bench/box_deck.h"
-#include "assembly/assembly.h"
+#include "footfe/diag.h"
 #include "footfe/footfe.h"
+#include "footfe/runtime.h"
 
 typedef struct run_stat {
   double wall;     /* s */
@@ -110,29 +111,28 @@ static int json_int(const char *path, const char *key, double *out) {
  * first factorisation's time (which pays for the factor's memory, as a single solve does), the
  * best of the three, and the flop count. */
 static int bare_cholmod(const char *deck, double *t_best, double *flops, double *t_first) {
+  int rc = -1;
   ff_ctx ctx;
   ff_ctx_init(&ctx);
   ff_model m;
   ff_model_init(&m);
-  if (ff_inp_read(deck, &m, &ctx) != FF_OK) return -1;
-  ff_system S;
-  if (ff_system_create(&m, &S, &ctx) != FF_OK) return -1;
-  int n = S.n;
-  double *u = calloc((size_t)n, sizeof(double)), *f = calloc((size_t)n, sizeof(double));
-  unsigned char *fixed = calloc((size_t)n, 1);
+  ff_diag_assembler as = NULL;
+  ff_csc K = {0};
+  unsigned char *fixed = NULL;
+  if (ff_inp_read(deck, &m, &ctx) != FF_OK || ff_diag_assembler_create(&m, &as, &ctx) != FF_OK) goto done;
+  fixed = calloc(3 * (size_t)m.nnode, 1);
+  if (!fixed) goto done;
   for (int q = 0; q < m.step[0].nbc; q++) fixed[3 * m.step[0].bc[q].node + m.step[0].bc[q].dof] = 1;
-  ff_assembly_args a = {.u = u, .nlgeom = 1, .want_K = 1, .fixed = fixed, .diag_fixed = 1.0, .fint = f};
-  double e;
-  int bad;
-  if (ff_system_assemble(&S, &m, &a, &e, &bad) != FF_OK) return -1;
+  ff_diag_state st = {.u = NULL, .nlgeom = 1, .fixed = fixed, .diag_fixed = 1.0};
+  if (ff_diag_assemble(as, &st, &K, NULL, NULL, &ctx) != FF_OK) goto done;
   cholmod_common cm;
   cholmod_start(&cm);
   cholmod_sparse A = {0};
-  A.nrow = A.ncol = (size_t)n;
-  A.nzmax = (size_t)S.colptr[n];
-  A.p = S.colptr;
-  A.i = S.rowind;
-  A.x = S.val;
+  A.nrow = A.ncol = (size_t)K.n;
+  A.nzmax = (size_t)K.colptr[K.n];
+  A.p = K.colptr;
+  A.i = K.rowind;
+  A.x = K.val;
   A.stype = 1;
   A.itype = CHOLMOD_INT;
   A.xtype = CHOLMOD_REAL;
@@ -142,21 +142,22 @@ static int bare_cholmod(const char *deck, double *t_best, double *flops, double 
   cholmod_factor *L = cholmod_analyze(&A, &cm);
   *flops = cm.fl;
   *t_best = 1e30;
-  for (int k = 0; k < 3; k++) {
+  for (int k = 0; L && k < 3; k++) {
     double t0 = ff_wtime();
     cholmod_factorize(&A, L, &cm);
     double t = ff_wtime() - t0;
     if (k == 0) *t_first = t;
     if (t < *t_best) *t_best = t;
   }
+  rc = L ? 0 : -1;
   cholmod_free_factor(&L, &cm);
   cholmod_finish(&cm);
-  ff_system_destroy(&S);
+done:
+  ff_csc_free(&K);
+  ff_diag_assembler_destroy(&as);
   ff_model_free(&m);
-  free(u);
-  free(f);
   free(fixed);
-  return 0;
+  return rc;
 }
 
 typedef struct bcase {
@@ -165,6 +166,12 @@ typedef struct bcase {
 } bcase;
 
 int main(int argc, char **argv) {
+  /* This process only times bare CHOLMOD beside footfe's runs, which are child processes tuned by
+   * footfe itself: of footfe's process tuning it takes only the parking of OpenBLAS's pool (which
+   * would otherwise spin on a core the child wants), so that the bare baseline keeps CHOLMOD's
+   * defaults, its allocators and its OpenMP regions included. */
+  ff_runtime_opts rt = {.blas_park = 1};
+  ff_runtime_tune(&rt, NULL);
   const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL, *method = NULL;
   int quick = 0, all = 0, repeat = 0; /* 0: by case, see --repeat */
   for (int i = 1; i < argc; i++) {

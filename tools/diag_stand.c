@@ -20,11 +20,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "assembly/assembly.h"
+#include "footfe/diag.h"
 #include "footfe/footfe.h"
 #include "footfe/io.h"
+#include "footfe/runtime.h"
 #include "footfe/solver.h"
-#include "solver/linsol.h"
 
 typedef struct diag {
   int nmodes;
@@ -34,9 +34,9 @@ typedef struct diag {
   int nbone;
   char **bone_name;
   int *node_bone; /* -1: not on a bone hex */
-  ff_system S;
-  int have_S;
-  ff_linsol ls;
+  ff_diag_assembler as;
+  ff_csc K;          /* the tangent at the state analysed (values shifted while looking for a shift) */
+  ff_diag_linsol ls;
   unsigned char *fixed;
   int last_step;
 } diag;
@@ -50,17 +50,6 @@ static void progress(void *data, const ff_progress *p) {
   (void)data;
   fprintf(stderr, "  inc %3d load %.4f iter %2d residual %.3e ls %.2f %.1f s\n", p->increment, p->load_factor,
           p->iteration, p->residual, p->line_search, p->elapsed);
-}
-
-/* y = K x for the symmetric matrix stored as its upper triangle. */
-static void symv(const ff_system *S, const double *x, double *y) {
-  memset(y, 0, sizeof(double) * (size_t)S->n);
-  for (int j = 0; j < S->n; j++)
-    for (int p = S->colptr[j]; p < S->colptr[j + 1]; p++) {
-      int i = S->rowind[p];
-      y[i] += S->val[p] * x[j];
-      if (i != j) y[j] += S->val[p] * x[i];
-    }
 }
 
 /* Cyclic Jacobi for a symmetric p x p matrix a (destroyed); eigenvalues in w, vectors in columns of v. */
@@ -171,11 +160,7 @@ static int analyse(void *data, const ff_model *m, const ff_result *r, int last_o
   int err = FF_OK, n = 3 * m->nnode;
   double *fint = NULL, *dk = NULL, *val0 = NULL, *X = NULL, *Y = NULL, *Z = NULL, *ar = NULL, *mr = NULL, *q = NULL,
          *lam = NULL, *tmp = NULL;
-  if (!D->have_S) {
-    FF_TRY(ff_system_create(m, &D->S, &ctx));
-    D->have_S = 1;
-    FF_TRY(ff_linsol_create(n, D->S.colptr, D->S.rowind, &D->ls, &ctx));
-  }
+  if (!D->as) FF_TRY(ff_diag_assembler_create(m, &D->as, &ctx));
   if (D->last_step != r->step) {
     memset(D->fixed, 0, (size_t)n);
     const ff_step *s = &m->step[r->step];
@@ -183,33 +168,31 @@ static int analyse(void *data, const ff_model *m, const ff_result *r, int last_o
     D->last_step = r->step;
   }
   FF_CALLOC(&ctx, fint, n);
-  ff_assembly_args a = {.u = r->u, .nlgeom = m->step[r->step].nlgeom, .want_K = 1, .fixed = D->fixed,
-                        .diag_fixed = 0, .fint = fint, .nthreads = D->nthreads};
-  double energy;
-  int bad;
-  FF_TRY(ff_system_assemble(&D->S, m, &a, &energy, &bad));
-  ff_linsol_status st;
-  double beta;
-  FF_TRY(ff_linsol_factor(D->ls, D->S.val, 0, &st, &bad, &beta, &ctx));
-  int neg = st == FF_LINSOL_INDEFINITE ? ff_linsol_get_stats(D->ls)->neg_pivots : 0;
+  ff_diag_state a = {.u = r->u, .nlgeom = m->step[r->step].nlgeom, .fixed = D->fixed, .diag_fixed = 0,
+                     .nthreads = D->nthreads};
+  FF_TRY(ff_diag_assemble(D->as, &a, &D->K, fint, NULL, &ctx));
+  if (!D->ls) FF_TRY(ff_diag_linsol_create("cholmod", &D->K, &D->ls, &ctx));
+  ff_diag_factor_info fi;
+  FF_TRY(ff_diag_linsol_factor(D->ls, D->K.val, 0, &fi, &ctx));
+  int st = fi.status, neg = st == FF_DIAG_FACTOR_INDEFINITE ? fi.neg_pivots : 0;
   double lf = r->time / (m->step[r->step].period > 0 ? m->step[r->step].period : 1);
   printf("increment %d load factor %.4f: %s, %d negative pivots\n", r->increment, lf,
-         st == FF_LINSOL_OK ? "positive definite" : st == FF_LINSOL_SINGULAR ? "singular" : "indefinite", neg);
+         st == FF_DIAG_FACTOR_OK ? "positive definite" : st == FF_DIAG_FACTOR_SINGULAR ? "singular" : "indefinite", neg);
   fflush(stdout);
   if (D->nmodes <= 0 || lf < D->from) goto cleanup;
 
   /* Shifted subspace iteration on K phi = lambda D phi. */
-  long nnz = D->S.colptr[n];
+  long nnz = D->K.colptr[n];
   FF_CALLOC(&ctx, val0, nnz);
-  memcpy(val0, D->S.val, sizeof(double) * (size_t)nnz);
+  memcpy(val0, D->K.val, sizeof(double) * (size_t)nnz);
   FF_CALLOC(&ctx, dk, n);
-  for (int j = 0; j < n; j++) dk[j] = D->fixed[j] ? 0 : val0[D->S.colptr[j + 1] - 1];
+  for (int j = 0; j < n; j++) dk[j] = D->fixed[j] ? 0 : val0[D->K.colptr[j + 1] - 1];
   double sigma = 0;
-  if (st != FF_LINSOL_OK) {
+  if (st != FF_DIAG_FACTOR_OK) {
     for (sigma = -1e-7;; sigma *= 3) {
-      for (int j = 0; j < n; j++) D->S.val[D->S.colptr[j + 1] - 1] = val0[D->S.colptr[j + 1] - 1] - sigma * dk[j];
-      FF_TRY(ff_linsol_factor(D->ls, D->S.val, 0, &st, &bad, &beta, &ctx));
-      if (st == FF_LINSOL_OK) break;
+      for (int j = 0; j < n; j++) D->K.val[D->K.colptr[j + 1] - 1] = val0[D->K.colptr[j + 1] - 1] - sigma * dk[j];
+      FF_TRY(ff_diag_linsol_factor(D->ls, D->K.val, 0, &fi, &ctx));
+      if ((st = fi.status) == FF_DIAG_FACTOR_OK) break;
       if (sigma < -10) {
         printf("  no positive-definite shift found\n");
         goto cleanup;
@@ -238,15 +221,15 @@ static int analyse(void *data, const ff_model *m, const ff_result *r, int last_o
     /* Y = A^-1 D X */
     for (int c = 0; c < p; c++) {
       for (int j = 0; j < n; j++) Z[j] = dk[j] * X[(size_t)c * n + j];
-      FF_TRY(ff_linsol_solve(D->ls, Z, Y + (size_t)c * n, &ctx));
+      FF_TRY(ff_diag_linsol_solve(D->ls, Z, Y + (size_t)c * n, &ctx));
       for (int j = 0; j < n; j++)
         if (D->fixed[j]) Y[(size_t)c * n + j] = 0;
     }
     /* Reduced matrices with K itself (val0): kr = Y' K Y, mr = Y' D Y. */
-    double *sv = D->S.val;
-    D->S.val = val0;
+    double *sv = D->K.val;
+    D->K.val = val0;
     for (int c = 0; c < p; c++) {
-      symv(&D->S, Y + (size_t)c * n, Z);
+      ff_csc_mult(&D->K, Y + (size_t)c * n, Z);
       for (int d = 0; d < p; d++) {
         double s1 = 0, s2 = 0;
         for (int j = 0; j < n; j++) {
@@ -257,7 +240,7 @@ static int analyse(void *data, const ff_model *m, const ff_result *r, int last_o
         ar[d * p + c] = s1, mr[d * p + c] = s2;
       }
     }
-    D->S.val = sv;
+    D->K.val = sv;
     /* mr = L L'; C = L^-1 ar L^-T; eig; vectors L^-T q. */
     double L[64 * 64] = {0};
     for (int i = 0; i < p; i++)
@@ -359,6 +342,9 @@ cleanup:
 }
 
 int main(int argc, char **argv) {
+  ff_runtime_opts rt; /* a program of its own: tuned as the footfe program is (footfe/runtime.h) */
+  ff_runtime_opts_default(&rt);
+  ff_runtime_tune(&rt, NULL);
   diag D = {.nmodes = 0, .from = 0, .last_step = -1};
   const char *deck = NULL;
   const char *hold[16];
@@ -445,10 +431,9 @@ int main(int argc, char **argv) {
       for (int d = 0; d < 3; d++) ra[d] += r.rf[3 * m.nset[aj].item[k] + d];
     printf("reactions on REG_AJL: %.6g %.6g %.6g N\n", ra[0], ra[1], ra[2]);
   }
-  if (D.have_S) {
-    ff_linsol_destroy(&D.ls);
-    ff_system_destroy(&D.S);
-  }
+  ff_diag_linsol_destroy(&D.ls);
+  ff_csc_free(&D.K);
+  ff_diag_assembler_destroy(&D.as);
   ff_solve_stats_free(&st);
   ff_result_free(&r);
   ff_model_free(&m);
