@@ -7,8 +7,8 @@
  * on footfe's own assembled tangent of each case (analysis once, then factorisations) and
  * compares footfe's factorisation rate with it. This prints figures; it asserts nothing.
  *
- * usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method M] [--tol R E] [--threads N]
- *                [--footfe PATH] [--keep DIR]
+ * usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method M] [--linear-solver S] [--tol R E]
+ *                [--threads N] [--footfe PATH] [--keep DIR]
  *   --quick   small cases only (seconds), to check the benchmark itself runs
  *   --repeat N run footfe and ccx N times each, alternating, and report the fastest run of each.
  *             Default: three times for a case whose first runs both took under 10 s, once
@@ -17,7 +17,8 @@
  *   --only    only the cases whose name contains TEXT
  *   --all     include the NLGEOM 64k-element block (ccx needs about 20 minutes for it here)
  *   --tol R E footfe's Newton tolerances (--tol-force R --tol-energy E; default footfe's own)
- *   --method M footfe's iteration method (newton or bfgs; default footfe's own, bfgs) */
+ *   --method M footfe's iteration method (newton or bfgs; default footfe's own, bfgs)
+ *   --linear-solver S footfe's linear solver (cholmod or umfpack; default footfe's own, cholmod) */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -172,7 +173,8 @@ int main(int argc, char **argv) {
    * defaults, its allocators and its OpenMP regions included. */
   ff_runtime_opts rt = {.blas_park = 1};
   ff_runtime_tune(&rt, NULL);
-  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL, *method = NULL;
+  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL, *method = NULL,
+             *linsol = NULL;
   int quick = 0, all = 0, repeat = 0; /* 0: by case, see --repeat */
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
@@ -183,13 +185,14 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
     else if (!strcmp(argv[i], "--repeat") && i + 1 < argc && atoi(argv[i + 1]) > 0) repeat = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--method") && i + 1 < argc) method = argv[++i];
+    else if (!strcmp(argv[i], "--linear-solver") && i + 1 < argc) linsol = argv[++i];
     else if (!strcmp(argv[i], "--tol") && i + 2 < argc) {
       tolf = argv[++i];
       tole = argv[++i];
     }
     else {
-      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method newton|bfgs] [--tol R E] [--threads N] "
-              "[--footfe PATH] [--keep DIR]\n");
+      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method newton|bfgs] "
+              "[--linear-solver cholmod|umfpack] [--tol R E] [--threads N] [--footfe PATH] [--keep DIR]\n");
       return 1;
     }
   }
@@ -235,9 +238,9 @@ int main(int argc, char **argv) {
   int ncase = quick ? (int)(sizeof(small) / sizeof(small[0])) : (int)(sizeof(full) / sizeof(full[0]));
 
   fflush(stdout);
-  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, tolerances %s %s, decks in %s\n",
-         have_ccx ? "ccx found" : "ccx NOT found", threads, method ? method : "default", tolf ? tolf : "default",
-         tole ? tole : "", dir);
+  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, linear solver %s, tolerances %s %s, decks in %s\n",
+         have_ccx ? "ccx found" : "ccx NOT found", threads, method ? method : "default", linsol ? linsol : "default",
+         tolf ? tolf : "default", tole ? tole : "", dir);
   printf("%-22s %7s %7s | %8s %7s %5s %4s | %8s %7s %5s | %7s %9s | %9s %9s %6s | %4s\n", "case", "hex8", "dofs",
          "footfe s", "MiB", "iters", "fact", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s",
          "ratio", "runs");
@@ -254,9 +257,10 @@ int main(int argc, char **argv) {
     }
     snprintf(out, sizeof(out), "%s/%s.footfe", dir, job);
     snprintf(log, sizeof(log), "%s/%s.footfe.log", dir, job);
-    char *fargv[16] = {(char *)footfe, "solve", deck, "-o", out, "--quiet", "--no-series", "--threads", (char *)threads};
+    char *fargv[20] = {(char *)footfe, "solve", deck, "-o", out, "--quiet", "--no-series", "--threads", (char *)threads};
     int na = 9;
     if (method) fargv[na++] = "--method", fargv[na++] = (char *)method;
+    if (linsol) fargv[na++] = "--linear-solver", fargv[na++] = (char *)linsol;
     if (tolf) fargv[na++] = "--tol-force", fargv[na++] = (char *)tolf, fargv[na++] = "--tol-energy", fargv[na++] = (char *)tole;
     fargv[na] = NULL;
     fflush(stdout);

@@ -1,8 +1,10 @@
 /* The footfe program end to end: exit codes (0 converged, 1 bad input, 2 not converged),
  * messages naming file and line for each malformed deck of tests/decks/bad, the files written by
  * a successful and by a failed solve, and equilibrium of the shipped example (the reactions of
- * the supports balance the 600 N applied, to the Newton tolerance 1e-4), and --method (its
- * errors, summary.json's method and counters, the same answer by either method).
+ * the supports balance the 600 N applied, to the Newton tolerance 1e-4), --method (its
+ * errors, summary.json's method and counters, the same answer by either method) and
+ * --linear-solver (its errors; umfpack gives the shipped example's answer and finds the
+ * rigid-body mode of a part without supports as cholmod does).
  * ctest-label: regression
  * ctest-timeout: 600 */
 #include <dirent.h>
@@ -78,6 +80,52 @@ static void check_method(char *err, size_t n) {
   double tol = 1e-4 * fabs(uz[0]);
   if (fabs(uz[0] - uz[1]) > tol || fabs(uz[1] - uz[2]) > tol)
     TM_FAIL("top uz: newton %.9g, bfgs %.9g, default %.9g: not the same to %.2g mm", uz[0], uz[1], uz[2], tol);
+}
+
+/* Largest |u| of nodes.csv in dir, and into u (3 per row, at most cap values) the displacements. */
+static double read_u(const char *dir, double *u, int cap, int *count) {
+  char p[1024], line[1024];
+  snprintf(p, sizeof(p), "%s/nodes.csv", dir);
+  FILE *f = fopen(p, "r");
+  double umax = 0;
+  *count = 0;
+  if (!f || !fgets(line, sizeof(line), f)) TM_FAIL("cannot read %s", p);
+  double v[6];
+  int id;
+  while (fgets(line, sizeof(line), f) && *count + 3 <= cap)
+    if (sscanf(line, "%d,%lf,%lf,%lf,%lf,%lf,%lf", &id, &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]) == 7)
+      for (int k = 0; k < 3; k++) u[(*count)++] = v[3 + k], umax = fmax(umax, fabs(v[3 + k]));
+  fclose(f);
+  return umax;
+}
+
+/* --linear-solver: a bad or missing value is an error naming the option; umfpack reaches the
+ * solver (summary.json), gives the displacements of the cholmod run in `ok` to 1e-4 of the
+ * largest (the relative residual both stop at; they agree to about 1e-8 here), and reports the
+ * floating part's rigid-body mode as an input error. */
+static void check_linear_solver(const char *ok, const char *src, char *err, size_t n) {
+  char args[2048], out[600], path[700], text[16384];
+  snprintf(args, sizeof(args), "solve %s/cases/tissue_column.inp -o %s/ls --linear-solver superlu", src, tmp);
+  if (run(args, err, n) != 1 || !strstr(err, "--linear-solver expects cholmod or umfpack, got 'superlu'"))
+    TM_FAIL("--linear-solver superlu: want exit 1 naming the option, the choices and the value, got: %s", err);
+  snprintf(out, sizeof(out), "%s/umfpack", tmp);
+  snprintf(args, sizeof(args), "solve %s/cases/tissue_column.inp -o %s --quiet --no-series --linear-solver umfpack",
+           src, out);
+  int code = run(args, err, n);
+  if (code != 0) TM_FAIL("%s: exit %d: %s", args, code, err);
+  snprintf(path, sizeof(path), "%s/summary.json", out);
+  tu_read_text(path, text, sizeof(text));
+  if (!strstr(text, "\"linear_solver\":\t\"umfpack\"")) TM_FAIL("%s: summary.json does not name umfpack", args);
+  static double u0[60000], u1[60000];
+  int n0, n1;
+  double umax = read_u(ok, u0, 60000, &n0), du = 0;
+  read_u(out, u1, 60000, &n1);
+  if (n0 != n1 || n0 == 0) TM_FAIL("nodes.csv: %d values with cholmod, %d with umfpack", n0, n1);
+  for (int i = 0; i < n0; i++) du = fmax(du, fabs(u0[i] - u1[i]));
+  if (du > 1e-4 * umax) TM_FAIL("umfpack against cholmod: max |du| %.3g mm of max |u| %.3g mm", du, umax);
+  snprintf(args, sizeof(args), "solve %s/floating.inp -o %s/float_umfpack --quiet --linear-solver umfpack", tmp, tmp);
+  code = run(args, err, n);
+  if (code != 1 || !strstr(err, "rigid-body")) TM_FAIL("floating part, umfpack: exit %d, stderr %s", code, err);
 }
 
 int main(void) {
@@ -194,6 +242,8 @@ int main(void) {
   if (code != 1 || !strstr(err, "rigid-body")) TM_FAIL("floating part: exit %d, stderr %s", code, err);
 
   check_method(err, sizeof(err));
+  snprintf(out, sizeof(out), "%s/ok", tmp);
+  check_linear_solver(out, src, err, sizeof(err));
 
   if (tu_rmrf(tmp) != 0) TM_FAIL("cannot remove %s", tmp);
   return 0;

@@ -1,5 +1,6 @@
 /* The nonlinear static solver: load stepping with automatic cut-back and growth, Newton–Raphson
- * with line search on the CHOLMOD-factorised consistent tangent.
+ * with line search on the consistent tangent, factorised by a sparse direct solver (CHOLMOD's
+ * Cholesky by default, UMFPACK's LU on request).
  *
  * Outcomes are not errors: ff_solve returns FF_OK whenever the model could be set up, and the
  * reason in ff_solve_stats says how the solve ended. On failure the result holds the last
@@ -62,6 +63,9 @@ typedef struct ff_solver_options {
   int method;           /* FF_METHOD_BFGS (default) or FF_METHOD_NEWTON, see above */
   int max_updates;      /* BFGS: quasi-Newton updates before a fresh tangent (default 12) */
   int nthreads;         /* assembly threads (<= 0: runtime default) */
+  const char *linear_solver; /* sparse direct solver by name: "cholmod" (NULL, the default: supernodal
+                           Cholesky, the damped and LDL' fallbacks above) or "umfpack" (LU: any
+                           nonsingular tangent, damped_fallback ignored); README, Linear algebra */
   /* Called after every Newton iteration (may be NULL). */
   void (*progress)(void *data, const ff_progress *p);
   void *progress_data;

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "cli/cli.h"
+#include "footfe/diag.h"
 #include "footfe/io.h"
 #include "footfe/solver.h"
 
@@ -100,6 +101,18 @@ cleanup:
   return err;
 }
 
+/* v as the name of a linear-solver backend (its registered spelling), or NULL after an error. */
+static const char *linear_solver_name(const char *v) {
+  char list[256] = "";
+  for (int i = 0; i < ff_diag_linsol_count(); i++) {
+    const char *name = ff_diag_linsol_name(i);
+    if (!strcmp(v, name)) return name;
+    snprintf(list + strlen(list), sizeof(list) - strlen(list), "%s%s", i ? " or " : "", name);
+  }
+  fprintf(stderr, "footfe: error: --linear-solver expects %s, got '%s'\n", list, v);
+  return NULL;
+}
+
 /* The name of an iteration method in summary.json and on the command line. */
 static const char *method_name(int method) { return method == FF_METHOD_NEWTON ? "newton" : "bfgs"; }
 
@@ -118,6 +131,7 @@ static int write_summary(const char *path, const ff_model *m, const ff_solver_op
   cJSON_AddNumberToObject(root, "steps_completed", st->nsteps_done);
   cJSON_AddNumberToObject(root, "load_increments", st->nincrements);
   cJSON_AddStringToObject(root, "method", method_name(opt->method));
+  cJSON_AddStringToObject(root, "linear_solver", opt->linear_solver ? opt->linear_solver : "cholmod");
   cJSON_AddNumberToObject(root, "newton_iterations", st->niterations);
   cJSON_AddNumberToObject(root, "factorisations", st->nfactorisations);
   cJSON_AddNumberToObject(root, "quasi_newton_iterations", st->nquasi);
@@ -168,6 +182,7 @@ int ff_cli_solve(int argc, char **argv) {
   const char *deck = NULL;
   ff_cli_common c = {0};
   int series = 1, method = -1; /* -1: the library's default */
+  const char *linear_solver = NULL; /* NULL: the library's default */
   double tol_force = -1, tol_energy = -1;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v;
@@ -187,6 +202,8 @@ int ff_cli_solve(int argc, char **argv) {
         fprintf(stderr, "footfe: error: --method expects newton or bfgs, got '%s'\n", v);
         return FF_EXIT_INPUT;
       }
+    } else if (!strcmp(a, "--linear-solver")) {
+      if (!(v = ff_cli_value(argc, argv, &i)) || !(linear_solver = linear_solver_name(v))) return FF_EXIT_INPUT;
     } else if (!strcmp(a, "--no-series")) series = 0;
     else if (ff_cli_positional("solve", "deck", a, &deck)) return FF_EXIT_INPUT;
   }
@@ -194,7 +211,7 @@ int ff_cli_solve(int argc, char **argv) {
   int quiet = c.quiet, nthreads = c.nthreads;
   if (!deck || !outdir) {
     fprintf(stderr, "footfe: error: usage: footfe solve DECK.inp -o DIR [--threads N] [--quiet] [--no-series] "
-                    "[--method newton|bfgs] [--tol-force R] [--tol-energy E]\n");
+                    "[--method newton|bfgs] [--tol-force R] [--tol-energy E] [--linear-solver cholmod|umfpack]\n");
     return FF_EXIT_INPUT;
   }
   ff_ctx ctx;
@@ -225,6 +242,7 @@ int ff_cli_solve(int argc, char **argv) {
   if (method >= 0) opt.method = method;
   if (tol_force > 0) opt.tol_force = tol_force;
   if (tol_energy > 0) opt.tol_energy = tol_energy;
+  opt.linear_solver = linear_solver;
   if (getenv("FF_NO_DAMPED")) opt.damped_fallback = 0;
   opt.progress = progress;
   opt.progress_data = &job;

@@ -379,7 +379,7 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   FF_TRY(state_alloc(&s, ctx));
   double t = ff_wtime();
   FF_TRY(ff_system_create(m, &s.S, ctx));
-  FF_TRY(ff_linsol_create(s.n, s.S.colptr, s.S.rowind, &s.ls, ctx));
+  FF_TRY(ff_linsol_create_by_name(opt_in->linear_solver, FF_LINSOL_UPPER, s.n, s.S.colptr, s.S.rowind, &s.ls, ctx));
   st->t_setup = ff_wtime() - t;
   {
     const ff_linsol_stats *ls = ff_linsol_get_stats(s.ls);
