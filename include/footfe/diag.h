@@ -55,9 +55,10 @@ typedef struct ff_diag_state {
 int ff_diag_assemble(ff_diag_assembler a, const ff_diag_state *s, ff_csc *K, double *fint, double *energy,
                      ff_ctx *ctx);
 
-/* A sparse direct solver on the pattern of a matrix (see src/solver/linsol.h for the backends:
- * "cholmod", symmetric only, and "umfpack", symmetric or full). The symbolic analysis is done at
- * create; A's colptr and rowind must stay alive and unchanged until destroy. */
+/* A sparse direct solver on the pattern of a matrix, by backend name (README, Linear algebra):
+ * "cholmod" (symmetric only: Cholesky, with the damped and LDL' fallbacks) or "umfpack"
+ * (symmetric or full: LU). The symbolic analysis is done at create; A's colptr and rowind must
+ * stay alive and unchanged until destroy. */
 typedef struct ff_linsol_private *ff_diag_linsol;
 
 /* The backends: their number and the name of backend i (NULL out of range). */

@@ -4,6 +4,7 @@
 #define FOOTFE_H
 
 #include "footfe/core.h"
+#include "footfe/diag.h"
 #include "footfe/element.h"
 #include "footfe/foot.h"
 #include "footfe/io.h"
@@ -11,6 +12,8 @@
 #include "footfe/mesh.h"
 #include "footfe/model.h"
 #include "footfe/result.h"
+#include "footfe/runtime.h"
 #include "footfe/solver.h"
+#include "footfe/tensor.h"
 
 #endif

@@ -1,7 +1,7 @@
 /* Process-wide tuning on the host's request (footfe/runtime.h) and the hooks the linear solvers
  * call around each factorisation and solve (core/runtime_private.h). The state below is written
- * only by ff_runtime_tune and ff_runtime_restore, which the host calls while no other thread is
- * inside footfe; the hooks read it after an acquire load of `tuned`. */
+ * by ff_runtime_tune and ff_runtime_restore, which the host calls while no other thread is inside
+ * footfe (and its blas_changed by the hooks); the hooks read it after an acquire load of `tuned`. */
 #include "footfe/runtime.h"
 
 #include "core/runtime_private.h"

@@ -32,6 +32,7 @@ typedef enum {
  * entry of a general one. */
 typedef enum { FF_LINSOL_UPPER = 0, FF_LINSOL_FULL = 1 } ff_linsol_storage;
 
+/* The statistics; backend and ordering are static strings (they outlive the solver). */
 typedef struct ff_linsol_stats {
   const char *backend; /* "cholmod", "umfpack" */
   double nnz_factor;   /* entries of the factor (L; L and U for LU) */

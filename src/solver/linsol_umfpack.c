@@ -10,7 +10,6 @@
 #include "solver/linsol_impl.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -29,7 +28,6 @@ typedef struct umfpack_content {
   void *symbolic, *numeric;
   double control[UMFPACK_CONTROL];
   double info[UMFPACK_INFO];
-  char ordering[64];
 } umfpack_content;
 
 /* Record an UMFPACK failure by what UMFPACK said and return the matching code. */
@@ -106,15 +104,26 @@ cleanup:
   return err;
 }
 
-static const char *ordering_words(double used) {
-  switch ((int)used) {
-    case UMFPACK_ORDERING_AMD: return "AMD/COLAMD";
-    case UMFPACK_ORDERING_GIVEN: return "METIS (node graph)";
-    case UMFPACK_ORDERING_METIS: return "METIS";
-    case UMFPACK_ORDERING_CHOLMOD: return "CHOLMOD's choice";
-    case UMFPACK_ORDERING_NONE: return "natural";
-    default: return "unknown";
+/* The ordering and strategy UMFPACK used, in words: static strings, as the statistics must outlive
+ * the solver (ff_solve reports them after it is gone). */
+static const char *ordering_words(double ordering, double strategy) {
+  static const char *const words[][2] = {
+      {"AMD/COLAMD, unsymmetric strategy", "AMD/COLAMD, symmetric strategy"},
+      {"METIS (node graph), unsymmetric strategy", "METIS (node graph), symmetric strategy"},
+      {"METIS, unsymmetric strategy", "METIS, symmetric strategy"},
+      {"CHOLMOD's choice, unsymmetric strategy", "CHOLMOD's choice, symmetric strategy"},
+      {"natural, unsymmetric strategy", "natural, symmetric strategy"},
+      {"unknown, unsymmetric strategy", "unknown, symmetric strategy"}};
+  int row;
+  switch ((int)ordering) {
+    case UMFPACK_ORDERING_AMD: row = 0; break;
+    case UMFPACK_ORDERING_GIVEN: row = 1; break;
+    case UMFPACK_ORDERING_METIS: row = 2; break;
+    case UMFPACK_ORDERING_CHOLMOD: row = 3; break;
+    case UMFPACK_ORDERING_NONE: row = 4; break;
+    default: row = 5; break;
   }
+  return words[row][strategy == UMFPACK_STRATEGY_SYMMETRIC];
 }
 
 /* The symbolic analysis: the node-graph ordering for a symmetric matrix whose dofs come in
@@ -139,9 +148,7 @@ static int analyse(ff_linsol ls, umfpack_content *c, ff_ctx *ctx) {
     status = umfpack_di_symbolic(n, n, c->Ap, c->Ai, NULL, &c->symbolic, c->control, c->info);
   }
   if (status != UMFPACK_OK) return umfpack_failed(ctx, __LINE__, "analysis", status);
-  snprintf(c->ordering, sizeof(c->ordering), "%s, %s strategy", ordering_words(c->info[UMFPACK_ORDERING_USED]),
-           c->info[UMFPACK_STRATEGY_USED] == UMFPACK_STRATEGY_SYMMETRIC ? "symmetric" : "unsymmetric");
-  ls->st.ordering = c->ordering;
+  ls->st.ordering = ordering_words(c->info[UMFPACK_ORDERING_USED], c->info[UMFPACK_STRATEGY_USED]);
   ls->st.flops = c->info[UMFPACK_FLOPS_ESTIMATE];
   ls->st.nnz_factor = c->info[UMFPACK_LNZ_ESTIMATE] + c->info[UMFPACK_UNZ_ESTIMATE] - n;
   return FF_OK;
