@@ -19,7 +19,8 @@
  *                storage: solved by the backends that take full storage, refused (FF_ERR_INPUT) by
  *                the others; a symmetric matrix in full storage solves as in upper storage
  *   repeated     five factorisations with new values on one pattern (SPD, indefinite, scaled,
- *                singular, SPD): each solve right, the analysis done once
+ *                singular, SPD): each solve right, the analysis done once, the statistics'
+ *                strings still valid after the solver is destroyed
  * plus malformed patterns and names refused with FF_ERR_INPUT, and x and b aliasing.
  *
  * Tolerances: the solutions agree with the dense reference to 10 n eps cond_inf(A) (relative, in
@@ -454,7 +455,10 @@ static void check_repeated(int b, tmat *seq, int nseq, const int *singular) {
         be, s->nfactor, nseq, t_analyse, s->t_analyse);
   free(bb);
   free(x);
+  const char *ordering = s->ordering, *name = s->backend;
   ff_linsol_destroy(&ls);
+  /* The strings outlive the solver (ff_solve reports them after destroying it; ASan checks). */
+  CHECK(strlen(ordering) > 0 && !strcmp(name, be), "%s: statistics strings after destroy", be);
   csc_free(&C0);
 }
 
