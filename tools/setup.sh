@@ -6,7 +6,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 pkgs=(
   build-essential cmake pkg-config
-  libsuitesparse-dev   # CHOLMOD sparse Cholesky
+  libsuitesparse-dev   # CHOLMOD sparse Cholesky, UMFPACK sparse LU (the linear-solver backends)
   libassimp-dev        # surface mesh import (STL, OBJ, PLY, ...)
   libgomp1             # OpenMP runtime
   libopenblas0-pthread # optimised BLAS for the supernodal factorisation (reference BLAS is ~10x slower)
