@@ -277,9 +277,10 @@ int main(int argc, char **argv) {
         rf = f1;
         json_int(path, "wall_time_s.factorisation", &tfac);
       }
-      if (!have_ccx) continue;
-      run_stat c1 = run_child(dir, cargv, ccx_log, threads);
-      if (r == 0 || (c1.status == 0 && c1.wall < rc.wall)) rc = c1;
+      if (have_ccx) {
+        run_stat c1 = run_child(dir, cargv, ccx_log, threads);
+        if (r == 0 || (c1.status == 0 && c1.wall < rc.wall)) rc = c1;
+      }
       if (r == 0 && repeat == 0 && rf.wall < 10 && (!have_ccx || rc.wall < 10)) runs = 3;
     }
     double iters = -1, dofs = -1, flops = 0, nfac = 0; /* the same in every run */
