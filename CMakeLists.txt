@@ -68,6 +68,8 @@ target_link_libraries(footfe_lib PUBLIC OpenMP::OpenMP_C PkgConfig::YAML
 file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
 add_executable(footfe ${FF_CLI_SOURCES})
 target_include_directories(footfe PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# footfe stance finds the shipped case files in the source tree unless told otherwise (--cases).
+target_compile_definitions(footfe PRIVATE FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(footfe PRIVATE footfe_lib)
 
 # Tools (generators, benchmarks): each tools/*.c and bench/*.c is one program.

@@ -9,6 +9,7 @@ enum { FF_EXIT_OK = 0, FF_EXIT_INPUT = 1, FF_EXIT_NOT_CONVERGED = 2, FF_EXIT_INT
 int ff_cli_solve(int argc, char **argv);
 int ff_cli_mesh(int argc, char **argv);
 int ff_cli_run(int argc, char **argv);
+int ff_cli_stance(int argc, char **argv);
 
 /* Terminal logging: errors and warnings to stderr, info to stdout unless quiet. */
 void ff_cli_log(void *data, ff_log_level level, const char *msg);

@@ -34,6 +34,9 @@ static void usage(FILE *f) {
           "      Run one load case (a stance subphase, cases/*.yaml): mesh and position the foot, put it on the\n"
           "      ground by contact, apply the case's loads, solve; write result.vtu and summary.json into DIR.\n"
           "      --dry-run: build and print the loads and their balance only.\n"
+          "  footfe stance -o DIR [--h H] [--cases DIR] [--threads N] [--quiet]\n"
+          "      Run the six stance subphases of seed 001 (cases/<subphase>.yaml) into DIR/<subphase>/ and write\n"
+          "      the stance report (stance.csv, stance_report.md, stance_grf.png).\n"
           "  footfe --help | --version\n"
           "\n"
           "exit codes: 0 converged, 1 bad input, 2 did not converge, 3 internal error\n",
@@ -76,6 +79,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "solve")) return ff_cli_solve(argc - 1, argv + 1);
   if (!strcmp(argv[1], "mesh")) return ff_cli_mesh(argc - 1, argv + 1);
   if (!strcmp(argv[1], "run")) return ff_cli_run(argc - 1, argv + 1);
+  if (!strcmp(argv[1], "stance")) return ff_cli_stance(argc - 1, argv + 1);
   fprintf(stderr, "footfe: unknown command '%s' (try footfe --help)\n", argv[1]);
   return FF_EXIT_INPUT;
 }

@@ -293,7 +293,7 @@ cleanup:
   return err;
 }
 
-int ff_run_write(ff_run_job *job, const char *outdir, double t_wall, ff_ctx *ctx) {
+int ff_run_write(ff_run_job *job, const char *outdir, double t_wall, ff_run_post *keep, ff_ctx *ctx) {
   int err = FF_OK;
   char path[4096];
   ff_run_post post;
@@ -307,6 +307,10 @@ int ff_run_write(ff_run_job *job, const char *outdir, double t_wall, ff_ctx *ctx
   FF_TRY(write_summary(path, job, &post, t_wall, ctx));
   snprintf(path, sizeof(path), "%s/report.md", outdir);
   FF_TRY(ff_run_report(path, job, &post, t_wall, ctx));
+  if (keep) {
+    *keep = post;
+    memset(&post, 0, sizeof(post));
+  }
 cleanup:
   ff_run_post_free(&post);
   return err;
@@ -349,7 +353,7 @@ int ff_cli_run(int argc, char **argv) {
   FF_TRY(ff_case_check_balance(&job.c, &job.cm, &ctx));
   if (dry) goto cleanup;
   FF_TRY(ff_run_solve(&job, &o, &ctx));
-  FF_TRY(ff_run_write(&job, cc.outdir, ff_wtime() - t0, &ctx));
+  FF_TRY(ff_run_write(&job, cc.outdir, ff_wtime() - t0, NULL, &ctx));
   {
     double grf[3], hf[3], hm[3], imb;
     ff_run_reactions(&job, grf, hf, hm, &imb);

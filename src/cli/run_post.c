@@ -22,6 +22,7 @@ void ff_run_post_free(ff_run_post *p) {
   ff_plantar_grid_free(&p->grid);
   free(p->bone);
   free(p->lig);
+  free(p->joint);
   free(p->area);
   free(p->face);
   free(p->region);
@@ -161,6 +162,92 @@ cleanup:
   return err;
 }
 
+/* Cartilage per articulation. */
+static int joints(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx) {
+  int err = FF_OK;
+  const ff_model *m = &job->cm.fm.model;
+  const ff_hexmesh *hm = &job->cm.fm.hm;
+  const ff_foot *f = &job->f;
+  FF_CALLOC(ctx, p->joint, f->nart);
+  p->njoint = f->nart;
+  for (int a = 0; a < f->nart; a++) p->joint[a].a = f->bone[f->art[2 * a]].name, p->joint[a].b = f->bone[f->art[2 * a + 1]].name;
+  for (int e = 0; e < m->nhex; e++) {
+    if (hm->tissue[e] != FF_TISSUE_CARTILAGE || hm->owner[e] < 0 || hm->owner[e] >= f->nart) continue;
+    ff_run_joint *J = &p->joint[hm->owner[e]];
+    double v = job->r.hex_vm[e];
+    if (v > J->max_vm) J->max_vm = v;
+    J->mean_vm += v;
+    J->nelem++;
+  }
+  for (int a = 0; a < f->nart; a++)
+    if (p->joint[a].nelem) p->joint[a].mean_vm /= p->joint[a].nelem;
+cleanup:
+  return err;
+}
+
+/* The arch's dorsal compression and plantar tension, the long plantar ligament's calcaneal
+ * insertion and where metatarsal 3 peaks: the seed's findings (stance report). */
+static void findings(const ff_run_job *job, ff_run_post *p) {
+  const ff_model *m = &job->cm.fm.model;
+  const ff_hexmesh *hm = &job->cm.fm.hm;
+  const ff_foot *f = &job->f;
+  const int *asp = job->cm.fm.node_aspect;
+  static const char *const arch[] = {"navicular", "cuneiform_medial", "cuneiform_intermediate", "cuneiform_lateral",
+                                     "cuboid", "metatarsal_1", "metatarsal_2", "metatarsal_3", "metatarsal_4",
+                                     "metatarsal_5"};
+  unsigned char in_arch[256] = {0};
+  for (size_t k = 0; k < sizeof(arch) / sizeof(arch[0]); k++) {
+    int b = ff_foot_find_bone(f, arch[k]);
+    if (b >= 0 && b < 256) in_arch[b] = 1;
+  }
+  double sd = 0, sp = 0;
+  int nd = 0, np = 0;
+  for (int e = 0; e < m->nhex; e++) {
+    if (hm->tissue[e] != FF_TISSUE_BONE || hm->owner[e] >= 256 || !in_arch[hm->owner[e]]) continue;
+    int dors = 0, plan = 0;
+    for (int a = 0; a < 8; a++) {
+      int v = m->hex[8 * (size_t)e + a];
+      dors |= asp[v] == FF_BONE_ASPECT_DORSAL;
+      plan |= asp[v] == FF_BONE_ASPECT_PLANTAR;
+    }
+    const double *ps = job->r.hex_principal + 3 * (size_t)e;
+    if (dors && !plan) sd += ps[2], nd++;
+    if (plan && !dors) sp += ps[0], np++;
+  }
+  p->arch_dorsal_s3 = nd ? sd / nd : NAN;
+  p->arch_plantar_s1 = np ? sp / np : NAN;
+  /* Long plantar ligament: its rods' ends on the calcaneus. */
+  p->lpl_insertion_vm = NAN;
+  int calc = ff_foot_find_bone(f, "calcaneus");
+  for (int q = 0; q < m->nrod && calc >= 0; q++) {
+    const char *name = f->lig[job->cm.fm.rod_bundle[q]].name;
+    if (strncmp(name, "long_plantar", 12)) continue;
+    for (int k = 0; k < 2; k++) {
+      int v = m->rod[2 * q + k];
+      if (hm->node_bone[v] != calc) continue;
+      for (int e = 0; e < m->nhex; e++) {
+        if (hm->tissue[e] != FF_TISSUE_BONE || hm->owner[e] != calc) continue;
+        double c[3] = {0, 0, 0};
+        for (int a = 0; a < 8; a++)
+          for (int i = 0; i < 3; i++) c[i] += 0.125 * m->x[3 * m->hex[8 * (size_t)e + a] + i];
+        double d = sqrt((c[0] - m->x[3 * v]) * (c[0] - m->x[3 * v]) + (c[1] - m->x[3 * v + 1]) * (c[1] - m->x[3 * v + 1]) +
+                        (c[2] - m->x[3 * v + 2]) * (c[2] - m->x[3 * v + 2]));
+        if (d <= 5.0 && !(job->r.hex_vm[e] <= p->lpl_insertion_vm)) p->lpl_insertion_vm = job->r.hex_vm[e];
+      }
+    }
+  }
+  /* Metatarsal 3: the peak's position along the bone's x extent (its long axis, near x). */
+  p->mt3_peak_at = NAN;
+  int mt3 = ff_foot_find_bone(f, "metatarsal_3");
+  if (mt3 >= 0) {
+    double xmin = INFINITY, xmax = -INFINITY;
+    for (int v = 0; v < m->nnode; v++)
+      if (hm->node_bone[v] == mt3) xmin = fmin(xmin, m->x[3 * v]), xmax = fmax(xmax, m->x[3 * v]);
+    for (int b = 0; b < p->nbone; b++)
+      if (b == mt3 && xmax > xmin) p->mt3_peak_at = (p->bone[b].at[0] - xmin) / (xmax - xmin);
+  }
+}
+
 int ff_run_post_compute(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx) {
   int err = FF_OK;
   memset(p, 0, sizeof(*p));
@@ -168,6 +255,8 @@ int ff_run_post_compute(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx) {
   FF_TRY(plantar(job, p, ctx));
   FF_TRY(bones(job, p, ctx));
   FF_TRY(ligaments(job, p, ctx));
+  FF_TRY(joints(job, p, ctx));
+  findings(job, p);
 cleanup:
   return err;
 }

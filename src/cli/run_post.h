@@ -21,7 +21,13 @@ typedef struct ff_run_ligament {
   double force;    /* sum of its rods' forces (N) */
 } ff_run_ligament;
 
-typedef struct ff_run_post {
+typedef struct ff_run_joint {
+  const char *a, *b;     /* the articulation's bones */
+  int nelem;
+  double max_vm, mean_vm; /* over its cartilage elements (MPa) */
+} ff_run_joint;
+
+struct ff_run_post {
   ff_plantar_grid grid;
   ff_sip sip;
   int nbone;
@@ -31,10 +37,21 @@ typedef struct ff_run_post {
   double cart_max_principal; /* largest principal stress in cartilage (MPa); > 0 is tension */
   int cart_tension, ncart;   /* cartilage elements with a principal stress above 10 kPa, of all */
   double pad_max_vm;
+  int njoint;
+  ff_run_joint *joint;
+  /* The arch (navicular, cuneiforms, cuboid, metatarsals): the mean of the most compressive
+   * principal stress of the elements on the bones' dorsal aspects and of the most tensile of those
+   * on their plantar aspects (MPa). */
+  double arch_dorsal_s3, arch_plantar_s1;
+  double lpl_insertion_vm;   /* largest von Mises of calcaneus elements within 5 mm of the long
+                                plantar ligament's calcaneal rod ends (MPa) */
+  double mt3_peak_at;        /* where metatarsal_3's largest von Mises lies along it: 0 proximal
+                                end, 1 distal end (NaN without the bone) */
   /* the plantar input kept for the writers */
   double *xy, *force, *area;
   int *face, nface, *region;
-} ff_run_post;
+};
+typedef struct ff_run_post ff_run_post;
 
 int ff_run_post_compute(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx);
 int ff_run_post_write(const ff_run_job *job, const ff_run_post *p, const char *outdir, ff_ctx *ctx);

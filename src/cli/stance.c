@@ -1,0 +1,424 @@
+/* footfe stance: the six subphases of seed 001 one after the other (each as footfe run writes
+ * it, into DIR/<subphase>/), then the stance report: stance.csv and stance_report.md with the
+ * ground reaction against the typical curve, Table 3 side by side with the seed's test, and the
+ * seed's findings checked one by one (docs/cases.md, "The stance report"). A subphase that fails
+ * is reported as such; the others go on. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli/cli.h"
+#include "cli/run_job.h"
+#include "cli/run_post.h"
+#include "footfe/io.h"
+#include "footfe/plantar.h"
+#include "footfe/plot.h"
+
+static const char *const subphases[6] = {"initial_contact", "heel_strike", "midstance",
+                                         "forefoot_contact", "push_off", "toe_off"};
+
+/* What the report needs of one subphase. */
+typedef struct phase {
+  const char *name;
+  int ran;                 /* the case was read and built */
+  int converged;
+  char message[1200];      /* the reason it did not converge or could not run */
+  double stance_pct;
+  double grf[3], hold_f[3], hold_m[3], moment_share, body_weight;
+  double wall, peak_mb;
+  int increments, iterations, factorisations, changes, augment;
+  ff_run_post post;
+  int have_post;
+} phase;
+
+static int run_phase(const char *cases, const char *name, const char *outdir, const ff_run_opts *o, phase *P,
+                     ff_ctx *ctx) {
+  int err = FF_OK;
+  char path[4096], dir[4096];
+  snprintf(path, sizeof(path), "%s/%s.yaml", cases, name);
+  snprintf(dir, sizeof(dir), "%s/%s", outdir, name);
+  ff_run_job job;
+  ff_run_job_init(&job);
+  double t0 = ff_wtime();
+  P->name = name;
+  if (!o->quiet) printf("\n== %s (%s)\n", name, path);
+  FF_TRY(ff_run_load(path, &job, ctx));
+  P->stance_pct = job.c.has_stance_pct ? job.c.stance_pct : NAN;
+  P->body_weight = job.c.body_weight;
+  FF_TRY(ff_run_build(&job, o, ctx));
+  P->ran = 1;
+  FF_TRY(ff_case_check_balance(&job.c, &job.cm, ctx));
+  FF_TRY(ff_run_solve(&job, o, ctx));
+  P->converged = job.st.converged;
+  snprintf(P->message, sizeof(P->message), "%s", job.st.message);
+  double imb;
+  ff_run_reactions(&job, P->grf, P->hold_f, P->hold_m, &imb);
+  P->moment_share = sqrt(P->hold_m[0] * P->hold_m[0] + P->hold_m[1] * P->hold_m[1] + P->hold_m[2] * P->hold_m[2]) /
+                    (job.c.body_weight * job.cm.foot_length);
+  P->increments = job.st.nincrements;
+  P->iterations = job.st.niterations;
+  P->factorisations = job.st.nfactorisations;
+  P->changes = job.st.contact_changes;
+  P->augment = job.st.naugment;
+  FF_TRY(ff_run_write(&job, dir, ff_wtime() - t0, &P->post, ctx));
+  P->have_post = 1;
+cleanup:
+  P->wall = ff_wtime() - t0;
+  P->peak_mb = ff_peak_rss() / 1048576.0;
+  if (err) {
+    snprintf(P->message, sizeof(P->message), "%s", ctx->err_msg);
+    fprintf(stderr, "footfe: %s: %s\n", name, ctx->err_msg);
+    ff_error_clear(ctx);
+  }
+  ff_run_job_free(&job);
+  return err == FF_ERR_MEMORY || err == FF_ERR_INTERNAL ? err : FF_OK; /* input and IO problems of one subphase
+                                                                          are reported, the others still run */
+}
+
+/* ---- reference data (cases/reference/, written by tools/make_cases.py) ----------------------- */
+
+typedef struct grf_ref {
+  int n;
+  double pct[128], vert[128], ap[128];
+} grf_ref;
+
+static int next_row(FILE *f, char *line, size_t n) {
+  while (fgets(line, (int)n, f))
+    if (line[0] != '#' && line[0] != '\n') return 1;
+  return 0;
+}
+
+static int read_grf(const char *path, grf_ref *g, ff_ctx *ctx) {
+  FILE *f = fopen(path, "r");
+  if (!f) return ff_error(ctx, FF_ERR_IO, __FILE__, __LINE__, "cannot open '%s' (the typical ground reaction)", path);
+  char line[512];
+  g->n = 0;
+  next_row(f, line, sizeof(line)); /* header */
+  int lineno = 0;
+  while (next_row(f, line, sizeof(line)) && g->n < 128) {
+    lineno++;
+    double ml;
+    if (sscanf(line, "%lf,%lf,%lf,%lf", &g->pct[g->n], &g->vert[g->n], &g->ap[g->n], &ml) != 4) {
+      fclose(f);
+      return ff_error(ctx, FF_ERR_INPUT, __FILE__, __LINE__, "%s: data row %d: expected 4 numbers", path, lineno);
+    }
+    g->n++;
+  }
+  fclose(f);
+  return FF_OK;
+}
+
+typedef struct sip_row {
+  char param[8], phase[32], sig[16];
+  double mean, sd, model;
+} sip_row;
+
+static int read_table3(const char *path, sip_row *rows, int *n, ff_ctx *ctx) {
+  FILE *f = fopen(path, "r");
+  if (!f) return ff_error(ctx, FF_ERR_IO, __FILE__, __LINE__, "cannot open '%s' (Table 3 of seed 001)", path);
+  char line[512];
+  *n = 0;
+  next_row(f, line, sizeof(line));
+  while (next_row(f, line, sizeof(line)) && *n < 32) {
+    sip_row *r = &rows[*n];
+    if (sscanf(line, "%7[^,],%31[^,],%lf,%lf,%lf,%15s", r->param, r->phase, &r->mean, &r->sd, &r->model, r->sig) != 6) {
+      fclose(f);
+      return ff_error(ctx, FF_ERR_INPUT, __FILE__, __LINE__, "%s: row %d: expected parameter,subphase,mean,sd,model,significance",
+                      path, *n + 1);
+    }
+    (*n)++;
+  }
+  fclose(f);
+  return FF_OK;
+}
+
+static const phase *find_phase(const phase *P, const char *name) {
+  for (int k = 0; k < 6; k++)
+    if (!strcmp(P[k].name, name)) return &P[k];
+  return NULL;
+}
+
+static int sip_index(const char *name) {
+  for (int k = 0; k < FF_NSIP; k++)
+    if (!strcmp(ff_sip_name((ff_sip_kind)k), name)) return k;
+  return -1;
+}
+
+/* ---- the report --------------------------------------------------------------------------- */
+
+static int write_csv(const char *path, const phase *P, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_outfile out = {0};
+  FF_TRY(ff_outfile_open(&out, path, ctx));
+  FILE *f = out.fp;
+  fprintf(f, "# footfe stance: one row per subphase of seed 001. Units: N, body weights (BW), N mm, s, MB; SIP "
+             "dimensionless (docs/plantar.md)\n");
+  fprintf(f, "subphase,stance_pct,converged,grf_vertical_bw,grf_ap_bw,grf_ml_medial_bw,grf_vertical_n,ankle_fx_n,"
+             "ankle_fy_n,ankle_mx_nmm,ankle_my_nmm,ankle_mz_nmm,ankle_moment_share,h,m,f,e_h,e_mh,wall_s,increments,"
+             "iterations,factorisations,contact_changes,peak_mb\n");
+  for (int k = 0; k < 6; k++) {
+    const phase *p = &P[k];
+    const double W = p->body_weight > 0 ? p->body_weight : 600;
+    fprintf(f, "%s,%.2f,%d", p->name, p->stance_pct, p->converged);
+    if (p->converged)
+      fprintf(f, ",%.4f,%.4f,%.4f,%.2f,%.2f,%.2f,%.1f,%.1f,%.1f,%.4f", p->grf[2] / W, p->grf[0] / W, p->grf[1] / W,
+              p->grf[2], p->hold_f[0], p->hold_f[1], p->hold_m[0], p->hold_m[1], p->hold_m[2], p->moment_share);
+    else
+      fprintf(f, ",,,,,,,,,,");
+    for (int s = 0; s < FF_NSIP; s++) {
+      if (p->converged && p->have_post && p->post.sip.defined[s]) fprintf(f, ",%.4f", p->post.sip.value[s]);
+      else fprintf(f, ",");
+    }
+    fprintf(f, ",%.1f,%d,%d,%d,%d,%.0f\n", p->wall, p->increments, p->iterations, p->factorisations, p->changes,
+            p->peak_mb);
+  }
+  FF_TRY(ff_outfile_commit(&out, ctx));
+cleanup:
+  if (err) ff_outfile_abort(&out);
+  return err;
+}
+
+static int grf_chart(const char *path, const phase *P, const grf_ref *g, ff_ctx *ctx) {
+  double x[6], yv[6], ya[6];
+  int n = 0;
+  for (int k = 0; k < 6; k++)
+    if (P[k].converged && isfinite(P[k].stance_pct)) {
+      const double W = P[k].body_weight;
+      x[n] = P[k].stance_pct, yv[n] = P[k].grf[2] / W, ya[n] = P[k].grf[0] / W;
+      n++;
+    }
+  ff_chart_series s[4] = {
+      {.name = "typical vertical (OpenSim subject01)", .n = g->n, .x = g->pct, .y = g->vert, .style = FF_CHART_LINE, .colour = 0},
+      {.name = "typical antero-posterior", .n = g->n, .x = g->pct, .y = g->ap, .style = FF_CHART_LINE, .colour = 1, .dashed = 1},
+      {.name = "footfe vertical", .n = n, .x = x, .y = yv, .style = FF_CHART_MARKERS, .marker = FF_MARKER_CIRCLE, .colour = 0},
+      {.name = "footfe antero-posterior", .n = n, .x = x, .y = ya, .style = FF_CHART_MARKERS, .marker = FF_MARKER_SQUARE,
+       .colour = 1}};
+  ff_chart c = {.title = "Ground reaction over stance: footfe's six subphases against a typical walk",
+                .xlabel = "stance (%)", .ylabel = "ground reaction (body weights)", .nseries = n ? 4 : 2, .series = s,
+                .xmin = 0, .xmax = 100};
+  return ff_chart_write_png(path, &c, NULL, ctx);
+}
+
+/* Linear interpolation of the typical curve at pct. */
+static double interp(const double *x, const double *y, int n, double at) {
+  if (n <= 0 || !isfinite(at)) return NAN;
+  if (at <= x[0]) return y[0];
+  for (int i = 0; i + 1 < n; i++)
+    if (at <= x[i + 1]) return y[i] + (y[i + 1] - y[i]) * (at - x[i]) / (x[i + 1] - x[i]);
+  return y[n - 1];
+}
+
+static void findings_md(FILE *f, const phase *P) {
+  const phase *ms = find_phase(P, "midstance"), *po = find_phase(P, "push_off");
+  fprintf(f, "## The seed's findings, one by one\n\n| finding (seed 001, Results) | footfe | agrees |\n|---|---|---|\n");
+  /* 1. subtalar joint the most loaded at midstance */
+  if (ms->converged && ms->have_post && ms->post.njoint) {
+    int best = 0;
+    for (int a = 1; a < ms->post.njoint; a++)
+      if (ms->post.joint[a].mean_vm > ms->post.joint[best].mean_vm) best = a;
+    const ff_run_joint *J = &ms->post.joint[best];
+    int subtalar = (!strcmp(J->a, "talus") && !strcmp(J->b, "calcaneus")) || (!strcmp(J->b, "talus") && !strcmp(J->a, "calcaneus"));
+    fprintf(f, "| the subtalar joint is the most loaded at midstance | the most loaded cartilage (mean von Mises) is %s-%s, "
+               "%.2f MPa | %s |\n", J->a, J->b, J->mean_vm, subtalar ? "yes" : "no");
+  } else {
+    fprintf(f, "| the subtalar joint is the most loaded at midstance | midstance not available | - |\n");
+  }
+  /* 2. the highest stress at the centre of the third metatarsal in push-off */
+  if (po->converged && po->have_post) {
+    int best = 0;
+    for (int b = 1; b < po->post.nbone; b++)
+      if (po->post.bone[b].p99_vm > po->post.bone[best].p99_vm) best = b;
+    double at = po->post.mt3_peak_at;
+    int centre = isfinite(at) && at > 0.3 && at < 0.7;
+    fprintf(f, "| the highest stress is at the centre of the third metatarsal in push-off | the highest 99th-percentile von Mises "
+               "is in %s (%.2f MPa); metatarsal 3's peak lies at %.2f of its length | %s |\n",
+            po->post.bone[best].name, po->post.bone[best].p99_vm, at,
+            !strcmp(po->post.bone[best].name, "metatarsal_3") && centre ? "yes" : "no");
+  } else {
+    fprintf(f, "| the highest stress is at the centre of the third metatarsal in push-off | push-off not available | - |\n");
+  }
+  /* 3. dorsal compression and plantar tension of the arch at midstance */
+  if (ms->converged && ms->have_post)
+    fprintf(f, "| dorsal compression and plantar tension of the arch at midstance | mean most compressive principal stress "
+               "on the arch bones' dorsal aspects %.2f MPa, mean most tensile on their plantar aspects %.2f MPa | %s |\n",
+            ms->post.arch_dorsal_s3, ms->post.arch_plantar_s1,
+            ms->post.arch_dorsal_s3 < 0 && ms->post.arch_plantar_s1 > 0 ? "yes" : "no");
+  else
+    fprintf(f, "| dorsal compression and plantar tension of the arch at midstance | midstance not available | - |\n");
+  /* 4. the long plantar ligament's insertion on the calcaneus at about 1.12 MPa */
+  if (ms->converged && ms->have_post)
+    fprintf(f, "| the long plantar ligament's calcaneal insertion at about 1.12 MPa (midstance) | %.2f MPa within 5 mm of its rod "
+               "ends | %s |\n",
+            ms->post.lpl_insertion_vm, fabs(ms->post.lpl_insertion_vm - 1.12) < 0.5 * 1.12 ? "within 50 %" : "no");
+  else
+    fprintf(f, "| the long plantar ligament's calcaneal insertion at about 1.12 MPa (midstance) | midstance not available | - |\n");
+  /* 5. cuboid and lateral cuneiform about half their midstance stresses from forefoot contact on */
+  fprintf(f, "| the cuboid and the lateral cuneiform carry about half their midstance stresses from forefoot contact on |");
+  int ok = ms->converged && ms->have_post, any = 0, all_half = 1;
+  static const char *const later[3] = {"forefoot_contact", "push_off", "toe_off"};
+  static const char *const bones[2] = {"cuboid", "cuneiform_lateral"};
+  for (int b = 0; ok && b < 2; b++) {
+    double m0 = NAN;
+    for (int i = 0; i < ms->post.nbone; i++)
+      if (!strcmp(ms->post.bone[i].name, bones[b])) m0 = ms->post.bone[i].p99_vm;
+    for (int k = 0; k < 3; k++) {
+      const phase *q = find_phase(P, later[k]);
+      if (!q->converged || !q->have_post) continue;
+      for (int i = 0; i < q->post.nbone; i++)
+        if (!strcmp(q->post.bone[i].name, bones[b])) {
+          double ratio = q->post.bone[i].p99_vm / m0;
+          fprintf(f, " %s %s %.2f;", bones[b], later[k], ratio);
+          all_half &= ratio > 0.3 && ratio < 0.7;
+          any = 1;
+        }
+    }
+  }
+  fprintf(f, "%s | %s |\n\n", any ? " (99th-percentile von Mises over midstance's)" : " not available",
+          any ? (all_half ? "yes" : "no") : "-");
+}
+
+static int write_report(const char *path, const phase *P, const grf_ref *g, const sip_row *t3, int nt3, double wall,
+                        ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_outfile out = {0};
+  FF_TRY(ff_outfile_open(&out, path, ctx));
+  FILE *f = out.fp;
+  fprintf(f, "# footfe stance report: the six subphases of seed 001\n\nUnits: N, body weights (BW), MPa, s. "
+             "Each subphase's own report is `<subphase>/report.md`; `stance.csv` has the figures below.\n\n");
+  fprintf(f, "| subphase | stance %% | converged | wall (s) | increments | iterations | factorisations | contact "
+             "changes | peak MB |\n|---|---:|---|---:|---:|---:|---:|---:|---:|\n");
+  int nconv = 0;
+  for (int k = 0; k < 6; k++) {
+    const phase *p = &P[k];
+    nconv += p->converged;
+    fprintf(f, "| %s | %.1f | %s | %.1f | %d | %d | %d | %d | %.0f |\n", p->name, p->stance_pct,
+            p->converged ? "yes" : "**no**", p->wall, p->increments, p->iterations, p->factorisations, p->changes,
+            p->peak_mb);
+  }
+  fprintf(f, "\n%d of 6 subphases converged; the whole stance took %.1f s.\n\n", nconv, wall);
+  for (int k = 0; k < 6; k++)
+    if (!P[k].converged) fprintf(f, "- %s: %s\n", P[k].name, P[k].message);
+  fprintf(f, "\n## Ground reaction\n\n![ground reaction](stance_grf.png)\n\n");
+  fprintf(f, "| subphase | vertical (BW) | typical (BW) | difference (BW) | antero-posterior (BW) | typical (BW) | ankle "
+             "hold (N) | ankle moment (%% BW x foot length) |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  double worst = 0;
+  for (int k = 0; k < 6; k++) {
+    const phase *p = &P[k];
+    double tv = interp(g->pct, g->vert, g->n, p->stance_pct), ta = interp(g->pct, g->ap, g->n, p->stance_pct);
+    if (!p->converged) {
+      fprintf(f, "| %s | - | %.3f | - | - | %.3f | - | - |\n", p->name, tv, ta);
+      continue;
+    }
+    const double W = p->body_weight, v = p->grf[2] / W;
+    if (fabs(v - tv) > worst) worst = fabs(v - tv);
+    fprintf(f, "| %s | %.3f | %.3f | %+.3f | %.3f | %.3f | (%.0f, %.0f) | %.1f |\n", p->name, v, tv, v - tv,
+            p->grf[0] / W, ta, p->hold_f[0], p->hold_f[1], 100 * p->moment_share);
+  }
+  fprintf(f, "\nLargest difference of the vertical reaction from the typical curve: %.3f BW (the seed's figure: within "
+             "0.08 BW of its measured curves). The typical curve is OpenSim's subject01 walk1 (body weight 712 N), "
+             "`cases/reference/grf_typical.csv`; each subphase is placed at its Table 1 timing as a share of a 0.575 s "
+             "stance.\n\n", worst);
+  /* Table 3 */
+  fprintf(f, "## Table 3 of seed 001, side by side\n\nThe seed's test: one-sample t test of the model value against "
+             "the mean of 36 stance phases at 5 %%: no significant difference when |model - mean| < t(0.975, 35) sd / "
+             "sqrt(36) = 0.34 sd.\n\n| SIP | subphase | measured mean +- sd | seed model | footfe | footfe - mean "
+             "(sd) | footfe: significant? |\n|---|---|---|---:|---:|---:|---|\n");
+  int ns = 0, compared = 0;
+  for (int i = 0; i < nt3; i++) {
+    const sip_row *r = &t3[i];
+    const phase *p = find_phase(P, r->phase);
+    int s = sip_index(r->param);
+    fprintf(f, "| %s | %s | %.2f +- %.2f | %.2f (%s) |", r->param, r->phase, r->mean, r->sd, r->model, r->sig);
+    if (p && p->converged && p->have_post && s >= 0 && p->post.sip.defined[s]) {
+      ff_sip_comparison cmp;
+      ff_ctx c2;
+      ff_ctx_init(&c2);
+      if (ff_sip_compare(p->post.sip.value[s], r->mean, r->sd, 36, &cmp, &c2) == FF_OK) {
+        fprintf(f, " %.3f | %+.2f | %s |\n", p->post.sip.value[s], cmp.diff_sd, cmp.significant ? "yes (P < 0.05)" : "no (NS)");
+        ns += !cmp.significant;
+        compared++;
+        continue;
+      }
+    }
+    fprintf(f, " - | - | not available |\n");
+  }
+  fprintf(f, "\nfootfe: %d of %d criteria without significant difference (%d compared); the seed's model: 11 of 14.\n\n",
+          ns, nt3, compared);
+  findings_md(f, P);
+  FF_TRY(ff_outfile_commit(&out, ctx));
+cleanup:
+  if (err) ff_outfile_abort(&out);
+  return err;
+}
+
+static void usage_error(void) {
+  fprintf(stderr, "footfe: error: usage: footfe stance -o DIR [--h H] [--cases DIR] [--threads N] [--quiet]\n");
+}
+
+int ff_cli_stance(int argc, char **argv) {
+  ff_cli_common cc = {0};
+  ff_run_opts o = {0};
+  const char *cases = NULL;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i], *v;
+    int k = ff_cli_common_option(argc, argv, &i, &cc);
+    if (k < 0) return FF_EXIT_INPUT;
+    if (k > 0) continue;
+    if (!strcmp(a, "--h")) {
+      if (!(v = ff_cli_value(argc, argv, &i)) || ff_cli_parse_double(a, v, 0.05, 50, 0, &o.h)) return FF_EXIT_INPUT;
+    } else if (!strcmp(a, "--cases")) {
+      if (!(cases = ff_cli_value(argc, argv, &i))) return FF_EXIT_INPUT;
+    } else {
+      fprintf(stderr, "footfe: error: stance: unknown option '%s'\n", a);
+      return FF_EXIT_INPUT;
+    }
+  }
+  if (!cc.outdir) {
+    usage_error();
+    return FF_EXIT_INPUT;
+  }
+  /* The case files: --cases, else the source tree's cases/ (where footfe was built), else ./cases. */
+  char cdir[4096];
+  struct stat sb;
+  if (!cases) {
+    snprintf(cdir, sizeof(cdir), "%s/cases", FF_SOURCE_DIR);
+    cases = stat(cdir, &sb) == 0 ? cdir : "cases";
+  }
+  o.quiet = cc.quiet;
+  o.nthreads = cc.nthreads;
+  ff_ctx ctx;
+  ff_cli_ctx_init(&ctx, &o.quiet, o.nthreads);
+  int err = FF_OK, code = FF_EXIT_OK;
+  phase P[6];
+  memset(P, 0, sizeof(P));
+  grf_ref g;
+  sip_row t3[32];
+  int nt3 = 0;
+  char path[4096];
+  double t0 = ff_wtime();
+  snprintf(path, sizeof(path), "%s/reference/grf_typical.csv", cases);
+  FF_TRY(read_grf(path, &g, &ctx));
+  snprintf(path, sizeof(path), "%s/reference/sip_table3.csv", cases);
+  FF_TRY(read_table3(path, t3, &nt3, &ctx));
+  FF_TRY(ff_cli_mkdirs(cc.outdir, &ctx));
+  for (int k = 0; k < 6; k++) FF_TRY(run_phase(cases, subphases[k], cc.outdir, &o, &P[k], &ctx));
+  snprintf(path, sizeof(path), "%s/stance.csv", cc.outdir);
+  FF_TRY(write_csv(path, P, &ctx));
+  snprintf(path, sizeof(path), "%s/stance_grf.png", cc.outdir);
+  FF_TRY(grf_chart(path, P, &g, &ctx));
+  snprintf(path, sizeof(path), "%s/stance_report.md", cc.outdir);
+  FF_TRY(write_report(path, P, &g, t3, nt3, ff_wtime() - t0, &ctx));
+  {
+    int nconv = 0;
+    for (int k = 0; k < 6; k++) nconv += P[k].converged;
+    if (!o.quiet) printf("\nstance: %d of 6 subphases converged in %.1f s; report in %s/stance_report.md\n", nconv,
+                         ff_wtime() - t0, cc.outdir);
+    if (nconv < 6) code = FF_EXIT_NOT_CONVERGED;
+  }
+cleanup:
+  if (err) code = ff_cli_report(&ctx, err);
+  for (int k = 0; k < 6; k++) ff_run_post_free(&P[k].post);
+  return code;
+}
