@@ -16,9 +16,14 @@ option(FF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # POSIX and BSD extras of glibc (M_PI, strdup, mkstemp, ...) while staying in C11.
 add_compile_definitions(_DEFAULT_SOURCE)
-if(FF_SANITIZE)
+option(FF_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan and UBSan everywhere, docs/fuzzing.md)" OFF)
+if(FF_SANITIZE OR FF_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(FF_FUZZ AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+  # Coverage feedback for libFuzzer in the library too; the targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS C)
@@ -28,6 +33,8 @@ find_package(PNG REQUIRED)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+# cairo draws the pictures (src/post: footprint, charts, surface views); it appears only there.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # assimp is loaded at run time, on the first surface import (src/mesh/import.c): footfe needs its
 # headers and the soname of the library found here, not a link.
 find_library(ASSIMP_LIBRARY_FILE NAMES assimp HINTS ${ASSIMP_LIBRARY_DIRS} REQUIRED)
@@ -62,11 +69,14 @@ target_compile_definitions(footfe_lib PUBLIC FF_VERSION="${PROJECT_VERSION}"
 target_link_libraries(footfe_lib PUBLIC OpenMP::OpenMP_C PkgConfig::YAML
                       PkgConfig::CJSON ZLIB::ZLIB PNG::PNG ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${AMD_LIBRARY}
                       ${SUITESPARSECONFIG_LIBRARY}
-                      ${CMAKE_DL_LIBS} m)
+                      ${CMAKE_DL_LIBS} m
+                      PRIVATE PkgConfig::CAIRO)
 
 file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.c)
 add_executable(footfe ${FF_CLI_SOURCES})
 target_include_directories(footfe PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# footfe stance finds the shipped case files in the source tree unless told otherwise (--cases).
+target_compile_definitions(footfe PRIVATE FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(footfe PRIVATE footfe_lib)
 
 # Tools (generators, benchmarks): each tools/*.c and bench/*.c is one program. They see the public

@@ -92,15 +92,19 @@ typedef struct ff_contact_plane {
 } ff_contact_plane;
 
 /* A coupling of a node set to a reference point (src/contact/coupling.c): the reference point
- * follows the weighted mean of the nodes' motion, and the set's mean rotation about it is held
- * (a rotational penalty of the given stiffness), as the tibia holds the talus in the ankle
- * mortise. The reaction moment is reported; translation stays free. */
+ * follows the weighted mean of the nodes' motion; the set's mean rotation about it and any of its
+ * translations can be held (penalties of the given stiffnesses), as the tibia holds the talus in
+ * the ankle mortise. The reaction force and moment are reported. */
+enum { FF_HOLD_ROT = 1u, FF_HOLD_X = 2u, FF_HOLD_Y = 4u, FF_HOLD_Z = 8u };
+
 typedef struct ff_coupling {
   char *name;
   int nset;          /* index of the coupled node set */
   double ref[3];     /* reference point (mm) */
   double *weight;    /* one per node of the set, summing to 1 (NULL: equal weights) */
+  unsigned hold;     /* FF_HOLD_* bits; 0 means FF_HOLD_ROT */
   double stiffness;  /* rotational stiffness of the hold (N mm/rad); <= 0: default (1e9) */
+  double stiffness_t;/* translational stiffness of the hold (N/mm); <= 0: default (1e6) */
 } ff_coupling;
 
 typedef struct ff_model {
@@ -143,8 +147,15 @@ typedef struct ff_model {
 
 /* The boundary faces of the model's hex8 (faces used by exactly one hex), each as 4 node
  * indices ordered so that the right-hand rule gives the outward normal, sorted by (hex, face).
- * *quad is allocated (4 * *nquad ints); free() it. */
-int ff_model_skin_faces(const ff_model *m, int **quad, int *nquad, ff_ctx *ctx);
+ * *quad is allocated (4 * *nquad ints), and *hex_of (if hex_of is not NULL; *nquad ints) the hex
+ * each face belongs to; free() them. */
+int ff_model_skin_faces(const ff_model *m, int **quad, int **hex_of, int *nquad, ff_ctx *ctx);
+/* The shares of a load of direction d (unit) spread over a node set as a uniform pressure on its
+ * surface projected across d: w[k] (set->n values) is a quarter of the projected area (against d)
+ * of every boundary face whose four corners are in the set and that looks against d; *sum their
+ * total (0 if no face qualifies). */
+int ff_model_projected_weights(const ff_model *m, const ff_set *set, const double d[3], double *w, double *sum,
+                               ff_ctx *ctx);
 
 void ff_model_init(ff_model *m);
 void ff_model_free(ff_model *m);
@@ -152,6 +163,22 @@ void ff_model_free(ff_model *m);
 int ff_model_find_nset(const ff_model *m, const char *name);
 int ff_model_find_elset(const ff_model *m, const char *name);
 int ff_model_find_material(const ff_model *m, const char *name);
+
+/* The tolerance of ff_model_check_elements (dimensionless, see there). */
+#define FF_MODEL_SHAPE_TOL 1e-6
+
+/* Check the reference shape of every element, so that a bad element is an input error and not a
+ * failed solve. A hex8 needs 8 distinct nodes at distinct points and, at its 8 corners and its
+ * 8 Gauss points, a scaled Jacobian s = det J / (|J_1| |J_2| |J_3|) above FF_MODEL_SHAPE_TOL
+ * (J = dX/dxi, J_d its columns; s is 1 for a rectangular box of any aspect ratio, 0 where the
+ * map folds or the element is flat, negative where it is inverted; Knupp 2000). A rod's two
+ * nodes must lie more than FF_MODEL_SHAPE_TOL times the model's size (the diagonal of the
+ * nodes' bounding box) apart. Node indices must be in range and coordinates finite.
+ * hex_line and rod_line (either may be NULL) give the source line of each element; an error is
+ * FF_ERR_INPUT "<m->source>:<line>: element <id> ..." (without ":<line>" when not given) saying
+ * what is wrong: inverted (det J < 0, and where), zero or near-zero volume, degenerate
+ * (repeated node, nodes at one point, det J = 0 at a corner), zero length. */
+int ff_model_check_elements(const ff_model *m, const int *hex_line, const int *rod_line, ff_ctx *ctx);
 
 #ifdef __cplusplus
 }

@@ -24,11 +24,12 @@ static int id_cmp(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-int ff_model_skin_faces(const ff_model *m, int **quad, int *nquad, ff_ctx *ctx) {
+int ff_model_skin_faces(const ff_model *m, int **quad, int **hex_of, int *nquad, ff_ctx *ctx) {
   int err = FF_OK;
   face_key *F = NULL;
   int *ids = NULL, n = 0;
   *quad = NULL;
+  if (hex_of) *hex_of = NULL;
   *nquad = 0;
   const size_t nf = 6 * (size_t)m->nhex;
   FF_CALLOC(ctx, F, nf);
@@ -54,13 +55,51 @@ int ff_model_skin_faces(const ff_model *m, int **quad, int *nquad, ff_ctx *ctx) 
   }
   qsort(ids, (size_t)n, sizeof(int), id_cmp);
   FF_CALLOC(ctx, *quad, 4 * (size_t)n);
+  if (hex_of) FF_CALLOC(ctx, *hex_of, n);
   for (int i = 0; i < n; i++) {
     int e = ids[i] / 6, j = ids[i] % 6;
     for (int k = 0; k < 4; k++) (*quad)[4 * i + k] = m->hex[8 * (size_t)e + hex_face[j][k]];
+    if (hex_of) (*hex_of)[i] = e;
   }
   *nquad = n;
 cleanup:
   free(F);
   free(ids);
+  if (err) {
+    free(*quad);
+    *quad = NULL;
+    if (hex_of) free(*hex_of), *hex_of = NULL;
+  }
+  return err;
+}
+
+int ff_model_projected_weights(const ff_model *m, const ff_set *set, const double d[3], double *w, double *sum,
+                               ff_ctx *ctx) {
+  int err = FF_OK, *quad = NULL, nq = 0, *pos = NULL;
+  *sum = 0;
+  for (int k = 0; k < set->n; k++) w[k] = 0;
+  FF_TRY(ff_model_skin_faces(m, &quad, NULL, &nq, ctx));
+  FF_CALLOC(ctx, pos, m->nnode);
+  for (int v = 0; v < m->nnode; v++) pos[v] = -1;
+  for (int k = 0; k < set->n; k++) pos[set->item[k]] = k;
+  for (int f = 0; f < nq; f++) {
+    const int *q = quad + 4 * (size_t)f;
+    int all = 1;
+    for (int k = 0; k < 4 && all; k++) all = pos[q[k]] >= 0;
+    if (!all) continue;
+    const double *x0 = m->x + 3 * q[0], *x1 = m->x + 3 * q[1], *x2 = m->x + 3 * q[2], *x3 = m->x + 3 * q[3];
+    /* Outward vector area of the quad, 0.5 (x2 - x0) x (x3 - x1). */
+    double d1[3], d2[3];
+    for (int k = 0; k < 3; k++) d1[k] = x2[k] - x0[k], d2[k] = x3[k] - x1[k];
+    double A[3] = {0.5 * (d1[1] * d2[2] - d1[2] * d2[1]), 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]),
+                   0.5 * (d1[0] * d2[1] - d1[1] * d2[0])};
+    double a = -(A[0] * d[0] + A[1] * d[1] + A[2] * d[2]);
+    if (a <= 0) continue; /* a face looking along the load gets nothing from it */
+    for (int k = 0; k < 4; k++) w[pos[q[k]]] += 0.25 * a;
+    *sum += a;
+  }
+cleanup:
+  free(quad);
+  free(pos);
   return err;
 }

@@ -66,7 +66,7 @@ static int uf_find(int *parent, int x) {
 
 /* Every connected part of the mesh must be held in each direction by some prescribed dof or
  * boundary term (a contact plane with friction holds every direction, a frictionless one its
- * normal's main axis); otherwise the tangent is singular and the user gets a clear error
+ * normal's main axis, a coupling the translations it holds); otherwise the tangent is singular and the user gets a clear error
  * instead. (A part held in each direction can still rotate freely; the factorisation reports
  * that as a singular tangent.) */
 static int check_rigid_modes(solver_state *s, ff_ctx *ctx) {
@@ -105,6 +105,13 @@ static int check_rigid_modes(solver_state *s, ff_ctx *ctx) {
     for (int j = 0; j < set->n; j++)
       if (used[set->item[j]]) dirs[uf_find(parent, set->item[j])] |= held;
   }
+  for (int c = 0; c < m->ncoupling; c++) {
+    const ff_coupling *cp = &m->coupling[c];
+    unsigned char held = (unsigned char)((cp->hold >> 1) & 7u); /* FF_HOLD_X, _Y, _Z -> bits 0, 1, 2 */
+    const ff_set *set = &m->nset[cp->nset];
+    for (int j = 0; j < set->n; j++)
+      if (used[set->item[j]]) dirs[uf_find(parent, set->item[j])] |= held;
+  }
   for (int i = 0; i < m->nnode; i++) {
     if (!used[i] || uf_find(parent, i) != i || dirs[i] == 7) continue;
     int count = 0;
@@ -134,6 +141,7 @@ static int check_model(const ff_model *m, ff_ctx *ctx) {
   for (int e = 0; e < m->nrod; e++)
     FF_CHECK(ctx, m->rod_mat[e] >= 0 && m->mat[m->rod_mat[e]].rod, FF_ERR_INPUT,
              "%s: rod element %d has no section with a rod law", src, m->rod_id[e]);
+  FF_TRY(ff_model_check_elements(m, NULL, NULL, ctx));
 cleanup:
   return err;
 }
@@ -298,6 +306,7 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
     if (aerr && aerr != FF_ERR_NUMERIC) return aerr;
     if (ar == ATT_OK) {
       ff_system_commit(&s->S, m, s->u, nlgeom);
+      s->fnorm_committed = s->fnorm_trial;
       memcpy(s->u_prev, s->u_n, sizeof(double) * (size_t)s->n);
       dt_prev = dt;
       tcur += dt;
@@ -411,7 +420,7 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   /* The result holds the last converged state (already, if the callback's result is of the
    * state the solve ended in). */
   if (!result_current) {
-    ff_system_begin_increment(&s.S); /* boundary terms back to the last accepted state */
+    ff_system_begin_increment(&s.S, 1.0, 1); /* boundary terms back to the last accepted state */
     int last_step = st->nincrements ? st->inc[st->nincrements - 1].step : 0, inc_in_step = 0;
     for (int q = 0; q < st->nincrements; q++) inc_in_step += st->inc[q].step == last_step;
     FF_TRY(fill_result(&s, r, m->step[last_step].nlgeom, last_step, inc_in_step,
