@@ -7,8 +7,8 @@
  * on footfe's own assembled tangent of each case (analysis once, then factorisations) and
  * compares footfe's factorisation rate with it. This prints figures; it asserts nothing.
  *
- * usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method M] [--tol R E] [--threads N]
- *                [--footfe PATH] [--keep DIR]
+ * usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method M] [--linear-solver S] [--tol R E]
+ *                [--threads N] [--footfe PATH] [--keep DIR]
  *   --quick   small cases only (seconds), to check the benchmark itself runs
  *   --repeat N run footfe and ccx N times each, alternating, and report the fastest run of each.
  *             Default: three times for a case whose first runs both took under 10 s, once
@@ -17,7 +17,8 @@
  *   --only    only the cases whose name contains TEXT
  *   --all     include the NLGEOM 64k-element block (ccx needs about 20 minutes for it here)
  *   --tol R E footfe's Newton tolerances (--tol-force R --tol-energy E; default footfe's own)
- *   --method M footfe's iteration method (newton or bfgs; default footfe's own, bfgs) */
+ *   --method M footfe's iteration method (newton or bfgs; default footfe's own, bfgs)
+ *   --linear-solver S footfe's linear solver (cholmod or umfpack; default footfe's own, cholmod) */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -33,8 +34,9 @@
 #include <cjson/cJSON.h>
 
 #include "../bench/box_deck.h"
-#include "assembly/assembly.h"
+#include "footfe/diag.h"
 #include "footfe/footfe.h"
+#include "footfe/runtime.h"
 
 typedef struct run_stat {
   double wall;     /* s */
@@ -110,29 +112,28 @@ static int json_int(const char *path, const char *key, double *out) {
  * first factorisation's time (which pays for the factor's memory, as a single solve does), the
  * best of the three, and the flop count. */
 static int bare_cholmod(const char *deck, double *t_best, double *flops, double *t_first) {
+  int rc = -1;
   ff_ctx ctx;
   ff_ctx_init(&ctx);
   ff_model m;
   ff_model_init(&m);
-  if (ff_inp_read(deck, &m, &ctx) != FF_OK) return -1;
-  ff_system S;
-  if (ff_system_create(&m, &S, &ctx) != FF_OK) return -1;
-  int n = S.n;
-  double *u = calloc((size_t)n, sizeof(double)), *f = calloc((size_t)n, sizeof(double));
-  unsigned char *fixed = calloc((size_t)n, 1);
+  ff_diag_assembler as = NULL;
+  ff_csc K = {0};
+  unsigned char *fixed = NULL;
+  if (ff_inp_read(deck, &m, &ctx) != FF_OK || ff_diag_assembler_create(&m, &as, &ctx) != FF_OK) goto done;
+  fixed = calloc(3 * (size_t)m.nnode, 1);
+  if (!fixed) goto done;
   for (int q = 0; q < m.step[0].nbc; q++) fixed[3 * m.step[0].bc[q].node + m.step[0].bc[q].dof] = 1;
-  ff_assembly_args a = {.u = u, .nlgeom = 1, .want_K = 1, .fixed = fixed, .diag_fixed = 1.0, .fint = f};
-  double e;
-  int bad;
-  if (ff_system_assemble(&S, &m, &a, &e, &bad) != FF_OK) return -1;
+  ff_diag_state st = {.u = NULL, .nlgeom = 1, .fixed = fixed, .diag_fixed = 1.0};
+  if (ff_diag_assemble(as, &st, &K, NULL, NULL, &ctx) != FF_OK) goto done;
   cholmod_common cm;
   cholmod_start(&cm);
   cholmod_sparse A = {0};
-  A.nrow = A.ncol = (size_t)n;
-  A.nzmax = (size_t)S.colptr[n];
-  A.p = S.colptr;
-  A.i = S.rowind;
-  A.x = S.val;
+  A.nrow = A.ncol = (size_t)K.n;
+  A.nzmax = (size_t)K.colptr[K.n];
+  A.p = K.colptr;
+  A.i = K.rowind;
+  A.x = K.val;
   A.stype = 1;
   A.itype = CHOLMOD_INT;
   A.xtype = CHOLMOD_REAL;
@@ -142,21 +143,22 @@ static int bare_cholmod(const char *deck, double *t_best, double *flops, double 
   cholmod_factor *L = cholmod_analyze(&A, &cm);
   *flops = cm.fl;
   *t_best = 1e30;
-  for (int k = 0; k < 3; k++) {
+  for (int k = 0; L && k < 3; k++) {
     double t0 = ff_wtime();
     cholmod_factorize(&A, L, &cm);
     double t = ff_wtime() - t0;
     if (k == 0) *t_first = t;
     if (t < *t_best) *t_best = t;
   }
+  rc = L ? 0 : -1;
   cholmod_free_factor(&L, &cm);
   cholmod_finish(&cm);
-  ff_system_destroy(&S);
+done:
+  ff_csc_free(&K);
+  ff_diag_assembler_destroy(&as);
   ff_model_free(&m);
-  free(u);
-  free(f);
   free(fixed);
-  return 0;
+  return rc;
 }
 
 typedef struct bcase {
@@ -165,7 +167,14 @@ typedef struct bcase {
 } bcase;
 
 int main(int argc, char **argv) {
-  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL, *method = NULL;
+  /* This process only times bare CHOLMOD beside footfe's runs, which are child processes tuned by
+   * footfe itself: of footfe's process tuning it takes only the parking of OpenBLAS's pool (which
+   * would otherwise spin on a core the child wants), so that the bare baseline keeps CHOLMOD's
+   * defaults, its allocators and its OpenMP regions included. */
+  ff_runtime_opts rt = {.blas_park = 1};
+  ff_runtime_tune(&rt, NULL);
+  const char *footfe = NULL, *keep = NULL, *threads = "2", *only = NULL, *tolf = NULL, *tole = NULL, *method = NULL,
+             *linsol = NULL;
   int quick = 0, all = 0, repeat = 0; /* 0: by case, see --repeat */
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
@@ -176,13 +185,14 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
     else if (!strcmp(argv[i], "--repeat") && i + 1 < argc && atoi(argv[i + 1]) > 0) repeat = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--method") && i + 1 < argc) method = argv[++i];
+    else if (!strcmp(argv[i], "--linear-solver") && i + 1 < argc) linsol = argv[++i];
     else if (!strcmp(argv[i], "--tol") && i + 2 < argc) {
       tolf = argv[++i];
       tole = argv[++i];
     }
     else {
-      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method newton|bfgs] [--tol R E] [--threads N] "
-              "[--footfe PATH] [--keep DIR]\n");
+      fprintf(stderr, "usage: ffbench [--quick] [--all] [--only TEXT] [--repeat N] [--method newton|bfgs] "
+              "[--linear-solver cholmod|umfpack] [--tol R E] [--threads N] [--footfe PATH] [--keep DIR]\n");
       return 1;
     }
   }
@@ -228,9 +238,9 @@ int main(int argc, char **argv) {
   int ncase = quick ? (int)(sizeof(small) / sizeof(small[0])) : (int)(sizeof(full) / sizeof(full[0]));
 
   fflush(stdout);
-  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, tolerances %s %s, decks in %s\n",
-         have_ccx ? "ccx found" : "ccx NOT found", threads, method ? method : "default", tolf ? tolf : "default",
-         tole ? tole : "", dir);
+  printf("footfe vs CalculiX (%s), %s threads, footfe method %s, linear solver %s, tolerances %s %s, decks in %s\n",
+         have_ccx ? "ccx found" : "ccx NOT found", threads, method ? method : "default", linsol ? linsol : "default",
+         tolf ? tolf : "default", tole ? tole : "", dir);
   printf("%-22s %7s %7s | %8s %7s %5s %4s | %8s %7s %5s | %7s %9s | %9s %9s %6s | %4s\n", "case", "hex8", "dofs",
          "footfe s", "MiB", "iters", "fact", "ccx s", "MiB", "iters", "ccx/ff", "rel.diff", "ff GF/s", "bare GF/s",
          "ratio", "runs");
@@ -247,9 +257,10 @@ int main(int argc, char **argv) {
     }
     snprintf(out, sizeof(out), "%s/%s.footfe", dir, job);
     snprintf(log, sizeof(log), "%s/%s.footfe.log", dir, job);
-    char *fargv[16] = {(char *)footfe, "solve", deck, "-o", out, "--quiet", "--no-series", "--threads", (char *)threads};
+    char *fargv[20] = {(char *)footfe, "solve", deck, "-o", out, "--quiet", "--no-series", "--threads", (char *)threads};
     int na = 9;
     if (method) fargv[na++] = "--method", fargv[na++] = (char *)method;
+    if (linsol) fargv[na++] = "--linear-solver", fargv[na++] = (char *)linsol;
     if (tolf) fargv[na++] = "--tol-force", fargv[na++] = (char *)tolf, fargv[na++] = "--tol-energy", fargv[na++] = (char *)tole;
     fargv[na] = NULL;
     fflush(stdout);
@@ -266,9 +277,10 @@ int main(int argc, char **argv) {
         rf = f1;
         json_int(path, "wall_time_s.factorisation", &tfac);
       }
-      if (!have_ccx) continue;
-      run_stat c1 = run_child(dir, cargv, ccx_log, threads);
-      if (r == 0 || (c1.status == 0 && c1.wall < rc.wall)) rc = c1;
+      if (have_ccx) {
+        run_stat c1 = run_child(dir, cargv, ccx_log, threads);
+        if (r == 0 || (c1.status == 0 && c1.wall < rc.wall)) rc = c1;
+      }
       if (r == 0 && repeat == 0 && rf.wall < 10 && (!have_ccx || rc.wall < 10)) runs = 3;
     }
     double iters = -1, dofs = -1, flops = 0, nfac = 0; /* the same in every run */

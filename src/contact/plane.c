@@ -1,0 +1,383 @@
+/* Unilateral contact of a node set with a rigid plane, with Coulomb friction (docs/contact.md).
+ *
+ * Node i of the set, at x = X + u, has the gap g = (x - p).n to the plane (p a point of it, n its
+ * unit normal towards the body). Normal force, penalty with an augmented Lagrangian multiplier
+ * lam_bar (Simo & Laursen 1992, "An augmented Lagrangian treatment of contact problems involving
+ * friction", Comput. Struct. 42: 97-116):
+ *   lam = max(0, lam_bar - k g),  force on the body lam n,
+ * k = kappa * n.D_i.n with D_i the diagonal 3x3 of the body's own tangent at the node (its element
+ * terms at the first tangent of the increment), so that the penalty is kappa times as stiff as the
+ * body there whatever its material and state.
+ * Friction by return mapping on an elastic stick law (Wriggers, Computational Contact Mechanics,
+ * 2nd ed., sec. 5.2) with the slip bound taken from the multiplier, b = mu lam_bar, as in the
+ * augmented Lagrangian treatment of Laursen & Simo (1993): with P = I - n n and the node's position
+ * x_n and tangential force t_n at the last accepted state,
+ *   t_tr = t_n - k_t P (x - x_n);  stick if |t_tr| <= b (t = t_tr), else slip t = b t_tr/|t_tr|,
+ * k_t = mu lam_bar / s_el at the increment's start, s_el the elastic slip allowed (0.005 of the
+ * node's size, Abaqus' default), so that stick and slip part at about the same small slip whatever
+ * the load; a node whose multiplier is still 0 sticks, with k_t = k. Within one round of Newton iterations the bound is fixed, so the
+ * friction law is Tresca's and its consistent tangent is symmetric: normal k n n; stick k_t P;
+ * slip b k_t / |t_tr| (P - tau tau), tau = t_tr/|t_tr|. After Newton has
+ * converged, lam_bar <- lam (augmentation) and a new round starts, until the largest penetration of
+ * a loaded node is below gap_tol and lam_bar has stopped moving (by less than 1e-3 of the total
+ * normal force, summed over the nodes): then the bound is mu lam, Coulomb's law, to that tolerance. The symmetric
+ * factorisation is kept; the price is a round or two more where nodes slip. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "assembly/term.h"
+
+typedef struct plane {
+  const ff_model *m;
+  const ff_contact_plane *cp;
+  int n;              /* candidate nodes */
+  const int *node;    /* the set's node indices */
+  double p[3], nrm[3];
+  double kappa, gap_tol, mu;
+  double *k;          /* n: penalty stiffness (N/mm) */
+  double *slip;       /* n: elastic slip allowed before a node slides (mm): SLIP_FRACTION of its size */
+  double *kt;         /* n: stick stiffness of the friction rounds (N/mm), 0: the normal penalty */
+  int friction_rounds;/* this increment ends the step: Coulomb's law is enforced (else the skin sticks) */
+  int coulomb;        /* the rounds of this increment have begun: slip bounds from the multipliers */
+  double *lam_bar;    /* n: multiplier of the current increment (N) */
+  double *lam_c;      /* n: multiplier at the last accepted state */
+  double *xt;         /* 3n: position at the last accepted state */
+  double *tt;         /* 3n: tangential force at the last accepted state (N) */
+  unsigned char *state_c; /* n: FF_CONTACT_* at the last accepted state */
+  int *face;          /* 4 per face: skin quads with every corner in the set, as set positions */
+  int nface;
+  int penalty_pending;/* size k at the next tangent assembly */
+  int have_k;
+  int changes;        /* nodes whose state changed between accepted states */
+  int nactive, nslip; /* at the last assembly: nodes in contact, of which slipping */
+} plane;
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+/* What node j of the set does at state u: gap, normal force, tangential force, state, and
+ * (if K) the 3x3 tangent of the body force's negative. */
+typedef struct node_eval {
+  double g, lam, t[3], tr_norm;
+  int state;
+} node_eval;
+
+static void eval_node(const plane *P, int j, const double *u, node_eval *e, double *K) {
+  const int v = P->node[j];
+  double x[3];
+  for (int i = 0; i < 3; i++) x[i] = P->m->x[3 * v + i] + u[3 * v + i];
+  double d[3] = {x[0] - P->p[0], x[1] - P->p[1], x[2] - P->p[2]};
+  const double *n = P->nrm, k = P->k[j];
+  e->g = dot3(d, n);
+  e->lam = P->lam_bar[j] - k * e->g;
+  memset(e->t, 0, sizeof(e->t));
+  e->tr_norm = 0;
+  if (K) memset(K, 0, 9 * sizeof(double));
+  if (!(e->lam >= 0)) { /* a node exactly on the plane is in contact (with no force yet) */
+    e->lam = 0;
+    e->state = FF_CONTACT_OPEN;
+    return;
+  }
+  if (K)
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) K[3 * a + b] = k * n[a] * n[b];
+  e->state = FF_CONTACT_STICK;
+  if (!(P->mu > 0)) {
+    e->state = FF_CONTACT_SLIP;
+    return;
+  }
+  const double lb = P->lam_bar[j];
+  /* Trial tangential force from the last accepted state (an open node had no tangential force:
+   * its tangential motion since then counts as stick until it slips). */
+  double s[3], tr[3];
+  for (int i = 0; i < 3; i++) s[i] = x[i] - P->xt[3 * j + i];
+  double sn = dot3(s, n);
+  /* Stick stiffness: the bound over the elastic slip allowed (a node not yet loaded sticks, with
+   * the normal penalty). */
+  const double kt = P->kt[j] > 0 ? P->kt[j] : k;
+  for (int i = 0; i < 3; i++) tr[i] = P->tt[3 * j + i] - kt * (s[i] - sn * n[i]);
+  double trn = sqrt(dot3(tr, tr)), cap = P->coulomb && lb > 0 ? P->mu * lb : INFINITY;
+  e->tr_norm = trn;
+  if (trn <= cap) {
+    memcpy(e->t, tr, sizeof(tr));
+    if (K)
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) K[3 * a + b] += kt * ((a == b) - n[a] * n[b]);
+    return;
+  }
+  e->state = FF_CONTACT_SLIP;
+  double tau[3] = {tr[0] / trn, tr[1] / trn, tr[2] / trn};
+  for (int i = 0; i < 3; i++) e->t[i] = cap * tau[i];
+  if (K) {
+    double c = cap * kt / trn;
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) K[3 * a + b] += c * ((a == b) - n[a] * n[b] - tau[a] * tau[b]);
+  }
+}
+
+/* Penalties from the body's diagonal (elements only): kappa n.D.n, with a floor of 1e-6 of the
+ * largest, so that a node next to nothing stiff still gets some. */
+static void size_penalty(plane *P, const double *diag) {
+  double kmax = 0;
+  for (int j = 0; j < P->n; j++) {
+    const int v = P->node[j];
+    double kd = 0;
+    for (int i = 0; i < 3; i++) kd += P->nrm[i] * P->nrm[i] * fabs(diag[3 * v + i]);
+    P->k[j] = P->kappa * kd;
+    if (P->k[j] > kmax) kmax = P->k[j];
+  }
+  for (int j = 0; j < P->n; j++)
+    if (P->k[j] < 1e-6 * kmax) P->k[j] = 1e-6 * kmax;
+  if (!(kmax > 0))
+    for (int j = 0; j < P->n; j++) P->k[j] = 1.0;
+  P->have_k = 1;
+  P->penalty_pending = 0;
+}
+
+static int plane_nodes(const void *data, int b, int *nodes) {
+  const plane *P = data;
+  nodes[0] = P->node[b];
+  return 1;
+}
+
+static int plane_eval(void *data, int b, const ff_term_state *s, double *fe, double *Ke, double *energy,
+                      ff_result *r) {
+  (void)r;
+  plane *P = data;
+  if (b == 0 && s->want_K && s->diag_elem && (P->penalty_pending || !P->have_k)) size_penalty(P, s->diag_elem);
+  if (!P->have_k) { /* residual before any tangent: no contact force yet */
+    memset(fe, 0, 3 * sizeof(double));
+    if (s->want_K) memset(Ke, 0, 9 * sizeof(double));
+    *energy = 0;
+    return FF_OK;
+  }
+  node_eval e;
+  eval_node(P, b, s->u, &e, s->want_K ? Ke : NULL);
+  if (b == 0) P->nactive = P->nslip = 0;
+  P->nactive += e.lam > 0;
+  P->nslip += e.lam > 0 && e.state == FF_CONTACT_SLIP;
+  for (int i = 0; i < 3; i++) fe[i] = -(e.lam * P->nrm[i] + e.t[i]);
+  *energy = e.lam > 0 ? 0.5 * e.lam * e.lam / P->k[b] : 0.0;
+  return FF_OK;
+}
+
+/* The increment's multipliers are the accepted ones scaled with the loads (a prediction of where
+ * the augmentation will take them under proportional loading), and so are the stick stiffnesses
+ * k_t = mu lam_bar / s_el, which are then kept through the increment's rounds so that a round
+ * moves only the slip bounds. */
+static void plane_begin_increment(void *data, double load_ratio, int final) {
+  plane *P = data;
+  const double r = isfinite(load_ratio) && load_ratio > 0 ? load_ratio : 1.0;
+  for (int j = 0; j < P->n; j++) {
+    P->lam_bar[j] = r * P->lam_c[j];
+    P->kt[j] = 0.0; /* stick with the normal penalty until the friction rounds set it */
+  }
+  P->friction_rounds = final;
+  P->coulomb = 0;
+  P->penalty_pending = 1;
+}
+
+/* Converged round: penetration within gap_tol, and (with friction) the multipliers, which set the
+ * slip bounds, moved in all by less than FRICTION_TOL of the total normal force, so that the
+ * friction forces are within that share of Coulomb's; otherwise lam_bar <- lam and another round. */
+#define FRICTION_TOL 1e-3
+static int plane_augment(void *data, const ff_term_state *s, double *measure) {
+  plane *P = data;
+  double worst = 0, dlam = 0, lsum = 0;
+  for (int j = 0; j < P->n; j++) {
+    node_eval e;
+    eval_node(P, j, s->u, &e, NULL);
+    if (e.lam > 0 && fabs(e.g) > worst) worst = fabs(e.g);
+    dlam += fabs(e.lam - P->lam_bar[j]);
+    lsum += e.lam;
+  }
+  *measure = worst;
+  const int friction = P->mu > 0 && P->friction_rounds;
+  if (worst <= P->gap_tol && (!friction || (P->coulomb && dlam <= FRICTION_TOL * lsum))) return 0;
+  for (int j = 0; j < P->n; j++) {
+    node_eval e;
+    eval_node(P, j, s->u, &e, NULL);
+    P->lam_bar[j] = e.lam;
+  }
+  if (friction && !P->coulomb) {
+    /* The first friction round: bounds mu lam_bar, stick stiffness mu lam_bar / s_el, from the
+     * sticking state just converged; kept through the rounds. */
+    P->coulomb = 1;
+    for (int j = 0; j < P->n; j++) P->kt[j] = P->lam_bar[j] > 0 ? P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
+  }
+  return 1;
+}
+
+static void plane_commit(void *data, const ff_term_state *s) {
+  plane *P = data;
+  for (int j = 0; j < P->n; j++) {
+    node_eval e;
+    eval_node(P, j, s->u, &e, NULL);
+    const int v = P->node[j];
+    for (int i = 0; i < 3; i++) {
+      P->xt[3 * j + i] = P->m->x[3 * v + i] + s->u[3 * v + i];
+      P->tt[3 * j + i] = e.t[i];
+    }
+    P->lam_c[j] = P->lam_bar[j];
+    P->changes += e.state != P->state_c[j];
+    P->state_c[j] = (unsigned char)e.state;
+  }
+}
+
+/* Contact forces, states and the current tributary areas projected on the plane. */
+static void plane_post(void *data, const ff_term_state *s, ff_result *r) {
+  plane *P = data;
+  if (!r->fc) return;
+  for (int j = 0; j < P->n; j++) {
+    const int v = P->node[j];
+    node_eval e = {0};
+    if (P->have_k) eval_node(P, j, s->u, &e, NULL);
+    /* At the accepted state (post follows commit) the tangential force is the committed one and
+     * the state is as the commit found it (re-evaluated there, a slipping node sits exactly on its
+     * bound and would read as stick). */
+    for (int i = 0; i < 3; i++) r->fc[3 * v + i] += e.lam * P->nrm[i] + (e.lam > 0 ? P->tt[3 * j + i] : 0.0);
+    if (e.lam > 0 || e.state != FF_CONTACT_OPEN) r->contact_state[v] = P->state_c[j];
+  }
+  for (int f = 0; f < P->nface; f++) {
+    double c[4][3];
+    for (int a = 0; a < 4; a++) {
+      const int v = P->node[P->face[4 * f + a]];
+      for (int i = 0; i < 3; i++) c[a][i] = P->m->x[3 * v + i] + s->u[3 * v + i];
+    }
+    /* Vector area of the quad: half the cross product of its diagonals. */
+    double d1[3] = {c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]};
+    double d2[3] = {c[3][0] - c[1][0], c[3][1] - c[1][1], c[3][2] - c[1][2]};
+    double A[3] = {0.5 * (d1[1] * d2[2] - d1[2] * d2[1]), 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]),
+                   0.5 * (d1[0] * d2[1] - d1[1] * d2[0])};
+    double an = -dot3(A, P->nrm); /* outward normal against the plane's: the face looks at the plane */
+    if (an <= 0) continue;
+    for (int a = 0; a < 4; a++) r->contact_area[P->node[P->face[4 * f + a]]] += 0.25 * an;
+  }
+}
+
+static int plane_counter(const void *data) { return ((const plane *)data)->changes; }
+
+static int plane_diagnose(const void *data, char *buf, size_t n) {
+  const plane *P = data;
+  const char *name = P->cp->name ? P->cp->name : "contact";
+  if (P->nactive == 0)
+    return snprintf(buf, n, "no node of '%s' touches its plane: nothing holds the body against it", name);
+  if (P->mu > 0 && 2 * P->nslip > P->nactive)
+    return snprintf(buf, n,
+                    "%d of the %d loaded nodes of '%s' slip: the loads may push the body along the plane harder "
+                    "than friction (mu = %g) can hold it",
+                    P->nslip, P->nactive, name, P->mu);
+  return 0;
+}
+
+static void plane_destroy(void *data) {
+  plane *P = data;
+  if (!P) return;
+  free(P->k);
+  free(P->slip);
+  free(P->kt);
+  free(P->lam_bar);
+  free(P->lam_c);
+  free(P->xt);
+  free(P->tt);
+  free(P->state_c);
+  free(P->face);
+  free(P);
+}
+
+static const ff_term_ops plane_ops = {.name = "contact plane",
+                                      .parallel = 0,
+                                      .element = 0,
+                                      .nodes = plane_nodes,
+                                      .eval = plane_eval,
+                                      .begin_increment = plane_begin_increment,
+                                      .augment = plane_augment,
+                                      .commit = plane_commit,
+                                      .post = plane_post,
+                                      .counter = plane_counter,
+                                      .diagnose = plane_diagnose,
+                                      .destroy = plane_destroy};
+
+/* The skin quads whose four corners are all candidates, as positions in the set. */
+static int plane_faces(const ff_model *m, plane *P, ff_ctx *ctx) {
+  int err = FF_OK, *quad = NULL, nq = 0, *pos = NULL;
+  FF_TRY(ff_model_skin_faces(m, &quad, NULL, &nq, ctx));
+  FF_CALLOC(ctx, pos, m->nnode);
+  for (int v = 0; v < m->nnode; v++) pos[v] = -1;
+  for (int j = 0; j < P->n; j++) pos[P->node[j]] = j;
+  FF_CALLOC(ctx, P->face, 4 * (size_t)nq);
+  for (int f = 0; f < nq; f++) {
+    int all = 1;
+    for (int a = 0; a < 4 && all; a++) all = pos[quad[4 * f + a]] >= 0;
+    if (!all) continue;
+    for (int a = 0; a < 4; a++) P->face[4 * P->nface + a] = pos[quad[4 * f + a]];
+    P->nface++;
+  }
+cleanup:
+  free(quad);
+  free(pos);
+  return err;
+}
+
+/* The elastic slip of each node: SLIP_FRACTION of the square root of its tributary area on the
+ * skin (the mean over the nodes for one without a face), as Abaqus' default allowed elastic slip
+ * is 0.005 of the characteristic contact surface length. */
+#define SLIP_FRACTION 0.005
+static void node_sizes(const ff_model *m, plane *P) {
+  double total = 0;
+  int counted = 0;
+  for (int f = 0; f < P->nface; f++) {
+    const int *q = P->face + 4 * f;
+    const double *c0 = m->x + 3 * P->node[q[0]], *c1 = m->x + 3 * P->node[q[1]], *c2 = m->x + 3 * P->node[q[2]],
+                 *c3 = m->x + 3 * P->node[q[3]];
+    double d1[3] = {c2[0] - c0[0], c2[1] - c0[1], c2[2] - c0[2]}, d2[3] = {c3[0] - c1[0], c3[1] - c1[1], c3[2] - c1[2]};
+    double A[3] = {d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2], d1[0] * d2[1] - d1[1] * d2[0]};
+    double a = 0.5 * sqrt(dot3(A, A));
+    for (int k = 0; k < 4; k++) P->slip[q[k]] += 0.25 * a;
+  }
+  for (int j = 0; j < P->n; j++)
+    if (P->slip[j] > 0) total += sqrt(P->slip[j]), counted++;
+  const double mean = counted ? total / counted : 1.0;
+  for (int j = 0; j < P->n; j++) P->slip[j] = SLIP_FRACTION * (P->slip[j] > 0 ? sqrt(P->slip[j]) : mean);
+}
+
+int ff_term_contact_plane(const ff_model *m, int kc, ff_term *t, ff_ctx *ctx) {
+  int err = FF_OK;
+  const ff_contact_plane *cp = &m->contact[kc];
+  plane *P = NULL;
+  const char *src = m->source ? m->source : "model";
+  FF_CHECK(ctx, cp->nset >= 0 && cp->nset < m->nnset, FF_ERR_INPUT, "%s: contact '%s': no node set", src,
+           cp->name ? cp->name : "?");
+  double nl = sqrt(dot3(cp->normal, cp->normal));
+  FF_CHECK(ctx, nl > 0 && isfinite(nl), FF_ERR_INPUT, "%s: contact '%s': the plane's normal is zero", src, cp->name);
+  FF_CHECK(ctx, cp->mu >= 0 && isfinite(cp->mu), FF_ERR_INPUT, "%s: contact '%s': friction coefficient %g < 0", src,
+           cp->name, cp->mu);
+  FF_CALLOC(ctx, P, 1);
+  P->m = m;
+  P->cp = cp;
+  P->n = m->nset[cp->nset].n;
+  P->node = m->nset[cp->nset].item;
+  for (int i = 0; i < 3; i++) P->p[i] = cp->point[i], P->nrm[i] = cp->normal[i] / nl;
+  P->kappa = cp->kappa > 0 ? cp->kappa : 100.0;
+  P->gap_tol = cp->gap_tol > 0 ? cp->gap_tol : 1e-3;
+  P->mu = cp->mu;
+  FF_CALLOC(ctx, P->k, P->n);
+  FF_CALLOC(ctx, P->lam_bar, P->n);
+  FF_CALLOC(ctx, P->lam_c, P->n);
+  FF_CALLOC(ctx, P->xt, 3 * (size_t)P->n);
+  FF_CALLOC(ctx, P->tt, 3 * (size_t)P->n);
+  FF_CALLOC(ctx, P->state_c, P->n);
+  for (int j = 0; j < P->n; j++)
+    for (int i = 0; i < 3; i++) P->xt[3 * j + i] = m->x[3 * P->node[j] + i];
+  FF_TRY(plane_faces(m, P, ctx));
+  FF_CALLOC(ctx, P->slip, P->n);
+  FF_CALLOC(ctx, P->kt, P->n);
+  node_sizes(m, P);
+  P->penalty_pending = 1;
+  *t = (ff_term){.ops = &plane_ops, .data = P, .nblock = P->n, .max_nodes = 1};
+  P = NULL;
+cleanup:
+  plane_destroy(P);
+  return err;
+}
