@@ -15,7 +15,7 @@ static void check(const char *law, const char *spec, double stretch, int expect_
   double dir[3] = {0.8, 0.36, 0.48};
   for (int i = 0; i < 3; i++) u[3 + i] = u[i] - D[i] + stretch * L * dir[i];
   ff_rod2_out o, op, om;
-  if (ff_rod2_eval(X, u, &m.mat[mat], 2.0, 0.5, 1, 1, &o) != FF_OK) TM_FAIL("%s: eval failed", law);
+  if (ff_rod2_eval(X, u, &m.mat[mat], 2.0, 0.5, 1, 1, FF_ROD_FREE, &o) != FF_OK) TM_FAIL("%s: eval failed", law);
   double kmax = 0, err = 0;
   for (int k = 0; k < 36; k++) kmax = fmax(kmax, fabs(o.K[k]));
   if (expect_zero) {
@@ -30,8 +30,8 @@ static void check(const char *law, const char *spec, double stretch, int expect_
     memcpy(um, u, sizeof(u));
     up[q] += h;
     um[q] -= h;
-    ff_rod2_eval(X, up, &m.mat[mat], 2.0, 0.5, 1, 0, &op);
-    ff_rod2_eval(X, um, &m.mat[mat], 2.0, 0.5, 1, 0, &om);
+    ff_rod2_eval(X, up, &m.mat[mat], 2.0, 0.5, 1, 0, FF_ROD_FREE, &op);
+    ff_rod2_eval(X, um, &m.mat[mat], 2.0, 0.5, 1, 0, FF_ROD_FREE, &om);
     for (int r = 0; r < 6; r++) err = fmax(err, fabs((op.f[r] - om.f[r]) / (2 * h) - o.K[6 * r + q]));
   }
   if (err / kmax > 1e-6) TM_FAIL("%s at stretch %g: tangent vs finite differences: rel error %.3e", law, stretch, err / kmax);

@@ -44,9 +44,18 @@ typedef struct ff_rod2_out {
   unsigned flags;      /* FF_ROD_* */
 } ff_rod2_out;
 
+/* How a tension-only rod is evaluated (NLGEOM only; a linear step ignores it).
+ * FF_ROD_FREE: its law as it is (slack below its rest length).
+ * FF_ROD_HOLD_TAUT: taut whatever its length: below its rest length the law continues linearly
+ *   with its slope at the rest length (a compressive force).
+ * FF_ROD_HOLD_SLACK: no force and no stiffness whatever its length.
+ * The two holds let the solver fix each rod's slack/taut state over a round of Newton iterations
+ * and correct it between rounds (an active set), so that the iterations see a smooth problem. */
+typedef enum { FF_ROD_FREE = 0, FF_ROD_HOLD_TAUT = 1, FF_ROD_HOLD_SLACK = 2 } ff_rod_hold;
+
 /* Evaluate one rod; share multiplies the law (bundle fraction), times mat->rod_scale. */
 int ff_rod2_eval(const double X[6], const double u[6], const ff_material *mat, double area, double share,
-                 int nlgeom, int want_K, ff_rod2_out *out);
+                 int nlgeom, int want_K, ff_rod_hold hold, ff_rod2_out *out);
 
 #ifdef __cplusplus
 }

@@ -370,7 +370,8 @@ int ff_system_augment(ff_system *S, const ff_model *m, const double *u, int nlge
   for (int q = 0; q < S->nterm; q++)
     if (S->term[q].t.ops->augment) {
       double v = 0;
-      more += S->term[q].t.ops->augment(S->term[q].t.data, &ts, &v) != 0;
+      int a = S->term[q].t.ops->augment(S->term[q].t.data, &ts, &v);
+      if (a > more) more = a;
       if (v > *measure) *measure = v;
     }
   return more;

@@ -1,5 +1,7 @@
 /* The element kinds as assembly terms (see term.h): hex8 on its 8 corners, rod2 on its 2 ends.
  * Their data is the model itself; block b is element b of its kind. */
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "assembly/term.h"
@@ -48,21 +50,43 @@ int ff_term_hex8(const ff_model *m, ff_term *t, ff_ctx *ctx) {
   return FF_OK;
 }
 
+/* rod2: block q is rod q. Its data keeps each rod's hold (footfe/element.h), the active set of
+ * the tension-only rods: at an increment's start every rod is held in the state it had at the
+ * last accepted state (taut at or above its rest length, slack below), so that the Newton
+ * iterations see a smooth problem; at a converged state (augment) a held-taut rod that is
+ * shorter than its rest length is let go slack and a held-slack rod that is longer is held taut,
+ * and another round of iterations follows, until no rod changes. A rod that has changed
+ * ROD_FLIPS_FREE times in an increment is left to its law (FF_ROD_FREE: slack or taut by its
+ * length at every iteration), so that a rod at the edge cannot make the rounds cycle. The
+ * accepted state is thus that of the tension-only laws. */
+enum { ROD_FLIPS_FREE = 3 };
+#define ROD_STRAIN_TOL 1e-6 /* stretch - 1 beyond which a held rod is in the wrong state */
+
+typedef struct {
+  const ff_model *m;
+  unsigned char *hold;      /* ff_rod_hold per rod, this increment */
+  unsigned char *committed; /* at the last accepted state */
+  unsigned char *flips;     /* changes in this increment */
+  int changes;              /* changes since the start (for the statistics) */
+} rod_term;
+
 static int rod2_nodes(const void *data, int b, int *nodes) {
-  const ff_model *m = data;
-  nodes[0] = m->rod[2 * (size_t)b];
-  nodes[1] = m->rod[2 * (size_t)b + 1];
+  const rod_term *t = data;
+  nodes[0] = t->m->rod[2 * (size_t)b];
+  nodes[1] = t->m->rod[2 * (size_t)b + 1];
   return 2;
 }
 
 static int rod2_eval(void *data, int q, const ff_term_state *s, double *fe, double *Ke, double *energy,
                      ff_result *r) {
-  const ff_model *m = data;
+  const rod_term *t = data;
+  const ff_model *m = t->m;
   double X[6], ue[6];
   gather(m, s->u, m->rod + 2 * (size_t)q, 2, X, ue);
   ff_rod2_out ro;
   const ff_material *mat = &m->mat[m->rod_mat[q]];
-  int rc = ff_rod2_eval(X, ue, mat, m->rod_area[q], m->rod_share ? m->rod_share[q] : 1.0, s->nlgeom, s->want_K, &ro);
+  int rc = ff_rod2_eval(X, ue, mat, m->rod_area[q], m->rod_share ? m->rod_share[q] : 1.0, s->nlgeom, s->want_K,
+                        (ff_rod_hold)t->hold[q], &ro);
   if (rc != FF_OK) return rc;
   memcpy(fe, ro.f, sizeof(ro.f));
   if (s->want_K) memcpy(Ke, ro.K, sizeof(ro.K));
@@ -74,11 +98,94 @@ static int rod2_eval(void *data, int q, const ff_term_state *s, double *fe, doub
   return FF_OK;
 }
 
-static const ff_term_ops rod2_ops = {.name = "rod2", .parallel = 1, .element = 1, .nodes = rod2_nodes,
-                                     .eval = rod2_eval};
+/* Stretch - 1 of rod q at displacement u. */
+static double rod_strain(const ff_model *m, const double *u, int q) {
+  const int a = m->rod[2 * (size_t)q], b = m->rod[2 * (size_t)q + 1];
+  double L2 = 0, l2 = 0;
+  for (int i = 0; i < 3; i++) {
+    double D0 = m->x[3 * b + i] - m->x[3 * a + i], D = D0 + u[3 * b + i] - u[3 * a + i];
+    L2 += D0 * D0;
+    l2 += D * D;
+  }
+  return sqrt(l2 / L2) - 1.0;
+}
+
+static void rod2_begin_increment(void *data, double load_ratio, int final) {
+  (void)load_ratio;
+  (void)final;
+  rod_term *t = data;
+  memcpy(t->hold, t->committed, (size_t)t->m->nrod);
+  memset(t->flips, 0, (size_t)t->m->nrod);
+}
+
+static int rod2_augment(void *data, const ff_term_state *s, double *measure) {
+  rod_term *t = data;
+  const ff_model *m = t->m;
+  int changed = 0;
+  double worst = 0;
+  if (!s->nlgeom) return 0;
+  for (int q = 0; q < m->nrod; q++) {
+    if (t->hold[q] == FF_ROD_FREE) continue;
+    const double e = rod_strain(m, s->u, q);
+    int flip = (t->hold[q] == FF_ROD_HOLD_TAUT && e < -ROD_STRAIN_TOL) ||
+               (t->hold[q] == FF_ROD_HOLD_SLACK && e > ROD_STRAIN_TOL);
+    if (!flip) continue;
+    if (fabs(e) > worst) worst = fabs(e);
+    t->flips[q]++;
+    t->changes++;
+    changed = 1;
+    if (t->flips[q] >= ROD_FLIPS_FREE)
+      t->hold[q] = FF_ROD_FREE;
+    else
+      t->hold[q] = t->hold[q] == FF_ROD_HOLD_TAUT ? FF_ROD_HOLD_SLACK : FF_ROD_HOLD_TAUT;
+  }
+  *measure = 0; /* the measure reported is the contact's penetration (mm); a strain would not mix */
+  (void)worst;
+  return changed ? FF_AUGMENT_TANGENT : 0;
+}
+
+static void rod2_commit(void *data, const ff_term_state *s) {
+  rod_term *t = data;
+  const ff_model *m = t->m;
+  for (int q = 0; q < m->nrod; q++)
+    t->committed[q] = s->nlgeom && rod_strain(m, s->u, q) < 0.0 ? FF_ROD_HOLD_SLACK : FF_ROD_HOLD_TAUT;
+}
+
+static int rod2_counter(const void *data) { return ((const rod_term *)data)->changes; }
+
+static void rod2_destroy(void *data) {
+  rod_term *t = data;
+  if (!t) return;
+  free(t->hold);
+  free(t->committed);
+  free(t->flips);
+  free(t);
+}
+
+static const ff_term_ops rod2_ops = {.name = "rod2",
+                                     .parallel = 1,
+                                     .element = 1,
+                                     .nodes = rod2_nodes,
+                                     .eval = rod2_eval,
+                                     .begin_increment = rod2_begin_increment,
+                                     .augment = rod2_augment,
+                                     .commit = rod2_commit,
+                                     .counter = rod2_counter,
+                                     .destroy = rod2_destroy};
 
 int ff_term_rod2(const ff_model *m, ff_term *t, ff_ctx *ctx) {
-  (void)ctx;
-  *t = (ff_term){.ops = &rod2_ops, .data = (void *)m, .nblock = m->nrod, .max_nodes = 2};
-  return FF_OK;
+  int err = FF_OK;
+  rod_term *d = NULL;
+  const size_t n = m->nrod > 0 ? (size_t)m->nrod : 1;
+  FF_CALLOC(ctx, d, 1);
+  d->m = m;
+  FF_CALLOC(ctx, d->hold, n);
+  FF_CALLOC(ctx, d->committed, n);
+  FF_CALLOC(ctx, d->flips, n);
+  for (int q = 0; q < m->nrod; q++) d->committed[q] = d->hold[q] = FF_ROD_HOLD_TAUT; /* at rest length */
+  *t = (ff_term){.ops = &rod2_ops, .data = d, .nblock = m->nrod, .max_nodes = 2};
+  d = NULL;
+cleanup:
+  rod2_destroy(d);
+  return err;
 }

@@ -19,6 +19,8 @@
 #include "footfe/model.h"
 #include "footfe/result.h"
 
+enum { FF_AUGMENT_FORCES = 1, FF_AUGMENT_TANGENT = 2 }; /* augment's answers, below */
+
 /* What a term sees when it evaluates. */
 typedef struct ff_term_state {
   const ff_model *m;
@@ -45,9 +47,11 @@ typedef struct ff_term_ops {
    * the last accepted state (multipliers may be scaled by it as a prediction); final: the increment
    * ends its step. */
   void (*begin_increment)(void *data, double load_ratio, int final);
-  /* At a converged state u: update multipliers; returns 1 if the term is not yet satisfied (another
-   * round of iterations is needed), 0 if it is; *measure gets the term's violation (e.g. the
-   * largest penetration in mm) for the progress report. */
+  /* At a converged state u: update multipliers or active sets; returns 0 if the term is
+   * satisfied, FF_AUGMENT_FORCES if another round of iterations is needed and only the forces
+   * have moved (the tangent holds), FF_AUGMENT_TANGENT if the tangent has changed too (a rod let
+   * go slack); *measure gets the term's violation (the largest penetration in mm) for the
+   * progress report. */
   int (*augment)(void *data, const ff_term_state *s, double *measure);
   void (*commit)(void *data, const ff_term_state *s); /* the converged state is accepted */
   /* Term-level results at state s (contact forces, coupling moments) into r. */

@@ -80,6 +80,10 @@ void ff_cli_ctx_init(ff_ctx *ctx, int *quiet, int nthreads) {
   ctx->log_data = quiet;
   ctx->nthreads = nthreads;
   if (nthreads > 0) omp_set_num_threads(nthreads);
+  /* FOOTFE_LOG=debug: the solver's debugging messages too (augmentation rounds, where each
+   * Newton correction is largest). */
+  const char *lv = getenv("FOOTFE_LOG");
+  if (lv && !strcmp(lv, "debug")) ctx->verbosity = FF_LOG_DEBUG;
 }
 
 const char *ff_cli_value(int argc, char **argv, int *i) {

@@ -21,7 +21,13 @@
  * converged, lam_bar <- lam (augmentation) and a new round starts, until the largest penetration of
  * a loaded node is below gap_tol and lam_bar has stopped moving (by less than 1e-3 of the total
  * normal force, summed over the nodes): then the bound is mu lam, Coulomb's law, to that tolerance. The symmetric
- * factorisation is kept; the price is a round or two more where nodes slip. */
+ * factorisation is kept; the price is a round or two more where nodes slip.
+ * Active set: within a round each node is held closed (lam = lam_bar - k g, whatever its sign)
+ * or open (no force), so that the iterations see a smooth problem and converge at Newton's rate;
+ * at the round's end a held-closed node pulling on the plane (lam < 0) opens and a held-open
+ * node inside it (lam_bar - k g > 0) closes, and another round follows. A node that has changed
+ * FLIPS_FREE times in an increment is left to the law lam = max(0, ...) at every iteration, so
+ * that a node at the edge of the contact patch cannot make the rounds cycle. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,6 +52,8 @@ typedef struct plane {
   double *xt;         /* 3n: position at the last accepted state */
   double *tt;         /* 3n: tangential force at the last accepted state (N) */
   unsigned char *state_c; /* n: FF_CONTACT_* at the last accepted state */
+  unsigned char *mode;    /* n: NODE_* in this round (the active set) */
+  unsigned char *flips;   /* n: active-set changes in this increment */
   int *face;          /* 4 per face: skin quads with every corner in the set, as set positions */
   int nface;
   int penalty_pending;/* size k at the next tangent assembly */
@@ -55,6 +63,9 @@ typedef struct plane {
 } plane;
 
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+enum { NODE_FREE = 0, NODE_CLOSED = 1, NODE_OPEN = 2 }; /* a node's hold in the active set */
+enum { FLIPS_FREE = 3 };
 
 /* What node j of the set does at state u: gap, normal force, tangential force, state, and
  * (if K) the 3x3 tangent of the body force's negative. */
@@ -74,7 +85,9 @@ static void eval_node(const plane *P, int j, const double *u, node_eval *e, doub
   memset(e->t, 0, sizeof(e->t));
   e->tr_norm = 0;
   if (K) memset(K, 0, 9 * sizeof(double));
-  if (!(e->lam >= 0)) { /* a node exactly on the plane is in contact (with no force yet) */
+  /* Held open, or free and not pressed (a node exactly on the plane is in contact, with no force
+   * yet); a node held closed keeps its (possibly negative) force. */
+  if (P->mode[j] == NODE_OPEN || (P->mode[j] == NODE_FREE && !(e->lam >= 0))) {
     e->lam = 0;
     e->state = FF_CONTACT_OPEN;
     return;
@@ -158,7 +171,7 @@ static int plane_eval(void *data, int b, const ff_term_state *s, double *fe, dou
   P->nactive += e.lam > 0;
   P->nslip += e.lam > 0 && e.state == FF_CONTACT_SLIP;
   for (int i = 0; i < 3; i++) fe[i] = -(e.lam * P->nrm[i] + e.t[i]);
-  *energy = e.lam > 0 ? 0.5 * e.lam * e.lam / P->k[b] : 0.0;
+  *energy = e.state != FF_CONTACT_OPEN ? 0.5 * e.lam * e.lam / P->k[b] : 0.0;
   return FF_OK;
 }
 
@@ -172,6 +185,12 @@ static void plane_begin_increment(void *data, double load_ratio, int final) {
   for (int j = 0; j < P->n; j++) {
     P->lam_bar[j] = r * P->lam_c[j];
     P->kt[j] = 0.0; /* stick with the normal penalty until the friction rounds set it */
+    /* The active set starts as the accepted state left it: closed where the node was in contact
+     * or touched the plane. */
+    const double g = (P->xt[3 * j] - P->p[0]) * P->nrm[0] + (P->xt[3 * j + 1] - P->p[1]) * P->nrm[1] +
+                     (P->xt[3 * j + 2] - P->p[2]) * P->nrm[2];
+    P->mode[j] = P->state_c[j] != FF_CONTACT_OPEN || g <= 0.0 ? NODE_CLOSED : NODE_OPEN;
+    P->flips[j] = 0;
   }
   P->friction_rounds = final;
   P->coulomb = 0;
@@ -185,6 +204,28 @@ static void plane_begin_increment(void *data, double load_ratio, int final) {
 static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   plane *P = data;
   double worst = 0, dlam = 0, lsum = 0;
+  /* The active set first: nodes on the wrong side open or close, and the round is repeated. */
+  int changed = 0;
+  for (int j = 0; j < P->n && P->have_k; j++) {
+    if (P->mode[j] == NODE_FREE) continue;
+    node_eval e;
+    eval_node(P, j, s->u, &e, NULL);
+    const double lt = P->lam_bar[j] - P->k[j] * e.g;
+    const int flip = (P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0);
+    if (!flip) continue;
+    changed = 1;
+    P->mode[j] = ++P->flips[j] >= FLIPS_FREE ? NODE_FREE : P->mode[j] == NODE_CLOSED ? NODE_OPEN : NODE_CLOSED;
+    if (P->mode[j] == NODE_OPEN) P->lam_bar[j] = 0;
+  }
+  if (changed) {
+    for (int j = 0; j < P->n; j++) {
+      node_eval e;
+      eval_node(P, j, s->u, &e, NULL);
+      if (e.state != FF_CONTACT_OPEN && fabs(e.g) > worst) worst = fabs(e.g);
+    }
+    *measure = worst;
+    return FF_AUGMENT_TANGENT;
+  }
   for (int j = 0; j < P->n; j++) {
     node_eval e;
     eval_node(P, j, s->u, &e, NULL);
@@ -205,8 +246,9 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
      * sticking state just converged; kept through the rounds. */
     P->coulomb = 1;
     for (int j = 0; j < P->n; j++) P->kt[j] = P->lam_bar[j] > 0 ? P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
+    return FF_AUGMENT_TANGENT;
   }
-  return 1;
+  return FF_AUGMENT_FORCES;
 }
 
 static void plane_commit(void *data, const ff_term_state *s) {
@@ -282,6 +324,8 @@ static void plane_destroy(void *data) {
   free(P->xt);
   free(P->tt);
   free(P->state_c);
+  free(P->mode);
+  free(P->flips);
   free(P->face);
   free(P);
 }
@@ -368,6 +412,8 @@ int ff_term_contact_plane(const ff_model *m, int kc, ff_term *t, ff_ctx *ctx) {
   FF_CALLOC(ctx, P->xt, 3 * (size_t)P->n);
   FF_CALLOC(ctx, P->tt, 3 * (size_t)P->n);
   FF_CALLOC(ctx, P->state_c, P->n);
+  FF_CALLOC(ctx, P->mode, P->n);
+  FF_CALLOC(ctx, P->flips, P->n);
   for (int j = 0; j < P->n; j++)
     for (int i = 0; i < 3; i++) P->xt[3 * j + i] = m->x[3 * P->node[j] + i];
   FF_TRY(plane_faces(m, P, ctx));

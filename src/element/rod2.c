@@ -8,7 +8,7 @@
 #include <string.h>
 
 int ff_rod2_eval(const double X[6], const double u[6], const ff_material *mat, double area, double share,
-                 int nlgeom, int want_K, ff_rod2_out *out) {
+                 int nlgeom, int want_K, ff_rod_hold hold, ff_rod2_out *out) {
   double D0[3] = {X[3] - X[0], X[4] - X[1], X[5] - X[2]};
   double L = sqrt(D0[0] * D0[0] + D0[1] * D0[1] + D0[2] * D0[2]);
   if (!(L > 0)) return FF_ERR_NUMERIC;
@@ -21,7 +21,19 @@ int ff_rod2_eval(const double X[6], const double u[6], const ff_material *mat, d
     if (!(l > 1e-12 * L) || !isfinite(l)) return FF_ERR_NUMERIC;
     for (int i = 0; i < 3; i++) n[i] = D[i] / l;
     lambda = l / L;
-    mat->rod->force(mat->rod_params, 1, &lambda, &area, &L, &N, &dN, &flags);
+    if (hold == FF_ROD_HOLD_SLACK) {
+      N = dN = 0.0;
+      flags = FF_ROD_SLACK;
+    } else if (hold == FF_ROD_HOLD_TAUT && lambda < 1.0) {
+      /* The law's slope at the rest length (the laws give the taut slope there), continued. */
+      const double one = 1.0;
+      double N1;
+      mat->rod->force(mat->rod_params, 1, &one, &area, &L, &N1, &dN, &flags);
+      N = dN * (lambda - 1.0);
+      flags = 0;
+    } else {
+      mat->rod->force(mat->rod_params, 1, &lambda, &area, &L, &N, &dN, &flags);
+    }
     N *= fac;
     dN *= fac;
   } else {

@@ -250,6 +250,11 @@ static int region_load(const ff_case *c, const ff_case_load *l, const ff_foot *f
     int nk = 0;
     FF_TRY(load_shares(c, l, parts, m, set, d, w, ctx));
     FF_TRY(add_region_load(m, &m->step[0], set, w, Fk, &nk, atk, ctx));
+    if (ctx->verbosity >= FF_LOG_DEBUG)
+      for (int q = 0; q < set->n; q++)
+        if (w[q] > 0)
+          ff_log(ctx, FF_LOG_DEBUG, "load %s: node %d, %.1f N", l->name,
+                 m->node_id ? m->node_id[set->item[q]] : set->item[q] + 1, w[q] * norm3(Fk));
     *nnodes += nk;
     for (int i = 0; i < 3; i++) at[i] += share * atk[i];
   }

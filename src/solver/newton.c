@@ -29,7 +29,7 @@
  * by this factor; otherwise the step is not taken and the increment factorises its own tangent.
  * (The 27k block of ffbench: one factorisation for the whole solve against four.) */
 #define BFGS_REUSE_GAIN 0.25
-/* Augmentation rounds of the contact multipliers within one increment before it counts as not
+/* Augmentation rounds (contact multipliers, the rods' slack/taut set) within one increment before it counts as not
  * converged (each round divides the penetration by about the penalty factor, 100 by default). */
 #define MAX_AUGMENT 12
 
@@ -346,25 +346,83 @@ static attempt_result inverted_or_nan(solver_state *s, int rc) {
   return ATT_INVERTED;
 }
 
-/* At a state that meets the convergence test: ask the boundary terms (contact multipliers)
- * whether they are satisfied; if not, their multipliers have moved and the residual of the
- * current state is assembled again. Returns 1 if the increment is done. */
+/* At a state that meets the convergence test: ask the terms with history (contact multipliers,
+ * the rods' slack/taut set) whether they are satisfied; if not, their multipliers or sets have
+ * moved and the residual of the current state is assembled again. Returns 1 if the increment is
+ * done. */
 static int augmented(solver_state *s, int step, int incr, int *naug, iterate *I) {
-  if (!s->m->ncontact) return 1;
   double measure;
-  if (ff_system_augment(&s->S, s->m, s->u, I->nlgeom, &measure) == 0) {
-    s->st->max_penetration = measure;
+  const int a = ff_system_augment(&s->S, s->m, s->u, I->nlgeom, &measure);
+  if (a == 0) {
+    if (s->m->ncontact) s->st->max_penetration = measure;
     return 1;
   }
   (*naug)++;
   s->st->naugment++;
-  ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d: contact augmented (largest penetration %.3g mm)", step + 1, incr,
-         measure);
+  ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d: augmented (%s; largest penetration %.3g mm)", step + 1, incr,
+         a == FF_AUGMENT_TANGENT ? "an active set changed: rods slack or taut, contact nodes open or closed" : "contact multipliers moved", measure);
+  if (a == FF_AUGMENT_TANGENT) {
+    /* The tangent has changed: the next iteration assembles and factorises it afresh. */
+    ff_solver_assemble(s, s->u, I->nlgeom, 0, NULL, NULL, &I->energy);
+    I->rnorm = residual(s, &I->fref);
+    I->K_current = 0;
+    I->refactor = 1;
+    return 0;
+  }
   /* Only the forces move (by constants on the loaded nodes): the tangent and the BFGS pairs still
    * hold, and S.val keeps its tangent. */
   ff_solver_assemble(s, s->u, I->nlgeom, 0, NULL, NULL, &I->energy);
   I->rnorm = residual(s, &I->fref);
   return 0;
+}
+
+/* The name of the smallest element set holding an element at node a (its bone or tissue in a
+ * foot model), or NULL: for messages that point at a place in the model. */
+static const char *node_part(const ff_model *m, int a) {
+  int e = -1;
+  for (int h = 0; h < m->nhex && e < 0; h++)
+    for (int k = 0; k < 8; k++)
+      if (m->hex[8 * (size_t)h + k] == a) {
+        e = h;
+        break;
+      }
+  for (int q = 0; q < m->nrod && e < 0; q++)
+    if (m->rod[2 * (size_t)q] == a || m->rod[2 * (size_t)q + 1] == a) e = m->nhex + q;
+  if (e < 0) return NULL;
+  const char *best = NULL;
+  int bn = 0;
+  for (int k = 0; k < m->nelset; k++) {
+    const ff_set *S = &m->elset[k];
+    if (best && S->n >= bn) continue;
+    for (int i = 0; i < S->n; i++)
+      if (S->item[i] == e) {
+        best = S->name, bn = S->n;
+        break;
+      }
+  }
+  return best;
+}
+
+/* Appends to s->detail where the last iterate is furthest from equilibrium: the node with the
+ * largest out-of-balance force (free dofs), so that a user can see which part of the model
+ * does not settle. */
+static void note_residual_peak(solver_state *s) {
+  const ff_model *m = s->m;
+  int best = -1;
+  double bmax = 0;
+  for (int a = 0; a < m->nnode; a++) {
+    double r2 = 0;
+    for (int i = 0; i < 3; i++)
+      if (!s->fixed[3 * a + i]) r2 += s->R[3 * a + i] * s->R[3 * a + i];
+    if (r2 > bmax) bmax = r2, best = a;
+  }
+  if (best < 0) return;
+  size_t len = strlen(s->detail);
+  const char *part = node_part(m, best);
+  snprintf(s->detail + len, sizeof(s->detail) - len,
+           "%slargest out-of-balance force %.3g N at node %d (%.1f, %.1f, %.1f) mm%s%s", len ? "; " : "", sqrt(bmax),
+           m->node_id ? m->node_id[best] : best + 1, m->x[3 * best], m->x[3 * best + 1], m->x[3 * best + 2],
+           part ? " in " : "", part ? part : "");
 }
 
 attempt_result ff_newton_increment(solver_state *s, int step, int incr, double lam1, int nlgeom, int max_iter,
@@ -419,6 +477,18 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
       if (ar != ATT_OK) return ar;
       s0 = dot_free(s, s->du, s->R);
     }
+    if (s->ctx->verbosity >= FF_LOG_DEBUG) {
+      int best = 0;
+      double b2 = 0;
+      for (int a = 0; a < s->m->nnode; a++) {
+        double d2 = s->du[3 * a] * s->du[3 * a] + s->du[3 * a + 1] * s->du[3 * a + 1] + s->du[3 * a + 2] * s->du[3 * a + 2];
+        if (d2 > b2) b2 = d2, best = a;
+      }
+      const char *part = node_part(s->m, best);
+      ff_log(s->ctx, FF_LOG_DEBUG, "iteration %d: largest correction %.3g mm at node %d (%.1f, %.1f, %.1f) mm in %s",
+             base + it, sqrt(b2), s->m->node_id ? s->m->node_id[best] : best + 1, s->m->x[3 * best],
+             s->m->x[3 * best + 1], s->m->x[3 * best + 2], part ? part : "?");
+    }
     const double rprev = I.rnorm; /* the residual at the current iterate */
     if (I.bfgs) memcpy(s->Rold, s->R, sizeof(double) * (size_t)n);
 
@@ -461,7 +531,9 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
         return ATT_OK;
       }
       if (naug > MAX_AUGMENT) {
-        snprintf(s->detail, sizeof(s->detail), "contact penetration above its tolerance after %d augmentations", naug);
+        snprintf(s->detail, sizeof(s->detail),
+                 "contact penetration or the rods' slack/taut set not settled after %d augmentations", naug);
+        note_residual_peak(s);
         return ATT_ITERLIMIT;
       }
       base += it;
@@ -470,7 +542,11 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
       I.bfgs = I.k_varies && method == FF_METHOD_BFGS;
       continue;
     }
-    if (it >= 3 && I.rnorm > 1e8 * fmax(I.fref, o->atol_force)) return ATT_DIVERGED;
+    if (it >= 3 && I.rnorm > 1e8 * fmax(I.fref, o->atol_force)) {
+      note_residual_peak(s);
+      return ATT_DIVERGED;
+    }
   }
+  note_residual_peak(s);
   return ATT_ITERLIMIT;
 }
