@@ -18,6 +18,9 @@
 #include <string.h>
 #include <unistd.h>
 #include "ff_test_util.h"
+#ifdef STAND_GOLDEN
+#include "stand_figures.h"
+#endif
 
 
 int main(int argc, char **argv) {
@@ -127,6 +130,9 @@ int main(int argc, char **argv) {
     printf("plantar reactions %.9g N, horizontal sum (%.3g, %.3g) N, sum of |horizontal| %.4g N; max von Mises "
            "bone %.4g, cartilage %.4g, fat pad %.4g MPa; max rod force %.4g N\n",
            rz, rx, ry, rh_abs, vmax[0], vmax[1], vmax[2], rodmax);
+#ifdef STAND_GOLDEN
+  fail |= check_golden(dir);
+#endif
   if (fail) {
     fprintf(stderr, "test_foot_stand: files kept in %s\n", dir);
     return 1;

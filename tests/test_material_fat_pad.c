@@ -3,8 +3,9 @@
  * a (exp(b eps) - 1) against engineering compressive strain eps = 1 - lambda, a = 0.006 MPa,
  * b = 10.1, nu = 0.49. Uniaxial stress with free lateral faces: the lateral stretch is solved by
  * Newton on the law's total stress (iso part plus U'(J) cof F, so the slight compressibility at
- * nu = 0.49 is included). Passes if the relative deviation stays below 5 % for eps in 0..0.5
- * (201 points); run with -v to print the measured maximum. Also checks that the law is stiffer
+ * nu = 0.49 is included). Passes if the relative deviation stays below 1e-4 for eps in 0..0.5
+ * (201 points; measured 7.0e-6 at eps = 0.495, the fit being deterministic: the bound leaves room
+ * for round-off across machines, not for a worse fit); run with -v to print the measured maximum. Also checks that the law is stiffer
  * than its initial modulus in tension (no softening branch) and that an unreachable curve is
  * rejected at creation. */
 #include "test_material_util.h"
@@ -27,9 +28,9 @@ int main(int argc, char **argv) {
   }
   if (verbose) printf("max deviation %.3e at eps %.3f; min J %.4f\n", maxdev, at, Jmin);
   int fail = 0;
-  if (maxdev > 0.05) {
-    fprintf(stderr, "fat_pad: uniaxial curve deviates by %.2f %% from the target at eps = %.3f (limit 5 %%)\n",
-            100 * maxdev, at);
+  if (maxdev > 1e-4) {
+    fprintf(stderr, "fat_pad: uniaxial curve deviates by %.2e from the target at eps = %.3f (limit 1e-4)\n",
+            maxdev, at);
     fail = 1;
   }
   /* Tension: nominal stress above the initial-modulus line (stiffening, stable). */

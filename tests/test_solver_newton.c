@@ -60,7 +60,7 @@ static void run(const char *law, const char *spec, double stretch) {
       if (order < 1.8) TM_FAIL("%s: residual %.3e -> %.3e: convergence order %.2f < 1.8", law, h.r[k], h.r[k + 1], order);
       checked++;
     }
-  if (checked == 0 && h.n > 2) TM_FAIL("%s: no iteration in the asymptotic range to check (%d iterations)", law, h.n);
+  if (checked == 0) TM_FAIL("%s: no iteration in the asymptotic range to check (%d iterations)", law, h.n);
   /* Closed form: the homogeneous F = diag(stretch, l2, l3) of the solution, stress from the law. */
   int n = tm_node(1, 1, 1, 1, 1);
   double F[9] = {stretch, 0, 0, 0, 1 + r.u[3 * n + 1] / 10, 0, 0, 0, 1 + r.u[3 * n + 2] / 10};

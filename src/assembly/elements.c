@@ -56,10 +56,12 @@ int ff_term_hex8(const ff_model *m, ff_term *t, ff_ctx *ctx) {
  * iterations see a smooth problem; at a converged state (augment) a held-taut rod that is
  * shorter than its rest length is let go slack and a held-slack rod that is longer is held taut,
  * and another round of iterations follows, until no rod changes. A rod that has changed
- * ROD_FLIPS_FREE times in an increment is left to its law (FF_ROD_FREE: slack or taut by its
- * length at every iteration), so that a rod at the edge cannot make the rounds cycle. The
- * accepted state is thus that of the tension-only laws. */
-enum { ROD_FLIPS_FREE = 3 };
+ * ROD_FLIPS_FREEZE times in an increment keeps the hold of its last change for the rest of the
+ * increment, so that a rod at the edge cannot make the rounds cycle (left to its law at every
+ * iteration instead, it would make Newton cycle between two states). The accepted state is
+ * thus that of the tension-only laws, but for such rods, which sit at their rest length to
+ * within the increment's convergence. */
+enum { ROD_FLIPS_FREEZE = 3 };
 #define ROD_STRAIN_TOL 1e-6 /* stretch - 1 beyond which a held rod is in the wrong state */
 
 typedef struct {
@@ -125,7 +127,7 @@ static int rod2_augment(void *data, const ff_term_state *s, double *measure) {
   double worst = 0;
   if (!s->nlgeom) return 0;
   for (int q = 0; q < m->nrod; q++) {
-    if (t->hold[q] == FF_ROD_FREE) continue;
+    if (t->hold[q] == FF_ROD_FREE || t->flips[q] >= ROD_FLIPS_FREEZE) continue;
     const double e = rod_strain(m, s->u, q);
     int flip = (t->hold[q] == FF_ROD_HOLD_TAUT && e < -ROD_STRAIN_TOL) ||
                (t->hold[q] == FF_ROD_HOLD_SLACK && e > ROD_STRAIN_TOL);
@@ -134,10 +136,7 @@ static int rod2_augment(void *data, const ff_term_state *s, double *measure) {
     t->flips[q]++;
     t->changes++;
     changed = 1;
-    if (t->flips[q] >= ROD_FLIPS_FREE)
-      t->hold[q] = FF_ROD_FREE;
-    else
-      t->hold[q] = t->hold[q] == FF_ROD_HOLD_TAUT ? FF_ROD_HOLD_SLACK : FF_ROD_HOLD_TAUT;
+    t->hold[q] = t->hold[q] == FF_ROD_HOLD_TAUT ? FF_ROD_HOLD_SLACK : FF_ROD_HOLD_TAUT;
   }
   *measure = 0; /* the measure reported is the contact's penetration (mm); a strain would not mix */
   (void)worst;

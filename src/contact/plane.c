@@ -26,8 +26,10 @@
  * or open (no force), so that the iterations see a smooth problem and converge at Newton's rate;
  * at the round's end a held-closed node pulling on the plane (lam < 0) opens and a held-open
  * node inside it (lam_bar - k g > 0) closes, and another round follows. A node that has changed
- * FLIPS_FREE times in an increment is left to the law lam = max(0, ...) at every iteration, so
- * that a node at the edge of the contact patch cannot make the rounds cycle. */
+ * FLIPS_FREEZE times in an increment keeps the hold of its last change for the rest of the
+ * increment, so that a node at the edge of the contact patch cannot make the rounds cycle (left
+ * to the law max(0, ...) at every iteration instead, such a node makes Newton itself cycle
+ * between two states); what the frozen nodes leave (a small pull or penetration) is logged. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,7 +67,7 @@ typedef struct plane {
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 enum { NODE_FREE = 0, NODE_CLOSED = 1, NODE_OPEN = 2 }; /* a node's hold in the active set */
-enum { FLIPS_FREE = 3 };
+enum { FLIPS_FREEZE = 3 };
 
 /* What node j of the set does at state u: gap, normal force, tangential force, state, and
  * (if K) the 3x3 tangent of the body force's negative. */
@@ -207,14 +209,15 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   /* The active set first: nodes on the wrong side open or close, and the round is repeated. */
   int changed = 0;
   for (int j = 0; j < P->n && P->have_k; j++) {
-    if (P->mode[j] == NODE_FREE) continue;
+    if (P->mode[j] == NODE_FREE || P->flips[j] >= FLIPS_FREEZE) continue;
     node_eval e;
     eval_node(P, j, s->u, &e, NULL);
     const double lt = P->lam_bar[j] - P->k[j] * e.g;
     const int flip = (P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0);
     if (!flip) continue;
     changed = 1;
-    P->mode[j] = ++P->flips[j] >= FLIPS_FREE ? NODE_FREE : P->mode[j] == NODE_CLOSED ? NODE_OPEN : NODE_CLOSED;
+    P->flips[j]++;
+    P->mode[j] = P->mode[j] == NODE_CLOSED ? NODE_OPEN : NODE_CLOSED;
     if (P->mode[j] == NODE_OPEN) P->lam_bar[j] = 0;
   }
   if (changed) {

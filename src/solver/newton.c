@@ -108,7 +108,6 @@ static int force_converged(const ff_solver_options *o, double rnorm, double fref
 typedef struct iterate {
   int nlgeom, bfgs, nfresh;
   int k_varies;      /* the tangent depends on the state (NLGEOM, or contact in a linear step) */
-  int merit;         /* line search on the residual norm (models with contact) */
   int extrapolated;  /* the increment started from the extrapolated state */
   int refactor;      /* the next direction needs a fresh tangent */
   int K_current;     /* S.val holds the tangent at the current iterate */
@@ -276,21 +275,17 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
     I->rnorm = residual(s, &I->fref);
     if (!isfinite(I->rnorm)) break;
     double s1 = dot_free(s, s->du, s->R);
-    int accept;
-    if (I->merit) {
-      /* Contact makes the residual piecewise smooth (and friction, not the gradient of a potential):
-       * backtrack on the residual norm instead, halving the step up to six times. */
-      accept = !o->line_search || it == 1 || I->rnorm <= (1.0 - 1e-4 * eta) * rprev || tries >= 6;
-    } else {
-      accept = !o->line_search || it == 1 || I->rnorm <= rprev || s0 >= 0 || fabs(s1) <= o->ls_tol * fabs(s0) ||
-               tries >= 3 || (s1 * s0 > 0 && fabs(s1) > fabs(s0)); /* still descending faster: no extrapolation past 1 */
-    }
+    /* Contact and the rods keep their active sets through a round of iterations, so the residual
+     * of a round is smooth and, but for friction's slip, the gradient of a potential. */
+    const int accept = !o->line_search || it == 1 || I->rnorm <= rprev || s0 >= 0 ||
+                       fabs(s1) <= o->ls_tol * fabs(s0) || tries >= 3 ||
+                       (s1 * s0 > 0 && fabs(s1) > fabs(s0)); /* still descending faster: no extrapolation past 1 */
     if (accept) {
       *ok = 1;
       break;
     }
-    double next = I->merit ? 0.5 * eta : eta * s0 / (s0 - s1);
-    if (!I->merit && !(next >= 0.1)) next = 0.1;
+    double next = eta * s0 / (s0 - s1);
+    if (!(next >= 0.1)) next = 0.1;
     if (next > 1.0) next = 1.0;
     eta = next;
     tries++;
@@ -444,7 +439,6 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
   }
   iterate I = {.nlgeom = nlgeom, .k_varies = nlgeom || s->m->ncontact > 0};
   I.bfgs = I.k_varies && method == FF_METHOD_BFGS;
-  I.merit = s->m->ncontact > 0;
   /* BFGS from an extrapolated start keeps the last factorisation of the previous (converged)
    * increment, the tangent near the state it starts from, instead of factorising anew. */
   const int reuse = I.bfgs && extrap && s->factor_reusable;
