@@ -37,11 +37,12 @@ static int run_phase(const char *cases, const char *name, const char *outdir, co
                      ff_ctx *ctx) {
   int err = FF_OK;
   char path[4096], dir[4096];
-  snprintf(path, sizeof(path), "%s/%s.yaml", cases, name);
-  snprintf(dir, sizeof(dir), "%s/%s", outdir, name);
   ff_run_job job;
   ff_run_job_init(&job);
   double t0 = ff_wtime();
+  FF_CHECK(ctx, (size_t)snprintf(path, sizeof(path), "%s/%s.yaml", cases, name) < sizeof(path) &&
+                    (size_t)snprintf(dir, sizeof(dir), "%s/%s", outdir, name) < sizeof(dir),
+           FF_ERR_INPUT, "the case or output folder's name is too long (%s, %s)", cases, outdir);
   P->name = name;
   if (!o->quiet) printf("\n== %s (%s)\n", name, path);
   FF_TRY(ff_run_load(path, &job, ctx));
@@ -68,7 +69,7 @@ cleanup:
   P->wall = ff_wtime() - t0;
   P->peak_mb = ff_peak_rss() / 1048576.0;
   if (err) {
-    snprintf(P->message, sizeof(P->message), "%s", ctx->err_msg);
+    snprintf(P->message, sizeof(P->message), "%.*s", (int)sizeof(P->message) - 1, ctx->err_msg);
     fprintf(stderr, "footfe: %s: %s\n", name, ctx->err_msg);
     ff_error_clear(ctx);
   }
@@ -398,6 +399,7 @@ int ff_cli_stance(int argc, char **argv) {
   int nt3 = 0;
   char path[4096];
   double t0 = ff_wtime();
+  FF_CHECK(&ctx, strlen(cases) + 64 < sizeof(path), FF_ERR_INPUT, "the cases folder's name is too long: %s", cases);
   snprintf(path, sizeof(path), "%s/reference/grf_typical.csv", cases);
   FF_TRY(read_grf(path, &g, &ctx));
   snprintf(path, sizeof(path), "%s/reference/sip_table3.csv", cases);
