@@ -320,19 +320,26 @@ static void usage_error(void) {
   fprintf(stderr, "footfe: error: usage: footfe run CASE.yaml -o DIR [--h H] [--threads N] [--quiet] [--dry-run]\n");
 }
 
+int ff_run_option(int argc, char **argv, int *i, ff_cli_common *cc, ff_run_opts *o) {
+  int k = ff_cli_common_option(argc, argv, i, cc);
+  if (k != 0) return k;
+  const char *a = argv[*i], *v;
+  if (strcmp(a, "--h")) return 0;
+  if (!(v = ff_cli_value(argc, argv, i)) || ff_cli_parse_double(a, v, 0.05, 50, 0, &o->h)) return -1;
+  return 1;
+}
+
 int ff_cli_run(int argc, char **argv) {
   const char *casefile = NULL;
   ff_cli_common cc = {0};
   ff_run_opts o = {0};
   int dry = 0;
   for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], *v;
-    int k = ff_cli_common_option(argc, argv, &i, &cc);
+    const char *a = argv[i];
+    int k = ff_run_option(argc, argv, &i, &cc, &o);
     if (k < 0) return FF_EXIT_INPUT;
     if (k > 0) continue;
-    if (!strcmp(a, "--h")) {
-      if (!(v = ff_cli_value(argc, argv, &i)) || ff_cli_parse_double(a, v, 0.05, 50, 0, &o.h)) return FF_EXIT_INPUT;
-    } else if (!strcmp(a, "--dry-run")) dry = 1;
+    if (!strcmp(a, "--dry-run")) dry = 1;
     else if (ff_cli_positional("run", "case file", a, &casefile)) return FF_EXIT_INPUT;
   }
   if (!casefile || (!cc.outdir && !dry)) {

@@ -3,6 +3,7 @@
 #ifndef FF_RUN_JOB_H
 #define FF_RUN_JOB_H
 
+#include "cli/cli.h"
 #include "footfe/case.h"
 #include "footfe/result.h"
 #include "footfe/solver.h"
@@ -29,6 +30,9 @@ void ff_run_job_free(ff_run_job *job);
 /* Read the case and the files it names, and check it against them. */
 int ff_run_load(const char *path, ff_run_job *job, ff_ctx *ctx);
 /* Build the model (progress lines and the load table unless quiet). */
+/* The options footfe run and footfe stance share (the common ones and --h): 1 if argv[*i] was
+ * one (and its value taken), 0 if not, -1 on a bad value (reported). */
+int ff_run_option(int argc, char **argv, int *i, ff_cli_common *cc, ff_run_opts *o);
 int ff_run_build(ff_run_job *job, const ff_run_opts *o, ff_ctx *ctx);
 int ff_run_solve(ff_run_job *job, const ff_run_opts *o, ff_ctx *ctx);
 /* Ground reaction, the ankle hold's force and moment, and the norm of the unbalanced force. */

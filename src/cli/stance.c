@@ -363,13 +363,11 @@ int ff_cli_stance(int argc, char **argv) {
   ff_run_opts o = {0};
   const char *cases = NULL;
   for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], *v;
-    int k = ff_cli_common_option(argc, argv, &i, &cc);
+    const char *a = argv[i];
+    int k = ff_run_option(argc, argv, &i, &cc, &o);
     if (k < 0) return FF_EXIT_INPUT;
     if (k > 0) continue;
-    if (!strcmp(a, "--h")) {
-      if (!(v = ff_cli_value(argc, argv, &i)) || ff_cli_parse_double(a, v, 0.05, 50, 0, &o.h)) return FF_EXIT_INPUT;
-    } else if (!strcmp(a, "--cases")) {
+    if (!strcmp(a, "--cases")) {
       if (!(cases = ff_cli_value(argc, argv, &i))) return FF_EXIT_INPUT;
     } else {
       fprintf(stderr, "footfe: error: stance: unknown option '%s'\n", a);
