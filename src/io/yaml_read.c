@@ -1,4 +1,6 @@
-/* YAML reading helpers (see yaml_read.h). */
+/* YAML reading helpers (see yaml_read.h): the one place footfe's YAML readers (foot_file.c,
+ * case_file.c, tendons_file.c) turn libyaml's nodes into values and their problems into
+ * "file:line:col" input errors. */
 #include "io/yaml_read.h"
 
 #include <errno.h>
@@ -19,10 +21,9 @@ int ff_yaml_error(ff_yaml *y, const yaml_node_t *n, const char *fmt, ...) {
 }
 
 int ff_yaml_open(ff_yaml *y, const char *path, yaml_node_t **root, ff_ctx *ctx) {
-  int err = FF_OK;
+  int err = FF_OK, have_parser = 0;
   FILE *fp = NULL;
   yaml_parser_t parser;
-  int have_parser = 0;
   memset(y, 0, sizeof(*y));
   y->path = path;
   y->ctx = ctx;
@@ -75,76 +76,83 @@ int ff_yaml_want(ff_yaml *y, const yaml_node_t *n, yaml_node_type_t t, const cha
 }
 
 int ff_yaml_string(ff_yaml *y, const yaml_node_t *n, const char *what, const char **out) {
-  int err = ff_yaml_want(y, n, YAML_SCALAR_NODE, what);
-  if (err) return err;
-  if (!sval(n)[0]) return ff_yaml_error(y, n, "expected %s, found an empty value", what);
+  int err = FF_OK;
+  FF_TRY(ff_yaml_want(y, n, YAML_SCALAR_NODE, what));
+  if (!sval(n)[0]) FF_YAML_FAIL(y, n, "expected %s, found an empty value", what);
   *out = sval(n);
-  return FF_OK;
+cleanup:
+  return err;
 }
 
 int ff_yaml_double(ff_yaml *y, const yaml_node_t *n, const char *what, double *out) {
-  int err = ff_yaml_want(y, n, YAML_SCALAR_NODE, what);
-  if (err) return err;
+  int err = FF_OK;
+  FF_TRY(ff_yaml_want(y, n, YAML_SCALAR_NODE, what));
   const char *s = sval(n);
   char *end = NULL;
   errno = 0;
   double v = strtod(s, &end);
   if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v))
-    return ff_yaml_error(y, n, "expected %s (a number), found '%s'", what, s);
+    FF_YAML_FAIL(y, n, "expected %s (a number), found '%s'", what, s);
   *out = v;
-  return FF_OK;
+cleanup:
+  return err;
 }
 
 int ff_yaml_int(ff_yaml *y, const yaml_node_t *n, const char *what, int lo, int *out) {
-  int err = ff_yaml_want(y, n, YAML_SCALAR_NODE, what);
-  if (err) return err;
+  int err = FF_OK;
+  FF_TRY(ff_yaml_want(y, n, YAML_SCALAR_NODE, what));
   const char *s = sval(n);
   char *end = NULL;
   errno = 0;
   long v = strtol(s, &end, 10);
-  if (end == s || *end != '\0' || errno == ERANGE || v < lo || v > 1000000)
-    return ff_yaml_error(y, n, "expected %s (an integer >= %d), found '%s'", what, lo, s);
+  if (end == s || *end != '\0' || (errno == ERANGE && v < 0) || v < lo)
+    FF_YAML_FAIL(y, n, "expected %s (an integer >= %d), found '%s'", what, lo, s);
+  if (errno == ERANGE || v > FF_YAML_INT_MAX)
+    FF_YAML_FAIL(y, n, "expected %s of at most %d, found '%s'", what, FF_YAML_INT_MAX, s);
   *out = (int)v;
-  return FF_OK;
+cleanup:
+  return err;
 }
 
 int ff_yaml_bool(ff_yaml *y, const yaml_node_t *n, const char *what, int *out) {
-  int err = ff_yaml_want(y, n, YAML_SCALAR_NODE, what);
-  if (err) return err;
+  int err = FF_OK;
+  FF_TRY(ff_yaml_want(y, n, YAML_SCALAR_NODE, what));
   const char *s = sval(n);
   if (!strcmp(s, "true") || !strcmp(s, "True") || !strcmp(s, "yes")) *out = 1;
   else if (!strcmp(s, "false") || !strcmp(s, "False") || !strcmp(s, "no")) *out = 0;
-  else return ff_yaml_error(y, n, "expected %s (true or false), found '%s'", what, s);
-  return FF_OK;
+  else FF_YAML_FAIL(y, n, "expected %s (true or false), found '%s'", what, s);
+cleanup:
+  return err;
 }
+
+yaml_node_t *ff_yaml_node(ff_yaml *y, int id) { return yaml_document_get_node(&y->doc, id); }
 
 int ff_yaml_len(const yaml_node_t *seq) { return (int)(seq->data.sequence.items.top - seq->data.sequence.items.start); }
 
 yaml_node_t *ff_yaml_at(ff_yaml *y, const yaml_node_t *seq, int i) {
-  return yaml_document_get_node(&y->doc, seq->data.sequence.items.start[i]);
+  return ff_yaml_node(y, seq->data.sequence.items.start[i]);
 }
 
 int ff_yaml_is(const yaml_node_t *n, const char *s) { return n && n->type == YAML_SCALAR_NODE && !strcmp(sval(n), s); }
 
 int ff_yaml_vec(ff_yaml *y, const yaml_node_t *n, const char *what, int count, double *out) {
-  int err = ff_yaml_want(y, n, YAML_SEQUENCE_NODE, what);
-  if (err) return err;
+  int err = FF_OK;
+  FF_TRY(ff_yaml_want(y, n, YAML_SEQUENCE_NODE, what));
   int k = ff_yaml_len(n);
-  if (k != count) return ff_yaml_error(y, n, "expected %s as a list of %d numbers, found %d items", what, count, k);
-  for (int i = 0; i < count; i++)
-    if ((err = ff_yaml_double(y, ff_yaml_at(y, n, i), what, &out[i]))) return err;
-  return FF_OK;
+  if (k != count) FF_YAML_FAIL(y, n, "expected %s as a list of %d numbers, found %d items", what, count, k);
+  for (int i = 0; i < count; i++) FF_TRY(ff_yaml_double(y, ff_yaml_at(y, n, i), what, &out[i]));
+cleanup:
+  return err;
 }
 
 int ff_yaml_map(ff_yaml *y, const yaml_node_t *m, const char *what, const char *const *keys, yaml_node_t **val) {
-  int err = ff_yaml_want(y, m, YAML_MAPPING_NODE, what);
-  if (err) return err;
+  int err = FF_OK;
+  FF_TRY(ff_yaml_want(y, m, YAML_MAPPING_NODE, what));
   int nk = 0;
   while (keys[nk]) val[nk++] = NULL;
   for (yaml_node_pair_t *p = m->data.mapping.pairs.start; p < m->data.mapping.pairs.top; p++) {
-    yaml_node_t *k = yaml_document_get_node(&y->doc, p->key);
-    if (!k || k->type != YAML_SCALAR_NODE)
-      return ff_yaml_error(y, k, "expected a key name in %s, found %s", what, type_name(k));
+    yaml_node_t *k = ff_yaml_node(y, p->key);
+    if (!k || k->type != YAML_SCALAR_NODE) FF_YAML_FAIL(y, k, "expected a key name in %s, found %s", what, type_name(k));
     int i = 0;
     while (i < nk && strcmp(keys[i], sval(k))) i++;
     if (i == nk) {
@@ -153,12 +161,13 @@ int ff_yaml_map(ff_yaml *y, const yaml_node_t *m, const char *what, const char *
         strncat(list, j ? ", " : "", sizeof(list) - strlen(list) - 1);
         strncat(list, keys[j], sizeof(list) - strlen(list) - 1);
       }
-      return ff_yaml_error(y, k, "unknown key '%s' in %s (expected one of: %s)", sval(k), what, list);
+      FF_YAML_FAIL(y, k, "unknown key '%s' in %s (expected one of: %s)", sval(k), what, list);
     }
-    if (val[i]) return ff_yaml_error(y, k, "duplicate key '%s' in %s", sval(k), what);
-    val[i] = yaml_document_get_node(&y->doc, p->value);
+    if (val[i]) FF_YAML_FAIL(y, k, "duplicate key '%s' in %s", sval(k), what);
+    val[i] = ff_yaml_node(y, p->value);
   }
-  return FF_OK;
+cleanup:
+  return err;
 }
 
 int ff_yaml_required(ff_yaml *y, const yaml_node_t *m, const yaml_node_t *v, const char *key, const char *what) {
@@ -167,10 +176,11 @@ int ff_yaml_required(ff_yaml *y, const yaml_node_t *m, const yaml_node_t *v, con
 }
 
 int ff_yaml_resolve(ff_yaml *y, const char *file, char **out) {
+  int err = FF_OK;
   if (file[0] == '/' || !y->dir[0]) return ff_strdup(file, out, y->ctx);
   size_t n = strlen(y->dir) + strlen(file) + 2;
-  *out = malloc(n);
-  if (!*out) return ff_error(y->ctx, FF_ERR_MEMORY, __FILE__, __LINE__, "out of memory");
+  FF_CALLOC(y->ctx, *out, n);
   snprintf(*out, n, "%s/%s", y->dir, file);
-  return FF_OK;
+cleanup:
+  return err;
 }
