@@ -376,3 +376,15 @@ positioning:
   ankle: {point: [52.00, 8.00, 67.00], axis: [0.0000, 1.0000, 0.0000]}   # trochlear centre
   heel_pivot: {point: [17.24, 11.74, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heel
   forefoot_pivot: {point: [170.70, -8.30, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heads
+
+# the entry of the tissue set (materials/tissues.yaml) each tissue takes: bone, cartilage and
+# fat pad elements, and the ligaments of each law
+materials: {bone: bone, cartilage: cartilage, fat_pad: fat_pad, ligament: ligament, plantar_fascia: plantar_fascia}
+
+# the bones the foot's dimensions are measured on (footfe mesh's report, docs/foot_model.md)
+landmarks:
+  heel: calcaneus          # the heel pad under it
+  talus: talus             # the talar dome
+  navicular: navicular     # the navicular height
+  hallux: toe_1            # the foot's length, heel to hallux tip
+  metatarsals: [metatarsal_1, metatarsal_2, metatarsal_3, metatarsal_4, metatarsal_5]   # the forefoot pads and width

@@ -16,7 +16,8 @@
  *    model data of the deck without an error;
  *  - positioning: -10 deg (toes up) about the heel pivot with toes flat turns the calcaneus rigidly and
  *    only translates toe_1 (its MTP axis is parallel to the pivot's), 1e-9 mm;
- *  - a region whose point is on another bone is FF_ERR_INPUT naming the region. */
+ *  - a region whose point is on another bone is FF_ERR_INPUT naming the region;
+ *  - materials by the model file's names, checked before meshing; a landmark absent (check_materials). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -343,6 +344,60 @@ static void check_positioning(const ff_foot *f) {
   free(s1);
 }
 
+static void count_warnings(void *data, ff_log_level level, const char *msg) {
+  if (level == FF_LOG_WARN && strstr(msg, "the foot length is not measured: no hallux bone")) ++*(int *)data;
+}
+
+/* The tissue-set entries of the model file's 'materials:' are found before anything is meshed (a
+ * missing one, and one of the wrong kind of law, are input errors naming it and where the model
+ * file names it); two tissues naming one entry share its material; an absent landmark leaves its
+ * dimension NaN with a warning. */
+static void check_materials(ff_foot *f, const ff_tissues *t) {
+  ff_ctx ctx;
+  ff_foot_build_opts o;
+  ff_foot_build_opts_default(&o);
+  ff_foot_mesh fm;
+  ff_foot_name *cart = &f->material[FF_FOOT_MAT_CARTILAGE], keep = *cart;
+  *cart = (ff_foot_name){"soft", 12, 3};
+  ff_ctx_init(&ctx);
+  int err = ff_foot_build(f, t, &o, &fm, &ctx);
+  CHECK(err == FF_ERR_INPUT && strstr(ctx.err_msg, "no material 'soft' (needed for the cartilage elements, named at") &&
+            strstr(ctx.err_msg, "foot.yaml:12:3"),
+        "a missing material: %d '%s'", err, ctx.err_msg);
+  if (!err) ff_foot_mesh_free(&fm);
+  *cart = (ff_foot_name){"ligament", 12, 3};
+  ff_ctx_init(&ctx);
+  err = ff_foot_build(f, t, &o, &fm, &ctx);
+  CHECK(err == FF_ERR_INPUT && strstr(ctx.err_msg, "material 'ligament' (for the cartilage elements) needs a solid law"),
+        "a rod law for the cartilage: %d '%s'", err, ctx.err_msg);
+  if (!err) ff_foot_mesh_free(&fm);
+  *cart = keep;
+
+  ff_foot_name *pf = &f->material[FF_FOOT_MAT_PLANTAR_FASCIA], keep_pf = *pf;
+  *pf = (ff_foot_name){"ligament", 0, 0};
+  int hallux = f->landmarks.hallux, warned = 0;
+  f->landmarks.hallux = -1;
+  o.mesh.h = 4.0;
+  ff_ctx_init(&ctx);
+  ctx.log = count_warnings;
+  ctx.log_data = &warned;
+  ctx.verbosity = FF_LOG_WARN;
+  err = ff_foot_build(f, t, &o, &fm, &ctx);
+  CHECK(err == FF_OK, "h = 4: %s", ctx.err_msg);
+  if (!err) {
+    const ff_model *m = &fm.model;
+    int other = 0;
+    for (int r = 0; r < m->nrod; r++) other += m->rod_mat[r] != 3;
+    CHECK(m->nmat == 4 && !strcmp(m->mat[3].name, "ligament") && other == 0, "fascia on the ligament entry: %d materials, %d rods of another",
+          m->nmat, other);
+    CHECK(isnan(fm.dims.length) && isfinite(fm.dims.pad_heel) && warned == 1, "no hallux: length %g, %d warnings",
+          fm.dims.length, warned);
+    ff_foot_mesh_free(&fm);
+  }
+  *pf = keep_pf;
+  f->landmarks.hallux = hallux;
+}
+
 int main(void) {
   const char *src = getenv("FF_SOURCE_DIR");
   if (!src) src = FF_SOURCE_DIR;
@@ -382,6 +437,8 @@ int main(void) {
   CHECK(err == FF_ERR_INPUT && strstr(ctx.err_msg, "region 'AJL'") && strstr(ctx.err_msg, "calcaneus"),
         "AJL on the calcaneus: %d '%s'", err, ctx.err_msg);
   if (!err) ff_foot_mesh_free(&fm);
+  f.region[ajl].part[0].bone = ff_foot_find_bone(&f, "talus");
+  check_materials(&f, &t);
   ff_tissues_free(&t);
   ff_foot_free(&f);
   return fails ? 1 : 0;

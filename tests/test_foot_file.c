@@ -2,7 +2,8 @@
 /* The model-file and tissue readers (src/foot/foot_file.c): the shipped meshes/foot.yaml parses
  * with 17 bones, 22 articulations, 43 bundles, 240 rods, the 15 load regions and 12 plantar
  * regions, bone files resolved against the yaml's directory; materials/tissues.yaml gives the
- * five tissues with their laws; a small valid file checks every optional field; each malformed
+ * five tissues with their laws, the default materials and landmarks; a small valid file checks
+ * every optional field (a material renamed, landmarks given and absent); each malformed
  * file of tests/data/model/bad_*.yaml and tissues_*.yaml is FF_ERR_INPUT with the message
  * "<file>:<line>:<col>: <text>" given on its first line ("# expect: LINE:COL: TEXT"). */
 #include <dirent.h>
@@ -55,6 +56,15 @@ static void check_shipped(const char *src) {
     for (int k = 0; k < f.region[tp].npart; k++) w += f.region[tp].part[k].weight;
     CHECK(fabs(w - 1.0) < 1e-9, "TP weights sum to %.12g", w);
   }
+  for (int k = 0; k < FF_FOOT_NMAT; k++)
+    CHECK(f.material[k].name && !strcmp(f.material[k].name, ff_foot_material_key[k]), "material of %s: %s",
+          ff_foot_material_key[k], f.material[k].name ? f.material[k].name : "(none)");
+  const ff_foot_landmarks *L = &f.landmarks;
+  CHECK(L->heel == ff_foot_find_bone(&f, "calcaneus") && L->talus == ff_foot_find_bone(&f, "talus") &&
+            L->navicular == ff_foot_find_bone(&f, "navicular") && L->hallux == ff_foot_find_bone(&f, "toe_1") &&
+            L->metatarsal[0] == ff_foot_find_bone(&f, "metatarsal_1") &&
+            L->metatarsal[4] == ff_foot_find_bone(&f, "metatarsal_5") && L->heel >= 0,
+        "landmarks");
   int ajl = ff_foot_find_region(&f, "AJL");
   CHECK(ajl >= 0 && f.region[ajl].part[0].bone == ff_foot_find_bone(&f, "talus") &&
             fabs(f.region[ajl].part[0].radius - 14.0) < 1e-12,
@@ -109,6 +119,17 @@ static void check_small(const char *dir) {
   CHECK(f.pos.nmtp == 1 && f.pos.mtp_toe[0] == 1 && fabs(f.pos.mtp[0].axis[1] - 1.0) < 1e-15 && f.pos.ankle.set &&
             !f.pos.heel_pivot.set,
         "positioning (axis normalised)");
+  /* materials: cartilage renamed at its line and column, the others by default; landmarks: those
+   * given by name, the rest absent (no bone of the default foot's names). */
+  CHECK(!strcmp(f.material[FF_FOOT_MAT_CARTILAGE].name, "soft_cartilage") && f.material[FF_FOOT_MAT_CARTILAGE].line == 32 &&
+            f.material[FF_FOOT_MAT_CARTILAGE].col == 24 && !strcmp(f.material[FF_FOOT_MAT_BONE].name, "bone") &&
+            f.material[FF_FOOT_MAT_BONE].line == 0,
+        "materials: %s at %d:%d", f.material[FF_FOOT_MAT_CARTILAGE].name, f.material[FF_FOOT_MAT_CARTILAGE].line,
+        f.material[FF_FOOT_MAT_CARTILAGE].col);
+  const ff_foot_landmarks *L = &f.landmarks;
+  CHECK(L->hallux == 1 && L->heel == -1 && L->talus == -1 && L->navicular == -1 && L->metatarsal[0] == 0 &&
+            L->metatarsal[1] == 1 && L->metatarsal[4] == 0,
+        "landmarks");
   ff_foot_free(&f);
 }
 

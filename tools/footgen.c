@@ -1396,6 +1396,17 @@ static int write_yaml(const char *dir, const mesh *m)
     fprintf(fp, "  heel_pivot: {point: [%.2f, %.2f, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heel\n", hp.x, hp.y);
     fprintf(fp, "  forefoot_pivot: {point: [%.2f, %.2f, 0.00], axis: [0.0000, 1.0000, 0.0000]}   # ground under the heads\n", fx, fy);
   }
+  fprintf(fp, "\n# the entry of the tissue set (materials/tissues.yaml) each tissue takes: bone, cartilage and\n");
+  fprintf(fp, "# fat pad elements, and the ligaments of each law\n");
+  fprintf(fp, "materials: {bone: bone, cartilage: cartilage, fat_pad: fat_pad, ligament: ligament, plantar_fascia: plantar_fascia}\n");
+  fprintf(fp, "\n# the bones the foot's dimensions are measured on (footfe mesh's report, docs/foot_model.md)\n");
+  fprintf(fp, "landmarks:\n");
+  fprintf(fp, "  heel: %s          # the heel pad under it\n", bone_names[CALCANEUS]);
+  fprintf(fp, "  talus: %s             # the talar dome\n", bone_names[TALUS]);
+  fprintf(fp, "  navicular: %s     # the navicular height\n", bone_names[NAVICULAR]);
+  fprintf(fp, "  hallux: %s            # the foot's length, heel to hallux tip\n", bone_names[TOE1]);
+  fprintf(fp, "  metatarsals: [%s, %s, %s, %s, %s]   # the forefoot pads and width\n", bone_names[MT1],
+          bone_names[MT1 + 1], bone_names[MT1 + 2], bone_names[MT1 + 3], bone_names[MT1 + 4]);
   if (fclose(fp) != 0) {
     fprintf(stderr, "footgen: error writing %s\n", path);
     return 1;

@@ -91,6 +91,38 @@ typedef struct ff_foot_positioning {
   ff_foot_axis ankle, heel_pivot, forefoot_pivot;
 } ff_foot_positioning;
 
+/* The tissues of the model: the mesher's three (FF_TISSUE_*, same order) and the two rod laws
+ * of the ligaments (FF_LAW_*). Each takes the entry of the tissue set that the model file's
+ * `materials:` names; by default the entry of the tissue's own name (ff_foot_material_key). */
+typedef enum {
+  FF_FOOT_MAT_BONE = 0,
+  FF_FOOT_MAT_CARTILAGE = 1,
+  FF_FOOT_MAT_FAT_PAD = 2,
+  FF_FOOT_MAT_LIGAMENT = 3,        /* ligaments with law: ligament */
+  FF_FOOT_MAT_PLANTAR_FASCIA = 4,  /* ligaments with law: plantar_fascia */
+  FF_FOOT_NMAT = 5
+} ff_foot_material;
+/* The keys of `materials:` ("bone", "cartilage", "fat_pad", "ligament", "plantar_fascia"). */
+extern const char *const ff_foot_material_key[FF_FOOT_NMAT];
+
+/* A name the model file gives, with where it stands (line 0: not in the file, a default). */
+typedef struct ff_foot_name {
+  char *name;
+  int line, col;
+} ff_foot_name;
+
+/* The bones the foot's dimensions (ff_foot_dims) are measured on: the model file's
+ * `landmarks:`, each by default the bone of that name in the default foot (calcaneus, talus,
+ * navicular, toe_1, metatarsal_1..5). -1: the model has no such bone; the dimension is then
+ * NaN and ff_foot_build warns. */
+typedef struct ff_foot_landmarks {
+  int heel;                  /* calcaneus: the heel pad under it */
+  int talus;                 /* the talar dome */
+  int navicular;             /* the navicular height */
+  int hallux;                /* the foot's length (heel to the tip of the hallux) */
+  int metatarsal[5];         /* 1st to 5th: the forefoot pads and width */
+} ff_foot_landmarks;
+
 typedef struct ff_foot {
   char *path;                /* the yaml file */
   char *format;              /* "footfe-foot-1" */
@@ -106,6 +138,8 @@ typedef struct ff_foot {
   int nplantar;
   ff_foot_box *plantar;      /* plantar footprint regions */
   ff_foot_positioning pos;
+  ff_foot_name material[FF_FOOT_NMAT]; /* the tissue-set entry each tissue takes (names always set) */
+  ff_foot_landmarks landmarks;
 } ff_foot;
 
 void ff_foot_init(ff_foot *f);
@@ -182,9 +216,10 @@ void ff_foot_rotation(const double *point, const double *axis, double deg, doubl
 /* The positioning axis of a pivot (FF_PIVOT_*): heel_pivot, ankle or forefoot_pivot. */
 const ff_foot_axis *ff_foot_pivot(const ff_foot *f, int pivot);
 
-/* Figures measured on the finished mesh (mm). */
+/* Figures measured on the finished mesh (mm), on the bones of ff_foot.landmarks; NaN where the
+ * landmark is absent. */
 typedef struct ff_foot_dims {
-  double length;             /* heel to hallux: max x of toe_1 - min x of the whole mesh */
+  double length;             /* heel to hallux: max x of the hallux - min x of the whole mesh */
   double forefoot_width;     /* y extent of the mesh across the metatarsal heads */
   double heel_width;         /* y extent of the mesh over its posterior 30 mm */
   double talar_dome;         /* max z of the talus */

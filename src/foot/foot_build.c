@@ -5,6 +5,7 @@
 #include "footfe/foot.h"
 
 #include <float.h>
+#include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -178,14 +179,25 @@ cleanup:
 /* ------------------------------------------------------------------------------------------ */
 /* Sets                                                                                        */
 
-static int add_set(ff_set **sets, int *n, const char *name, int count, const int *items, ff_ctx *ctx) {
+/* Append the set of items[count] named by the format (any length) to sets[*n]. */
+static int add_set(ff_set **sets, int *n, int count, const int *items, ff_ctx *ctx, const char *fmt, ...)
+    __attribute__((format(printf, 6, 7)));
+static int add_set(ff_set **sets, int *n, int count, const int *items, ff_ctx *ctx, const char *fmt, ...) {
   int err = FF_OK;
+  va_list ap;
   ff_set *t = NULL, *s = realloc(*sets, sizeof(ff_set) * (size_t)(*n + 1));
   FF_CHECK(ctx, s != NULL, FF_ERR_MEMORY, "out of memory (sets)");
   *sets = s;
   t = &s[*n];
   memset(t, 0, sizeof(*t));
-  FF_TRY(ff_strdup(name, &t->name, ctx));
+  va_start(ap, fmt);
+  int len = vsnprintf(NULL, 0, fmt, ap);
+  va_end(ap);
+  FF_CHECK(ctx, len >= 0, FF_ERR_INTERNAL, "cannot format a set name ('%s')", fmt);
+  FF_CALLOC(ctx, t->name, (size_t)len + 1);
+  va_start(ap, fmt);
+  vsnprintf(t->name, (size_t)len + 1, fmt, ap);
+  va_end(ap);
   FF_CALLOC(ctx, t->item, count);
   if (count) memcpy(t->item, items, sizeof(int) * (size_t)count);
   t->n = count;
@@ -193,7 +205,8 @@ static int add_set(ff_set **sets, int *n, const char *name, int count, const int
 cleanup:
   if (err && t) {
     free(t->name);
-    t->name = NULL;
+    free(t->item);
+    memset(t, 0, sizeof(*t));
   }
   return err;
 }
@@ -265,13 +278,13 @@ void ff_foot_spread_nodes(const double *x, const int *node, int n, int m, int *o
   }
 }
 
-/* Split n rods over the parts by weight: one each, the rest by largest remainder. */
-static void split_rods(const ff_foot_region *g, int n, int *cnt) {
+/* Split n rods over the parts by weight: one each, the rest by largest remainder; cnt and rem
+ * hold g->npart each. */
+static void split_rods(const ff_foot_region *g, int n, int *cnt, double *rem) {
   double W = 0;
   for (int k = 0; k < g->npart; k++) W += g->part[k].weight, cnt[k] = 1;
   int rest = n - g->npart, given = 0;
-  double rem[64];
-  for (int k = 0; k < g->npart && k < 64; k++) {
+  for (int k = 0; k < g->npart; k++) {
     double share = rest * g->part[k].weight / W;
     cnt[k] += (int)floor(share);
     given += (int)floor(share);
@@ -279,20 +292,29 @@ static void split_rods(const ff_foot_region *g, int n, int *cnt) {
   }
   for (; given < rest; given++) {
     int best = 0;
-    for (int k = 1; k < g->npart && k < 64; k++)
+    for (int k = 1; k < g->npart; k++)
       if (rem[k] > rem[best]) best = k;
     cnt[best]++;
     rem[best] = -1.0;
   }
 }
 
+/* Scratch of the ligament ends: the rods of each part (cnt, rem: as many as the largest end
+ * has parts) and the candidates of one part (c, order, mind: as many as a bone has surface nodes). */
+typedef struct end_scratch {
+  int *cnt;
+  double *rem;
+  cand *c;
+  int *order;
+  double *mind;
+} end_scratch;
+
 /* n end nodes of a ligament (the parts of region g). */
 static int ligament_end(ff_foot_mesh *fm, const surf_nodes *S, const ff_foot *f, const double *xform,
-                        const ff_foot_region *g, int n, const char *what, int *out, cand *c, int *order, double *mind,
-                        ff_ctx *ctx) {
-  int err = FF_OK, cnt[64], done = 0;
-  FF_CHECK(ctx, g->npart <= 64, FF_ERR_INPUT, "%s: %s: more than 64 parts", f->path, what);
-  split_rods(g, n, cnt);
+                        const ff_foot_region *g, int n, const char *what, int *out, end_scratch *w, ff_ctx *ctx) {
+  int err = FF_OK, done = 0, *cnt = w->cnt, *order = w->order;
+  cand *c = w->c;
+  split_rods(g, n, cnt, w->rem);
   for (int k = 0; k < g->npart; k++) {
     const ff_foot_part *pt = &g->part[k];
     double p[3];
@@ -301,7 +323,7 @@ static int ligament_end(ff_foot_mesh *fm, const surf_nodes *S, const ff_foot *f,
     FF_TRY(region_nodes(fm, S, f, pt, p, cnt[k], c, &nc, &fb, what, ctx));
     fm->nrod_fallback += fb;
     for (int i = 0; i < nc; i++) order[i] = c[i].node;
-    ff_foot_spread_nodes(fm->model.x, order, nc, cnt[k], out + done, mind);
+    ff_foot_spread_nodes(fm->model.x, order, nc, cnt[k], out + done, w->mind);
     done += cnt[k];
   }
 cleanup:
@@ -373,21 +395,39 @@ static void bone_frames(const ff_foot_mesh *fm, int nbone, double *cen, double *
 /* ------------------------------------------------------------------------------------------ */
 /* Dimensions                                                                                 */
 
-static void measure(const ff_foot *f, ff_foot_mesh *fm) {
+/* The dimensions (ff_foot_dims) on the landmark bones; one whose bone is absent is NaN, with a
+ * warning naming the landmark. */
+static int measure(const ff_foot *f, ff_foot_mesh *fm, ff_ctx *ctx) {
+  int err = FF_OK;
   const double *x = fm->model.x;
   const int *nb = fm->hm.node_bone;
-  int N = fm->model.nnode;
+  const int N = fm->model.nnode, nbn = f->nbone;
+  ff_foot_landmarks L = f->landmarks;
   ff_foot_dims *d = &fm->dims;
-  double g = f->fat.ground_z;
-  int calc = ff_foot_find_bone(f, "calcaneus"), talus = ff_foot_find_bone(f, "talus"),
-      nav = ff_foot_find_bone(f, "navicular"), hallux = ff_foot_find_bone(f, "toe_1"), mt[5];
-  char name[32];
-  for (int i = 0; i < 5; i++) {
-    snprintf(name, sizeof(name), "metatarsal_%d", i + 1);
-    mt[i] = ff_foot_find_bone(f, name);
-  }
-  double xmin = DBL_MAX, bmax[64], bmin_z[64], bmax_z[64];
-  int nbn = f->nbone < 64 ? f->nbone : 64;
+  double g = f->fat.ground_z, xmin = DBL_MAX, *bmax = NULL, *bmin_z, *bmax_z;
+  const struct {
+    int bone;
+    const char *key, *what;
+  } need[] = {{L.heel, "heel", "the heel pad"},
+              {L.talus, "talus", "the talar dome"},
+              {L.navicular, "navicular", "the navicular height"},
+              {L.hallux, "hallux", "the foot length"},
+              {L.metatarsal[0] < 0 || L.metatarsal[1] < 0 || L.metatarsal[2] < 0 || L.metatarsal[3] < 0 ||
+                       L.metatarsal[4] < 0
+                   ? -1
+                   : 0,
+               "metatarsals", "a metatarsal pad"}};
+  for (size_t k = 0; k < sizeof(need) / sizeof(need[0]); k++)
+    if (need[k].bone < 0 || need[k].bone >= nbn)
+      ff_log(ctx, FF_LOG_WARN, "%s: %s is not measured: no %s bone (name it in 'landmarks: %s:')", f->path,
+             need[k].what, need[k].key, need[k].key);
+  int *one[] = {&L.heel, &L.talus, &L.navicular, &L.hallux, &L.metatarsal[0], &L.metatarsal[1], &L.metatarsal[2],
+                &L.metatarsal[3], &L.metatarsal[4]};
+  for (size_t k = 0; k < sizeof(one) / sizeof(one[0]); k++)
+    if (*one[k] >= nbn) *one[k] = -1;
+  FF_CALLOC(ctx, bmax, 3 * (size_t)nbn);
+  bmin_z = bmax + nbn;
+  bmax_z = bmin_z + nbn;
   for (int b = 0; b < nbn; b++) bmax[b] = -DBL_MAX, bmin_z[b] = DBL_MAX, bmax_z[b] = -DBL_MAX;
   for (int v = 0; v < N; v++) {
     if (x[3 * v] < xmin) xmin = x[3 * v];
@@ -398,21 +438,22 @@ static void measure(const ff_foot *f, ff_foot_mesh *fm) {
       if (x[3 * v + 2] > bmax_z[b]) bmax_z[b] = x[3 * v + 2];
     }
   }
-  d->length = hallux >= 0 && hallux < nbn ? bmax[hallux] - xmin : NAN;
-  d->talar_dome = talus >= 0 && talus < nbn ? bmax_z[talus] : NAN;
-  d->navicular_height = nav >= 0 && nav < nbn ? bmin_z[nav] : NAN;
-  d->pad_heel = calc >= 0 && calc < nbn ? bmin_z[calc] - g : NAN;
+  d->length = L.hallux >= 0 ? bmax[L.hallux] - xmin : NAN;
+  d->talar_dome = L.talus >= 0 ? bmax_z[L.talus] : NAN;
+  d->navicular_height = L.navicular >= 0 ? bmin_z[L.navicular] : NAN;
+  d->pad_heel = L.heel >= 0 ? bmin_z[L.heel] - g : NAN;
   /* Metatarsal heads: the distal 15 mm of each metatarsal. */
   double h0 = DBL_MAX, h1 = -DBL_MAX;
   for (int i = 0; i < 5; i++) {
+    const int mt = L.metatarsal[i];
     d->pad_mth[i] = NAN;
-    if (mt[i] < 0 || mt[i] >= nbn) continue;
+    if (mt < 0) continue;
     double zmin = DBL_MAX;
     for (int v = 0; v < N; v++)
-      if (nb[v] == mt[i] && x[3 * v] >= bmax[mt[i]] - 15.0 && x[3 * v + 2] < zmin) zmin = x[3 * v + 2];
+      if (nb[v] == mt && x[3 * v] >= bmax[mt] - 15.0 && x[3 * v + 2] < zmin) zmin = x[3 * v + 2];
     d->pad_mth[i] = zmin - g;
-    if (bmax[mt[i]] - 15.0 < h0) h0 = bmax[mt[i]] - 15.0;
-    if (bmax[mt[i]] > h1) h1 = bmax[mt[i]];
+    if (bmax[mt] - 15.0 < h0) h0 = bmax[mt] - 15.0;
+    if (bmax[mt] > h1) h1 = bmax[mt];
   }
   double y0 = DBL_MAX, y1 = -DBL_MAX, w0 = DBL_MAX, w1 = -DBL_MAX;
   for (int v = 0; v < N; v++) {
@@ -422,18 +463,77 @@ static void measure(const ff_foot *f, ff_foot_mesh *fm) {
   }
   d->forefoot_width = h1 > h0 && y1 > y0 ? y1 - y0 : NAN;
   d->heel_width = w1 - w0;
+cleanup:
+  free(bmax);
+  return err;
 }
 
 /* ------------------------------------------------------------------------------------------ */
 
-static int material_from(const ff_tissues *t, const char *name, const char *need_for, ff_model *m, ff_ctx *ctx) {
-  int err = FF_OK, k = ff_tissues_find(t, name);
-  FF_CHECK(ctx, k >= 0, FF_ERR_INPUT, "%s: no material '%s' (needed for %s)", t->path ? t->path : "tissues", name,
-           need_for);
-  ff_material *mm = &m->mat[m->nmat];
-  FF_TRY(ff_tissue_material(&t->item[k], mm, ctx));
-  FF_TRY(ff_strdup(name, &mm->name, ctx));
-  m->nmat++;
+/* The tissue a ligament's law takes. */
+static ff_foot_material law_material(int law) {
+  return law == FF_LAW_PLANTAR_FASCIA ? FF_FOOT_MAT_PLANTAR_FASCIA : FF_FOOT_MAT_LIGAMENT;
+}
+
+static const char *material_name(const ff_foot *f, int k) {
+  return f->material[k].name ? f->material[k].name : ff_foot_material_key[k];
+}
+
+/* The tissue-set entry of each tissue the model uses into entry[] (-1: a rod law no ligament
+ * takes), checked before anything is meshed: the entry exists, with a solid law for the mesh's
+ * tissues and a rod law for the ligaments'. */
+static int find_materials(const ff_foot *f, const ff_tissues *t, int entry[FF_FOOT_NMAT], ff_ctx *ctx) {
+  static const char *const need_for[FF_FOOT_NMAT] = {"the bone elements", "the cartilage elements", "the fat pad",
+                                                     "the ligaments of law 'ligament'",
+                                                     "the ligaments of law 'plantar_fascia'"};
+  int err = FF_OK;
+  const char *tp = t->path ? t->path : "the tissue set", *fp = f->path ? f->path : "the model file";
+  for (int k = 0; k < FF_FOOT_NMAT; k++) {
+    int solid = k <= FF_FOOT_MAT_FAT_PAD, used = solid;
+    for (int i = 0; i < f->nlig && !used; i++) used = law_material(f->lig[i].law) == (ff_foot_material)k;
+    entry[k] = -1;
+    if (!used) continue;
+    const char *name = material_name(f, k);
+    const ff_foot_name *given = &f->material[k];
+    int e = ff_tissues_find(t, name);
+    if (e < 0 && given->line > 0)
+      FF_RAISE(ctx, FF_ERR_INPUT, "%s: no material '%s' (needed for %s, named at %s:%d:%d)", tp, name, need_for[k], fp,
+               given->line, given->col);
+    FF_CHECK(ctx, e >= 0, FF_ERR_INPUT, "%s: no material '%s' (needed for %s; %s may name another: 'materials: {%s: ...}')",
+             tp, name, need_for[k], fp, ff_foot_material_key[k]);
+    FF_CHECK(ctx, solid ? ff_solid_find(t->item[e].law) != NULL : ff_rod_find(t->item[e].law) != NULL, FF_ERR_INPUT,
+             "%s: material '%s' (for %s) needs a %s law, not '%s'", t->item[e].where ? t->item[e].where : tp, name,
+             need_for[k], solid ? "solid" : "rod", t->item[e].law);
+    entry[k] = e;
+  }
+cleanup:
+  return err;
+}
+
+/* The model's materials, one per tissue-set entry used: the bone's, the cartilage's and the fat
+ * pad's first, then the rod laws' in the order the ligaments take them; mat_of[k] is tissue k's
+ * (-1 if unused). */
+static int make_materials(const ff_foot *f, const ff_tissues *t, const int entry[FF_FOOT_NMAT], ff_model *m,
+                          int mat_of[FF_FOOT_NMAT], ff_ctx *ctx) {
+  int err = FF_OK, order[FF_FOOT_NMAT], n = 0;
+  for (int k = 0; k <= FF_FOOT_MAT_FAT_PAD; k++) order[n++] = k;
+  for (int i = 0; i < f->nlig; i++) {
+    int k = law_material(f->lig[i].law), seen = 0;
+    for (int j = 0; j < n; j++) seen |= order[j] == k;
+    if (!seen) order[n++] = k;
+  }
+  FF_CALLOC(ctx, m->mat, FF_FOOT_NMAT);
+  for (int k = 0; k < FF_FOOT_NMAT; k++) mat_of[k] = -1;
+  for (int j = 0; j < n; j++) {
+    const int k = order[j];
+    const ff_tissue *ti = &t->item[entry[k]];
+    for (int i = 0; i < m->nmat && mat_of[k] < 0; i++)
+      if (!strcmp(m->mat[i].name, ti->name)) mat_of[k] = i; /* two tissues taking one entry share it */
+    if (mat_of[k] >= 0) continue;
+    FF_TRY(ff_tissue_material(ti, &m->mat[m->nmat], ctx));
+    FF_TRY(ff_strdup(ti->name, &m->mat[m->nmat].name, ctx));
+    mat_of[k] = m->nmat++;
+  }
 cleanup:
   return err;
 }
@@ -495,13 +595,15 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
   const char **names = NULL;
   surf_nodes S = {NULL, NULL};
   cand *c = NULL;
-  int *buf = NULL, *ends = NULL, *used = NULL;
-  char sname[256];
+  int *buf = NULL, *ends = NULL, *used = NULL, *part = NULL, *cnt = NULL;
+  double *rem = NULL;
   ff_foot_mesh_init(fm);
   ff_model *m = &fm->model;
   const int nb = f->nbone;
 
-  /* 1. Bones. */
+  /* 1. Bones, after the materials they will take are found. */
+  int entry[FF_FOOT_NMAT];
+  FF_TRY(find_materials(f, t, entry, ctx));
   FF_CALLOC(ctx, surf, nb);
   FF_CALLOC(ctx, xform, 12 * (size_t)nb);
   FF_CALLOC(ctx, names, nb);
@@ -548,25 +650,9 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
   FF_TRY(ff_hexmesh_to_model(&fm->hm, m, ctx));
   FF_TRY(ff_strdup(f->path, &m->source, ctx));
   FF_TRY(ff_strdup("footfe foot model", &m->heading, ctx));
-  FF_CALLOC(ctx, m->mat, 5);
-  FF_TRY(material_from(t, "bone", "bone elements", m, ctx));
-  FF_TRY(material_from(t, "cartilage", "cartilage elements", m, ctx));
-  FF_TRY(material_from(t, "fat_pad", "the fat pad", m, ctx));
-  int mat_lig = -1, mat_pf = -1;
-  for (int i = 0; i < f->nlig; i++) {
-    if (f->lig[i].law == FF_LAW_LIGAMENT && mat_lig < 0) {
-      mat_lig = m->nmat;
-      FF_TRY(material_from(t, "ligament", f->lig[i].name, m, ctx));
-    }
-    if (f->lig[i].law == FF_LAW_PLANTAR_FASCIA && mat_pf < 0) {
-      mat_pf = m->nmat;
-      FF_TRY(material_from(t, "plantar_fascia", f->lig[i].name, m, ctx));
-    }
-  }
-  for (int k = 0; k < 3; k++) FF_CHECK(ctx, m->mat[k].solid, FF_ERR_INPUT, "%s: material '%s' needs a solid law", t->path, m->mat[k].name);
-  if (mat_lig >= 0) FF_CHECK(ctx, m->mat[mat_lig].rod, FF_ERR_INPUT, "%s: material 'ligament' needs a rod law", t->path);
-  if (mat_pf >= 0) FF_CHECK(ctx, m->mat[mat_pf].rod, FF_ERR_INPUT, "%s: material 'plantar_fascia' needs a rod law", t->path);
-  for (int e = 0; e < m->nhex; e++) m->hex_mat[e] = fm->hm.tissue[e]; /* bone 0, cartilage 1, fat pad 2 */
+  int mat_of[FF_FOOT_NMAT];
+  FF_TRY(make_materials(f, t, entry, m, mat_of, ctx));
+  for (int e = 0; e < m->nhex; e++) m->hex_mat[e] = mat_of[fm->hm.tissue[e]]; /* FF_TISSUE_* = FF_FOOT_MAT_* */
 
   /* Element sets: per bone, per tissue, per articulation. */
   int nmax = m->nhex + ff_foot_nrods(f) + 1;
@@ -575,22 +661,21 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
     int n = 0;
     for (int e = 0; e < m->nhex; e++)
       if (fm->hm.tissue[e] == FF_TISSUE_BONE && fm->hm.owner[e] == b) buf[n++] = e;
-    snprintf(sname, sizeof(sname), "BONE_%s", f->bone[b].name);
-    FF_TRY(add_set(&m->elset, &m->nelset, sname, n, buf, ctx));
+    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, ctx, "BONE_%s", f->bone[b].name));
   }
   static const char *const tname[FF_NTISSUE] = {"BONE", "CARTILAGE", "FAT_PAD"};
   for (int k = 0; k < FF_NTISSUE; k++) {
     int n = 0;
     for (int e = 0; e < m->nhex; e++)
       if (fm->hm.tissue[e] == k) buf[n++] = e;
-    FF_TRY(add_set(&m->elset, &m->nelset, tname[k], n, buf, ctx));
+    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, ctx, "%s", tname[k]));
   }
   for (int a = 0; a < f->nart; a++) {
     int n = 0;
     for (int e = 0; e < m->nhex; e++)
       if (fm->hm.tissue[e] == FF_TISSUE_CARTILAGE && fm->hm.owner[e] == a) buf[n++] = e;
-    snprintf(sname, sizeof(sname), "CART_%s_%s", f->bone[f->art[2 * a]].name, f->bone[f->art[2 * a + 1]].name);
-    FF_TRY(add_set(&m->elset, &m->nelset, sname, n, buf, ctx));
+    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, ctx, "CART_%s_%s", f->bone[f->art[2 * a]].name,
+                   f->bone[f->art[2 * a + 1]].name));
   }
 
   /* 4. Surface nodes per bone (CSR). */
@@ -608,6 +693,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
   FF_CALLOC(ctx, c, S.so[nb] + 1);
   FF_CALLOC(ctx, mind, S.so[nb] + 1);
   FF_CALLOC(ctx, order, S.so[nb] + 1);
+  FF_CALLOC(ctx, part, S.so[nb] + 1);
   FF_CALLOC(ctx, fm->node_label, m->nnode);
   FF_CALLOC(ctx, fm->node_region, m->nnode);
   FF_CALLOC(ctx, fm->node_aspect, m->nnode);
@@ -621,9 +707,15 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
   FF_CALLOC(ctx, m->rod_area, nrod);
   FF_CALLOC(ctx, m->rod_share, nrod);
   FF_CALLOC(ctx, fm->rod_bundle, nrod);
-  int maxrods = 1;
-  for (int i = 0; i < f->nlig; i++)
+  int maxrods = 1, maxparts = 1;
+  for (int i = 0; i < f->nlig; i++) {
     if (f->lig[i].rods > maxrods) maxrods = f->lig[i].rods;
+    if (f->lig[i].from.npart > maxparts) maxparts = f->lig[i].from.npart;
+    if (f->lig[i].to.npart > maxparts) maxparts = f->lig[i].to.npart;
+  }
+  FF_CALLOC(ctx, cnt, maxparts);
+  FF_CALLOC(ctx, rem, maxparts);
+  end_scratch w = {cnt, rem, c, order, mind};
   FF_CALLOC(ctx, ends, 2 * maxrods);
   FF_CALLOC(ctx, used, maxrods);
   for (int i = 0; i < f->nlig; i++) {
@@ -631,9 +723,9 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
     int n = L->rods, *o_end = ends, *i_end = ends + maxrods;
     char what[200];
     snprintf(what, sizeof(what), "ligament '%s' (from)", L->name);
-    FF_TRY(ligament_end(fm, &S, f, xform, &L->from, n, what, o_end, c, order, mind, ctx));
+    FF_TRY(ligament_end(fm, &S, f, xform, &L->from, n, what, o_end, &w, ctx));
     snprintf(what, sizeof(what), "ligament '%s' (to)", L->name);
-    FF_TRY(ligament_end(fm, &S, f, xform, &L->to, n, what, i_end, c, order, mind, ctx));
+    FF_TRY(ligament_end(fm, &S, f, xform, &L->to, n, what, i_end, &w, ctx));
     /* Pair by relative position about each end's centroid, greedily in origin order: the rods of
      * a bundle then run side by side instead of crossing. */
     double co[3] = {0, 0, 0}, ci[3] = {0, 0, 0};
@@ -660,7 +752,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
       FF_CHECK(ctx, o_end[k] != i_end[best] && dist3(m->x + 3 * o_end[k], m->x + 3 * i_end[best]) > 1e-6,
                FF_ERR_INPUT, "%s: ligament '%s': a rod of zero length (its two ends share a node)", f->path, L->name);
       m->rod_id[r] = m->nhex + r + 1;
-      m->rod_mat[r] = L->law == FF_LAW_PLANTAR_FASCIA ? mat_pf : mat_lig;
+      m->rod_mat[r] = mat_of[law_material(L->law)];
       m->rod_area[r] = 1.0; /* nominal: the laws are bundle force-elongation curves (no area) */
       m->rod_share[r] = 1.0 / n;
       fm->rod_bundle[r] = i;
@@ -669,16 +761,15 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
     }
     int k = 0;
     for (int r = first; r < m->nrod; r++) buf[k++] = m->nhex + r;
-    snprintf(sname, sizeof(sname), "LIG_%s", L->name);
-    FF_TRY(add_set(&m->elset, &m->nelset, sname, k, buf, ctx));
+    FF_TRY(add_set(&m->elset, &m->nelset, k, buf, ctx, "LIG_%s", L->name));
   }
   {
     int k = 0, kf = 0;
     for (int r = 0; r < m->nrod; r++) buf[k++] = m->nhex + r;
-    FF_TRY(add_set(&m->elset, &m->nelset, "LIGAMENTS", k, buf, ctx));
+    FF_TRY(add_set(&m->elset, &m->nelset, k, buf, ctx, "LIGAMENTS"));
     for (int r = 0; r < m->nrod; r++)
       if (f->lig[fm->rod_bundle[r]].fascia) buf[kf++] = m->nhex + r;
-    FF_TRY(add_set(&m->elset, &m->nelset, "FASCIA", kf, buf, ctx));
+    FF_TRY(add_set(&m->elset, &m->nelset, kf, buf, ctx, "FASCIA"));
   }
   say(o, "rods: %d in %d ligament bundles%s", m->nrod, f->nlig,
       fm->nrod_fallback ? " (some ends took the nearest nodes beyond their radius)" : "");
@@ -687,7 +778,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
   int nskin = 0;
   for (int v = 0; v < m->nnode; v++)
     if (fm->hm.node_flags[v] & FF_NODE_GROUND) buf[nskin++] = v, fm->node_label[v] |= FF_LABEL_PLANTAR_SKIN;
-  FF_TRY(add_set(&m->nset, &m->nnset, "PLANTAR_SKIN", nskin, buf, ctx));
+  FF_TRY(add_set(&m->nset, &m->nnset, nskin, buf, ctx, "PLANTAR_SKIN"));
   /* Load regions: the surface nodes of the part's bone within radius of 'at' (the nearest node
    * if none lies within radius), REG_<name> for the union and REG_<name>_<k> per part. */
   for (int g = 0; g < f->nregion; g++) {
@@ -701,8 +792,6 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
       char what[200];
       snprintf(what, sizeof(what), "region '%s'", R->name);
       FF_TRY(region_nodes(fm, &S, f, pt, p, 1, c, &nc, &fb, what, ctx));
-      int *part = buf + m->nnode / 2; /* scratch: region sets are far smaller than half the nodes */
-      FF_CHECK(ctx, n + nc < m->nnode / 2, FF_ERR_INPUT, "%s: region '%s' covers too much of the mesh", f->path, R->name);
       for (int j = 0; j < nc; j++) {
         part[j] = c[j].node;
         int dup = 0;
@@ -712,12 +801,10 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
         fm->node_label[c[j].node] |= FF_LABEL_LOAD_REGION;
       }
       if (R->npart > 1) {
-        snprintf(sname, sizeof(sname), "REG_%s_%d", R->name, k + 1);
-        FF_TRY(add_set(&m->nset, &m->nnset, sname, nc, part, ctx));
+        FF_TRY(add_set(&m->nset, &m->nnset, nc, part, ctx, "REG_%s_%d", R->name, k + 1));
       }
     }
-    snprintf(sname, sizeof(sname), "REG_%s", R->name);
-    FF_TRY(add_set(&m->nset, &m->nnset, sname, n, buf, ctx));
+    FF_TRY(add_set(&m->nset, &m->nnset, n, buf, ctx, "REG_%s", R->name));
   }
   /* Plantar footprint regions: plantar skin nodes whose (x, y) lie in the box. */
   for (int p = 0; p < f->nplantar; p++) {
@@ -729,8 +816,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
       if (px >= B->x[0] && px <= B->x[1] && py >= B->y[0] && py <= B->y[1])
         buf[n++] = v, fm->node_label[v] |= FF_LABEL_PLANTAR_REGION;
     }
-    snprintf(sname, sizeof(sname), "PLANTAR_%s", B->name);
-    FF_TRY(add_set(&m->nset, &m->nnset, sname, n, buf, ctx));
+    FF_TRY(add_set(&m->nset, &m->nnset, n, buf, ctx, "PLANTAR_%s", B->name));
   }
   /* Bone aspects. */
   FF_CALLOC(ctx, cen, 3 * (size_t)nb);
@@ -756,8 +842,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
       int n = 0;
       for (int i = S.so[b]; i < S.so[b + 1]; i++)
         if (fm->node_aspect[S.sn[i]] == a) buf[n++] = S.sn[i];
-      snprintf(sname, sizeof(sname), "ASPECT_%s_%s", f->bone[b].name, ff_bone_aspect_name[a]);
-      FF_TRY(add_set(&m->nset, &m->nnset, sname, n, buf, ctx));
+      FF_TRY(add_set(&m->nset, &m->nnset, n, buf, ctx, "ASPECT_%s_%s", f->bone[b].name, ff_bone_aspect_name[a]));
     }
   }
 
@@ -769,7 +854,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
     int skin = ff_model_find_nset(m, "PLANTAR_SKIN");
     FF_TRY(stand_step(m, o->stand_load, &m->nset[skin], &m->nset[ajl], ctx));
   }
-  measure(f, fm);
+  FF_TRY(measure(f, fm, ctx));
   fm->time_label = ff_wtime() - t1;
   fm->time_total = ff_wtime() - t0;
   say(o, "labelled: %d element sets, %d node sets (%.2f s)", m->nelset, m->nnset, fm->time_label);
@@ -788,6 +873,9 @@ cleanup:
   free(buf);
   free(ends);
   free(used);
+  free(part);
+  free(cnt);
+  free(rem);
   free(cen);
   free(E);
   free(sd);

@@ -11,7 +11,12 @@
 
 #include "io/yaml_read.h"
 
-void ff_foot_init(ff_foot *f) { memset(f, 0, sizeof(*f)); }
+void ff_foot_init(ff_foot *f) {
+  memset(f, 0, sizeof(*f));
+  ff_foot_landmarks *L = &f->landmarks;
+  L->heel = L->talus = L->navicular = L->hallux = -1;
+  for (int i = 0; i < 5; i++) L->metatarsal[i] = -1;
+}
 
 static void region_free(ff_foot_region *g) {
   free(g->name);
@@ -42,7 +47,8 @@ void ff_foot_free(ff_foot *f) {
   free(f->plantar);
   free(f->pos.mtp_toe);
   free(f->pos.mtp);
-  memset(f, 0, sizeof(*f));
+  for (int k = 0; k < FF_FOOT_NMAT; k++) free(f->material[k].name);
+  ff_foot_init(f);
 }
 
 int ff_foot_find_bone(const ff_foot *f, const char *name) {
@@ -398,11 +404,66 @@ cleanup:
   return err;
 }
 
-static int read_foot(ff_yaml *y, ff_foot *f, const yaml_node_t *root) {
-  static const char *const keys[] = {"format", "units", "frame", "bones", "articulations", "fat_pad", "ligaments",
-                                     "regions", "plantar_regions", "positioning", NULL};
+const char *const ff_foot_material_key[FF_FOOT_NMAT] = {"bone", "cartilage", "fat_pad", "ligament", "plantar_fascia"};
+
+/* 'materials': the tissue-set entry of each tissue, by default the entry of the tissue's name. */
+static int read_materials(ff_yaml *y, ff_foot *f, const yaml_node_t *m) {
+  const char *keys[FF_FOOT_NMAT + 1];
   int err = FF_OK;
-  yaml_node_t *v[10];
+  yaml_node_t *v[FF_FOOT_NMAT];
+  for (int k = 0; k < FF_FOOT_NMAT; k++) keys[k] = ff_foot_material_key[k], v[k] = NULL;
+  keys[FF_FOOT_NMAT] = NULL;
+  if (m) FF_TRY(ff_yaml_map(y, m, "'materials'", keys, v));
+  for (int k = 0; k < FF_FOOT_NMAT; k++) {
+    const char *name = ff_foot_material_key[k];
+    if (v[k]) {
+      FF_TRY(ff_yaml_string(y, v[k], "a material name of the tissue set", &name));
+      f->material[k].line = (int)v[k]->start_mark.line + 1;
+      f->material[k].col = (int)v[k]->start_mark.column + 1;
+    }
+    FF_TRY(ff_strdup(name, &f->material[k].name, y->ctx));
+  }
+cleanup:
+  return err;
+}
+
+/* 'landmarks': the bones the dimensions are measured on; each absent one is the default foot's
+ * bone of that name if the model has it, else -1 (not measured). */
+static int read_landmarks(ff_yaml *y, ff_foot *f, const yaml_node_t *m) {
+  static const char *const keys[] = {"heel", "talus", "navicular", "hallux", "metatarsals", NULL};
+  static const char *const dflt[] = {"calcaneus", "talus", "navicular", "toe_1"};
+  int err = FF_OK;
+  yaml_node_t *v[5] = {NULL};
+  ff_foot_landmarks *L = &f->landmarks;
+  int *one[4] = {&L->heel, &L->talus, &L->navicular, &L->hallux};
+  if (m) FF_TRY(ff_yaml_map(y, m, "'landmarks'", keys, v));
+  for (int k = 0; k < 4; k++) {
+    if (v[k]) FF_TRY(bone_ref(y, f, v[k], one[k]));
+    else *one[k] = ff_foot_find_bone(f, dflt[k]);
+  }
+  if (v[4]) {
+    FF_TRY(ff_yaml_want(y, v[4], YAML_SEQUENCE_NODE, "'metatarsals' as a list of the 5 metatarsals, 1st to 5th"));
+    if (ff_yaml_len(v[4]) != 5)
+      FF_YAML_FAIL(y, v[4], "expected 'metatarsals' as a list of the 5 metatarsals, 1st to 5th, found %d items",
+                   ff_yaml_len(v[4]));
+    for (int i = 0; i < 5; i++) FF_TRY(bone_ref(y, f, ff_yaml_at(y, v[4], i), &L->metatarsal[i]));
+  } else {
+    for (int i = 0; i < 5; i++) {
+      char name[16];
+      snprintf(name, sizeof(name), "metatarsal_%d", i + 1);
+      L->metatarsal[i] = ff_foot_find_bone(f, name);
+    }
+  }
+cleanup:
+  return err;
+}
+
+static int read_foot(ff_yaml *y, ff_foot *f, const yaml_node_t *root) {
+  static const char *const keys[] = {"format",  "units",           "frame",       "bones",     "articulations",
+                                     "fat_pad", "ligaments",       "regions",     "plantar_regions",
+                                     "positioning", "materials",   "landmarks",   NULL};
+  int err = FF_OK;
+  yaml_node_t *v[12];
   const char *fmt = NULL;
   FF_TRY(ff_yaml_map(y, root, "the foot model file", keys, v));
   FF_TRY(ff_yaml_required(y, root, v[0], "format", "the foot model file"));
@@ -420,6 +481,8 @@ static int read_foot(ff_yaml *y, ff_foot *f, const yaml_node_t *root) {
   if (v[7]) FF_TRY(read_regions(y, f, v[7]));
   if (v[8]) FF_TRY(read_plantar(y, f, v[8]));
   if (v[9]) FF_TRY(read_positioning(y, f, v[9]));
+  FF_TRY(read_materials(y, f, v[10]));
+  FF_TRY(read_landmarks(y, f, v[11]));
 cleanup:
   return err;
 }

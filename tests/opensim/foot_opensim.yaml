@@ -80,3 +80,8 @@ regions:
     - {bone: talus, at: [51.913, 14.927, 77.45], radius: 12.0, weight: 1.0}
   TS:    # Achilles insertion: the calcaneus's most posterior vertex
     - {bone: calcaneus, at: [-7.203, 5.191, 31.979], radius: 8.0, weight: 1.0}
+
+# the bones the dimensions are measured on: the hallux is the distal phalanx here (the default
+# foot's toe_1 is the whole toe)
+landmarks:
+  hallux: distal_phalanx_1

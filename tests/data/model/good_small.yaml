@@ -29,3 +29,7 @@ positioning:
   mtp:
     - {toe: b, point: [0, 0, 0], axis: [0, 2, 0]}
   ankle: {point: [1, 2, 3], axis: [0, 1, 0]}
+materials: {cartilage: soft_cartilage}
+landmarks:
+  hallux: b
+  metatarsals: [a, b, a, b, a]
