@@ -94,6 +94,37 @@ static void xf_apply(const double *m, const double *p, double *q) {
   memcpy(q, r, sizeof(r));
 }
 
+/* ff_surfaces_validate's checks, except that a surface crossing itself is only a warning: the
+ * mesher's winding-number rule voxelises it fine (docs/mesher.md), and segmented scans (the
+ * OpenSim cuboid) often have a fold. */
+static int validate_tolerant(const ff_foot *f, ff_surface *surf, ff_ctx *ctx) {
+  int err = FF_OK;
+  for (int b = 0; b < f->nbone; b++) {
+    ff_surface_report rep;
+    FF_TRY(ff_surface_check(&surf[b], &rep, ctx));
+    int topo = rep.nboundary_edges || rep.nnonmanifold_edges || rep.nnonmanifold_verts || rep.ndegenerate ||
+               rep.ninconsistent_edges || rep.ntri == 0;
+    if (topo) FF_TRY(ff_surface_validate(&surf[b], NULL, ctx));
+    if (rep.reversed) ff_surface_flip(&surf[b]);
+    if (rep.nself_intersections)
+      ff_log(ctx, FF_LOG_WARN, "bone '%s' (%s) crosses itself (%d triangle pairs, the first at (%.3f, %.3f, %.3f)); tolerated",
+             f->bone[b].name, f->bone[b].file, rep.nself_intersections, rep.self_intersection_at[0],
+             rep.self_intersection_at[1], rep.self_intersection_at[2]);
+  }
+  for (int a = 0; a < f->nbone; a++)
+    for (int b = a + 1; b < f->nbone; b++) {
+      ff_overlap_report ov;
+      FF_TRY(ff_surface_overlap(&surf[a], &surf[b], &ov, ctx));
+      FF_CHECK(ctx, ov.nverts_inside == 0 && ov.ncrossing == 0, FF_ERR_INPUT,
+               "bones '%s' and '%s' overlap (%d vertices inside, %d crossing triangle pairs, near (%.3f, %.3f, %.3f))",
+               f->bone[a].name, f->bone[b].name, ov.nverts_inside, ov.ncrossing,
+               ov.nverts_inside ? ov.vert_at[0] : ov.crossing_at[0], ov.nverts_inside ? ov.vert_at[1] : ov.crossing_at[1],
+               ov.nverts_inside ? ov.vert_at[2] : ov.crossing_at[2]);
+    }
+cleanup:
+  return err;
+}
+
 int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surface *surf, double *xform,
                         ff_ctx *ctx) {
   int err = FF_OK;
@@ -120,8 +151,10 @@ int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surfac
     }
   }
   if (o->incline_deg != 0.0) {
-    const ff_foot_axis *pv = ff_foot_pivot(f, o->pivot);
     static const char *const pname[] = {"heel_pivot", "ankle", "forefoot_pivot"};
+    FF_CHECK(ctx, o->pivot >= FF_PIVOT_HEEL && o->pivot <= FF_PIVOT_FOREFOOT, FF_ERR_INPUT,
+             "unknown pivot %d (expected FF_PIVOT_HEEL, FF_PIVOT_ANKLE or FF_PIVOT_FOREFOOT)", (int)o->pivot);
+    const ff_foot_axis *pv = ff_foot_pivot(f, o->pivot);
     FF_CHECK(ctx, pv->set, FF_ERR_INPUT, "%s: positioning needs 'positioning: %s:' in the model file", f->path,
              pname[o->pivot]);
     double r[12];
@@ -132,35 +165,8 @@ int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surfac
     for (int b = 0; b < f->nbone; b++) ff_surface_transform(&surf[b], 1.0, xf + 12 * b);
   /* Every bone closed and outward, no two overlapping (after positioning: a toe turned into its
    * metatarsal is caught here). */
-  if (!o->tolerate_self_crossing) {
-    FF_TRY(ff_surfaces_validate(f->nbone, surf, ctx));
-  } else {
-    /* The same checks, except that a surface crossing itself is only a warning: the mesher's
-     * winding-number rule voxelises it fine (docs/mesher.md), and segmented scans (the OpenSim
-     * cuboid) often have a fold. */
-    for (int b = 0; b < f->nbone; b++) {
-      ff_surface_report rep;
-      FF_TRY(ff_surface_check(&surf[b], &rep, ctx));
-      int topo = rep.nboundary_edges || rep.nnonmanifold_edges || rep.nnonmanifold_verts || rep.ndegenerate ||
-                 rep.ninconsistent_edges || rep.ntri == 0;
-      if (topo) FF_TRY(ff_surface_validate(&surf[b], NULL, ctx));
-      if (rep.reversed) ff_surface_flip(&surf[b]);
-      if (rep.nself_intersections)
-        ff_log(ctx, FF_LOG_WARN, "bone '%s' (%s) crosses itself (%d triangle pairs, the first at (%.3f, %.3f, %.3f)); tolerated",
-               f->bone[b].name, f->bone[b].file, rep.nself_intersections, rep.self_intersection_at[0],
-               rep.self_intersection_at[1], rep.self_intersection_at[2]);
-    }
-    for (int a = 0; a < f->nbone; a++)
-      for (int b = a + 1; b < f->nbone; b++) {
-        ff_overlap_report ov;
-        FF_TRY(ff_surface_overlap(&surf[a], &surf[b], &ov, ctx));
-        FF_CHECK(ctx, ov.nverts_inside == 0 && ov.ncrossing == 0, FF_ERR_INPUT,
-                 "bones '%s' and '%s' overlap (%d vertices inside, %d crossing triangle pairs, near (%.3f, %.3f, %.3f))",
-                 f->bone[a].name, f->bone[b].name, ov.nverts_inside, ov.ncrossing,
-                 ov.nverts_inside ? ov.vert_at[0] : ov.crossing_at[0], ov.nverts_inside ? ov.vert_at[1] : ov.crossing_at[1],
-                 ov.nverts_inside ? ov.vert_at[2] : ov.crossing_at[2]);
-      }
-  }
+  if (!o->tolerate_self_crossing) FF_TRY(ff_surfaces_validate(f->nbone, surf, ctx));
+  else FF_TRY(validate_tolerant(f, surf, ctx));
   for (int b = 0; b < f->nbone; b++) {
     double bb[6];
     ff_surface_bbox(&surf[b], bb);
@@ -584,42 +590,69 @@ cleanup:
   return err;
 }
 
-int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opts *o, ff_foot_mesh *fm,
-                  ff_ctx *ctx) {
+/* ------------------------------------------------------------------------------------------ */
+/* The build, stage by stage (docs/pipeline.md, "What the build does")                        */
+
+/* What the stages of ff_foot_build share: the inputs, the placed bones and scratch sized once. */
+typedef struct build {
+  const ff_foot *f;
+  const ff_tissues *t;
+  const ff_foot_build_opts *o;
+  ff_foot_mesh *fm;
+  ff_ctx *ctx;
+  int entry[FF_FOOT_NMAT];  /* the tissue-set entry of each tissue (find_materials) */
+  int mat_of[FF_FOOT_NMAT]; /* the model material of each tissue (make_materials) */
+  ff_surface *surf;         /* the placed bone surfaces, one per bone */
+  surf_nodes S;             /* the surface nodes of each bone */
+  end_scratch w;            /* the candidates of a ligament end or region part */
+  int *part;                /* the nodes of one region part: as many as a bone has surface nodes */
+  int *buf;                 /* the items of a set: max(nhex + nrod + 1, nnode) */
+  double t0, t1;            /* wall clock at the start and at the end of the last timed stage */
+} build;
+
+static void build_free(build *B) {
+  if (B->surf)
+    for (int b = 0; b < B->f->nbone; b++) ff_surface_free(&B->surf[b]);
+  free(B->surf);
+  free(B->S.so);
+  free(B->S.sn);
+  free(B->w.cnt);
+  free(B->w.rem);
+  free(B->w.c);
+  free(B->w.order);
+  free(B->w.mind);
+  free(B->part);
+  free(B->buf);
+}
+
+/* Bones: the materials they will take found first, then each imported, positioned and checked. */
+static int stage_bones(build *B) {
+  int err = FF_OK, ntri = 0;
+  const ff_foot *f = B->f;
+  ff_foot_mesh *fm = B->fm;
+  FF_TRY(find_materials(f, B->t, B->entry, B->ctx));
+  FF_CALLOC(B->ctx, B->surf, f->nbone);
+  FF_CALLOC(B->ctx, fm->bone_xform, 12 * (size_t)f->nbone);
+  FF_TRY(ff_foot_place_bones(f, B->o, B->surf, fm->bone_xform, B->ctx));
+  for (int b = 0; b < f->nbone; b++) ntri += B->surf[b].ntri;
+  B->t1 = ff_wtime();
+  fm->time_import = B->t1 - B->t0;
+  say(B->o, "bones read: %d surfaces, %d triangles, checked closed, outward and apart (%.2f s)%s", f->nbone, ntri,
+      fm->time_import, B->o->incline_deg != 0.0 || B->o->toe_turn_deg != 0.0 ? " and positioned" : "");
+cleanup:
+  return err;
+}
+
+/* Mesh: the bones voxelised with their cartilage and fat pad, and smoothed (ff_hexmesh_build). */
+static int stage_mesh(build *B) {
   int err = FF_OK;
-  double t0 = ff_wtime(), t1;
-  ff_surface *surf = NULL;
-  double *xform = NULL, *mind = NULL, *cen = NULL, *E = NULL, *sd = NULL;
-  int *order = NULL;
+  const ff_foot *f = B->f;
+  ff_foot_mesh *fm = B->fm;
   ff_fatpad_part *fat = NULL;
   const char **names = NULL;
-  surf_nodes S = {NULL, NULL};
-  cand *c = NULL;
-  int *buf = NULL, *ends = NULL, *used = NULL, *part = NULL, *cnt = NULL;
-  double *rem = NULL;
-  ff_foot_mesh_init(fm);
-  ff_model *m = &fm->model;
-  const int nb = f->nbone;
-
-  /* 1. Bones, after the materials they will take are found. */
-  int entry[FF_FOOT_NMAT];
-  FF_TRY(find_materials(f, t, entry, ctx));
-  FF_CALLOC(ctx, surf, nb);
-  FF_CALLOC(ctx, xform, 12 * (size_t)nb);
-  FF_CALLOC(ctx, names, nb);
-  for (int b = 0; b < nb; b++) names[b] = f->bone[b].name;
-  FF_TRY(ff_foot_place_bones(f, o, surf, xform, ctx));
-  FF_CALLOC(ctx, fm->bone_xform, 12 * (size_t)nb);
-  memcpy(fm->bone_xform, xform, 12 * sizeof(double) * (size_t)nb);
-  int ntri = 0;
-  for (int b = 0; b < nb; b++) ntri += surf[b].ntri;
-  t1 = ff_wtime();
-  fm->time_import = t1 - t0;
-  say(o, "bones read: %d surfaces, %d triangles, checked closed, outward and apart (%.2f s)%s", nb, ntri,
-      fm->time_import, o->incline_deg != 0.0 || o->toe_turn_deg != 0.0 ? " and positioned" : "");
-
-  /* 2. Mesh. */
-  FF_CALLOC(ctx, fat, f->fat.ncover);
+  FF_CALLOC(B->ctx, names, f->nbone);
+  for (int b = 0; b < f->nbone; b++) names[b] = f->bone[b].name;
+  FF_CALLOC(B->ctx, fat, f->fat.ncover);
   for (int k = 0; k < f->fat.ncover; k++) {
     fat[k].bone = f->fat.cover[k].bone;
     /* plantar: the whole bone's underside; plantar_head: its distal quarter; plantar_layer: a
@@ -629,169 +662,228 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
     fat[k].kind = f->fat.cover[k].aspect == FF_ASPECT_PLANTAR_LAYER ? FF_FATPAD_LAYER : FF_FATPAD_FILL;
     fat[k].thickness = f->fat.cover[k].thickness;
   }
-  ff_mesh_opts mo = o->mesh;
+  ff_mesh_opts mo = B->o->mesh;
   mo.z_ground = f->fat.ground_z;
   mo.fatpad_margin = f->fat.side_margin;
   if (f->fat.has_x_range) mo.fatpad_xrange[0] = f->fat.x_range[0], mo.fatpad_xrange[1] = f->fat.x_range[1];
-  ff_mesh_input in = {.nbone = nb, .bone = surf, .bone_name = names, .nart = f->nart, .art = f->art,
+  ff_mesh_input in = {.nbone = f->nbone, .bone = B->surf, .bone_name = names, .nart = f->nart, .art = f->art,
                       .nfat = f->fat.ncover, .fat = fat};
-  FF_TRY(ff_hexmesh_build(&in, &mo, &fm->hm, ctx));
-  fm->nbone = nb;
+  FF_TRY(ff_hexmesh_build(&in, &mo, &fm->hm, B->ctx));
+  fm->nbone = f->nbone;
   const ff_hexmesh_stats *q = &fm->hm.stats;
-  fm->time_mesh = ff_wtime() - t1;
-  say(o, "voxelised: h = %g mm, %d bone hex8 (%.2f s)", fm->hm.h, q->nhex_tissue[FF_TISSUE_BONE], q->time_voxelise);
-  say(o, "cartilage: %d hex8 in %d layers (%.2f s)", q->nhex_tissue[FF_TISSUE_CARTILAGE], f->nart, q->time_cartilage);
-  say(o, "fat pad: %d hex8 (%.2f s)", q->nhex_tissue[FF_TISSUE_FAT_PAD], q->time_fatpad);
-  say(o, "smoothing: %d moves (%d undone), %d bone nodes projected; min scaled Jacobian %.3f, %d inverted (%.2f s)",
+  fm->time_mesh = ff_wtime() - B->t1;
+  say(B->o, "voxelised: h = %g mm, %d bone hex8 (%.2f s)", fm->hm.h, q->nhex_tissue[FF_TISSUE_BONE], q->time_voxelise);
+  say(B->o, "cartilage: %d hex8 in %d layers (%.2f s)", q->nhex_tissue[FF_TISSUE_CARTILAGE], f->nart,
+      q->time_cartilage);
+  say(B->o, "fat pad: %d hex8 (%.2f s)", q->nhex_tissue[FF_TISSUE_FAT_PAD], q->time_fatpad);
+  say(B->o, "smoothing: %d moves (%d undone), %d bone nodes projected; min scaled Jacobian %.3f, %d inverted (%.2f s)",
       q->smooth_moved, q->smooth_rejected, q->project_moved, q->min_scaled_jacobian, q->nsj_negative, q->time_smooth);
-  t1 = ff_wtime();
+  B->t1 = ff_wtime();
+cleanup:
+  free(names);
+  free(fat);
+  return err;
+}
 
-  /* 3. Model: nodes, hexes, materials. */
-  FF_TRY(ff_hexmesh_to_model(&fm->hm, m, ctx));
-  FF_TRY(ff_strdup(f->path, &m->source, ctx));
-  FF_TRY(ff_strdup("footfe foot model", &m->heading, ctx));
-  int mat_of[FF_FOOT_NMAT];
-  FF_TRY(make_materials(f, t, entry, m, mat_of, ctx));
-  for (int e = 0; e < m->nhex; e++) m->hex_mat[e] = mat_of[fm->hm.tissue[e]]; /* FF_TISSUE_* = FF_FOOT_MAT_* */
+/* Model: nodes and hexes from the mesh, each hex with its tissue's material. */
+static int stage_model(build *B) {
+  int err = FF_OK;
+  ff_model *m = &B->fm->model;
+  FF_TRY(ff_hexmesh_to_model(&B->fm->hm, m, B->ctx));
+  FF_TRY(ff_strdup(B->f->path, &m->source, B->ctx));
+  FF_TRY(ff_strdup("footfe foot model", &m->heading, B->ctx));
+  FF_TRY(make_materials(B->f, B->t, B->entry, m, B->mat_of, B->ctx));
+  for (int e = 0; e < m->nhex; e++) m->hex_mat[e] = B->mat_of[B->fm->hm.tissue[e]]; /* FF_TISSUE_* = FF_FOOT_MAT_* */
+cleanup:
+  return err;
+}
 
-  /* Element sets: per bone, per tissue, per articulation. */
-  int nmax = m->nhex + ff_foot_nrods(f) + 1;
-  FF_CALLOC(ctx, buf, nmax > m->nnode ? nmax : m->nnode);
-  for (int b = 0; b < nb; b++) {
+/* Element sets: BONE_<bone>, the three tissues', CART_<a>_<b> per articulation. */
+static int stage_element_sets(build *B) {
+  static const char *const tname[FF_NTISSUE] = {"BONE", "CARTILAGE", "FAT_PAD"};
+  int err = FF_OK;
+  const ff_foot *f = B->f;
+  const ff_hexmesh *hm = &B->fm->hm;
+  ff_model *m = &B->fm->model;
+  int nmax = m->nhex + ff_foot_nrods(f) + 1, *buf;
+  FF_CALLOC(B->ctx, B->buf, nmax > m->nnode ? nmax : m->nnode);
+  buf = B->buf;
+  for (int b = 0; b < f->nbone; b++) {
     int n = 0;
     for (int e = 0; e < m->nhex; e++)
-      if (fm->hm.tissue[e] == FF_TISSUE_BONE && fm->hm.owner[e] == b) buf[n++] = e;
-    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, ctx, "BONE_%s", f->bone[b].name));
+      if (hm->tissue[e] == FF_TISSUE_BONE && hm->owner[e] == b) buf[n++] = e;
+    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, B->ctx, "BONE_%s", f->bone[b].name));
   }
-  static const char *const tname[FF_NTISSUE] = {"BONE", "CARTILAGE", "FAT_PAD"};
   for (int k = 0; k < FF_NTISSUE; k++) {
     int n = 0;
     for (int e = 0; e < m->nhex; e++)
-      if (fm->hm.tissue[e] == k) buf[n++] = e;
-    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, ctx, "%s", tname[k]));
+      if (hm->tissue[e] == k) buf[n++] = e;
+    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, B->ctx, "%s", tname[k]));
   }
   for (int a = 0; a < f->nart; a++) {
     int n = 0;
     for (int e = 0; e < m->nhex; e++)
-      if (fm->hm.tissue[e] == FF_TISSUE_CARTILAGE && fm->hm.owner[e] == a) buf[n++] = e;
-    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, ctx, "CART_%s_%s", f->bone[f->art[2 * a]].name,
+      if (hm->tissue[e] == FF_TISSUE_CARTILAGE && hm->owner[e] == a) buf[n++] = e;
+    FF_TRY(add_set(&m->elset, &m->nelset, n, buf, B->ctx, "CART_%s_%s", f->bone[f->art[2 * a]].name,
                    f->bone[f->art[2 * a + 1]].name));
   }
+cleanup:
+  return err;
+}
 
-  /* 4. Surface nodes per bone (CSR). */
-  FF_CALLOC(ctx, S.so, nb + 1);
-  for (int v = 0; v < m->nnode; v++)
-    if (fm->hm.node_bone[v] >= 0 && (fm->hm.node_flags[v] & FF_NODE_BONE_SURFACE)) S.so[fm->hm.node_bone[v] + 1]++;
-  for (int b = 0; b < nb; b++) S.so[b + 1] += S.so[b];
-  FF_CALLOC(ctx, S.sn, S.so[nb]);
-  {
-    int *fill = buf;
-    for (int b = 0; b < nb; b++) fill[b] = S.so[b];
-    for (int v = 0; v < m->nnode; v++)
-      if (fm->hm.node_bone[v] >= 0 && (fm->hm.node_flags[v] & FF_NODE_BONE_SURFACE)) S.sn[fill[fm->hm.node_bone[v]]++] = v;
-  }
-  FF_CALLOC(ctx, c, S.so[nb] + 1);
-  FF_CALLOC(ctx, mind, S.so[nb] + 1);
-  FF_CALLOC(ctx, order, S.so[nb] + 1);
-  FF_CALLOC(ctx, part, S.so[nb] + 1);
-  FF_CALLOC(ctx, fm->node_label, m->nnode);
-  FF_CALLOC(ctx, fm->node_region, m->nnode);
-  FF_CALLOC(ctx, fm->node_aspect, m->nnode);
-  for (int v = 0; v < m->nnode; v++) fm->node_region[v] = -1, fm->node_aspect[v] = -1;
-
-  /* 5. Ligament rods. */
-  int nrod = ff_foot_nrods(f);
-  FF_CALLOC(ctx, m->rod, 2 * (size_t)nrod);
-  FF_CALLOC(ctx, m->rod_id, nrod);
-  FF_CALLOC(ctx, m->rod_mat, nrod);
-  FF_CALLOC(ctx, m->rod_area, nrod);
-  FF_CALLOC(ctx, m->rod_share, nrod);
-  FF_CALLOC(ctx, fm->rod_bundle, nrod);
-  int maxrods = 1, maxparts = 1;
+/* Surface nodes of each bone (CSR), the scratch of the searches among them, the node labels. */
+static int stage_surface_nodes(build *B) {
+  int err = FF_OK, maxparts = 1, *fill = NULL;
+  const ff_foot *f = B->f;
+  const int nb = f->nbone, N = B->fm->model.nnode, *node_bone = B->fm->hm.node_bone;
+  const unsigned *flags = B->fm->hm.node_flags;
+  ff_foot_mesh *fm = B->fm;
+  surf_nodes *S = &B->S;
+  FF_CALLOC(B->ctx, S->so, nb + 1);
+  for (int v = 0; v < N; v++)
+    if (node_bone[v] >= 0 && (flags[v] & FF_NODE_BONE_SURFACE)) S->so[node_bone[v] + 1]++;
+  for (int b = 0; b < nb; b++) S->so[b + 1] += S->so[b];
+  FF_CALLOC(B->ctx, S->sn, S->so[nb]);
+  FF_CALLOC(B->ctx, fill, nb);
+  for (int b = 0; b < nb; b++) fill[b] = S->so[b];
+  for (int v = 0; v < N; v++)
+    if (node_bone[v] >= 0 && (flags[v] & FF_NODE_BONE_SURFACE)) S->sn[fill[node_bone[v]]++] = v;
   for (int i = 0; i < f->nlig; i++) {
-    if (f->lig[i].rods > maxrods) maxrods = f->lig[i].rods;
     if (f->lig[i].from.npart > maxparts) maxparts = f->lig[i].from.npart;
     if (f->lig[i].to.npart > maxparts) maxparts = f->lig[i].to.npart;
   }
-  FF_CALLOC(ctx, cnt, maxparts);
-  FF_CALLOC(ctx, rem, maxparts);
-  end_scratch w = {cnt, rem, c, order, mind};
-  FF_CALLOC(ctx, ends, 2 * maxrods);
-  FF_CALLOC(ctx, used, maxrods);
-  for (int i = 0; i < f->nlig; i++) {
-    const ff_foot_ligament *L = &f->lig[i];
-    int n = L->rods, *o_end = ends, *i_end = ends + maxrods;
-    char what[200];
-    snprintf(what, sizeof(what), "ligament '%s' (from)", L->name);
-    FF_TRY(ligament_end(fm, &S, f, xform, &L->from, n, what, o_end, &w, ctx));
-    snprintf(what, sizeof(what), "ligament '%s' (to)", L->name);
-    FF_TRY(ligament_end(fm, &S, f, xform, &L->to, n, what, i_end, &w, ctx));
-    /* Pair by relative position about each end's centroid, greedily in origin order: the rods of
-     * a bundle then run side by side instead of crossing. */
-    double co[3] = {0, 0, 0}, ci[3] = {0, 0, 0};
-    for (int k = 0; k < n; k++)
-      for (int j = 0; j < 3; j++) co[j] += m->x[3 * o_end[k] + j] / n, ci[j] += m->x[3 * i_end[k] + j] / n;
-    for (int k = 0; k < n; k++) used[k] = 0;
-    int first = m->nrod;
-    for (int k = 0; k < n; k++) {
-      int best = -1;
-      double bd = DBL_MAX;
-      for (int j = 0; j < n; j++) {
-        if (used[j]) continue;
-        double d = 0;
-        for (int a = 0; a < 3; a++) {
-          double r = (m->x[3 * o_end[k] + a] - co[a]) - (m->x[3 * i_end[j] + a] - ci[a]);
-          d += r * r;
-        }
-        if (d < bd) bd = d, best = j;
-      }
-      used[best] = 1;
-      int r = m->nrod++;
-      m->rod[2 * r] = o_end[k];
-      m->rod[2 * r + 1] = i_end[best];
-      FF_CHECK(ctx, o_end[k] != i_end[best] && dist3(m->x + 3 * o_end[k], m->x + 3 * i_end[best]) > 1e-6,
-               FF_ERR_INPUT, "%s: ligament '%s': a rod of zero length (its two ends share a node)", f->path, L->name);
-      m->rod_id[r] = m->nhex + r + 1;
-      m->rod_mat[r] = mat_of[law_material(L->law)];
-      m->rod_area[r] = 1.0; /* nominal: the laws are bundle force-elongation curves (no area) */
-      m->rod_share[r] = 1.0 / n;
-      fm->rod_bundle[r] = i;
-      fm->node_label[o_end[k]] |= FF_LABEL_LIGAMENT;
-      fm->node_label[i_end[best]] |= FF_LABEL_LIGAMENT;
-    }
-    int k = 0;
-    for (int r = first; r < m->nrod; r++) buf[k++] = m->nhex + r;
-    FF_TRY(add_set(&m->elset, &m->nelset, k, buf, ctx, "LIG_%s", L->name));
-  }
-  {
-    int k = 0, kf = 0;
-    for (int r = 0; r < m->nrod; r++) buf[k++] = m->nhex + r;
-    FF_TRY(add_set(&m->elset, &m->nelset, k, buf, ctx, "LIGAMENTS"));
-    for (int r = 0; r < m->nrod; r++)
-      if (f->lig[fm->rod_bundle[r]].fascia) buf[kf++] = m->nhex + r;
-    FF_TRY(add_set(&m->elset, &m->nelset, kf, buf, ctx, "FASCIA"));
-  }
-  say(o, "rods: %d in %d ligament bundles%s", m->nrod, f->nlig,
-      fm->nrod_fallback ? " (some ends took the nearest nodes beyond their radius)" : "");
+  FF_CALLOC(B->ctx, B->w.cnt, maxparts);
+  FF_CALLOC(B->ctx, B->w.rem, maxparts);
+  FF_CALLOC(B->ctx, B->w.c, S->so[nb] + 1);
+  FF_CALLOC(B->ctx, B->w.mind, S->so[nb] + 1);
+  FF_CALLOC(B->ctx, B->w.order, S->so[nb] + 1);
+  FF_CALLOC(B->ctx, B->part, S->so[nb] + 1);
+  FF_CALLOC(B->ctx, fm->node_label, N);
+  FF_CALLOC(B->ctx, fm->node_region, N);
+  FF_CALLOC(B->ctx, fm->node_aspect, N);
+  for (int v = 0; v < N; v++) fm->node_region[v] = -1, fm->node_aspect[v] = -1;
+cleanup:
+  free(fill);
+  return err;
+}
 
-  /* 6. Node sets. Plantar skin: fat-pad nodes kept on the ground plane. */
+/* One bundle's rods: its n ends at each side, paired, and its set LIG_<name>; ends holds 2 n,
+ * used n. */
+static int bundle_rods(build *B, int i, int *ends, int *used) {
+  int err = FF_OK;
+  const ff_foot *f = B->f;
+  const ff_foot_ligament *L = &f->lig[i];
+  ff_foot_mesh *fm = B->fm;
+  ff_model *m = &fm->model;
+  const int n = L->rods;
+  int *o_end = ends, *i_end = ends + n;
+  char what[200];
+  snprintf(what, sizeof(what), "ligament '%s' (from)", L->name);
+  FF_TRY(ligament_end(fm, &B->S, f, fm->bone_xform, &L->from, n, what, o_end, &B->w, B->ctx));
+  snprintf(what, sizeof(what), "ligament '%s' (to)", L->name);
+  FF_TRY(ligament_end(fm, &B->S, f, fm->bone_xform, &L->to, n, what, i_end, &B->w, B->ctx));
+  /* Pair by relative position about each end's centroid, greedily in origin order: the rods of
+   * a bundle then run side by side instead of crossing. */
+  double co[3] = {0, 0, 0}, ci[3] = {0, 0, 0};
+  for (int k = 0; k < n; k++)
+    for (int j = 0; j < 3; j++) co[j] += m->x[3 * o_end[k] + j] / n, ci[j] += m->x[3 * i_end[k] + j] / n;
+  for (int k = 0; k < n; k++) used[k] = 0;
+  int first = m->nrod;
+  for (int k = 0; k < n; k++) {
+    int best = -1;
+    double bd = DBL_MAX;
+    for (int j = 0; j < n; j++) {
+      if (used[j]) continue;
+      double d = 0;
+      for (int a = 0; a < 3; a++) {
+        double r = (m->x[3 * o_end[k] + a] - co[a]) - (m->x[3 * i_end[j] + a] - ci[a]);
+        d += r * r;
+      }
+      if (d < bd) bd = d, best = j;
+    }
+    used[best] = 1;
+    int r = m->nrod++;
+    m->rod[2 * r] = o_end[k];
+    m->rod[2 * r + 1] = i_end[best];
+    FF_CHECK(B->ctx, o_end[k] != i_end[best] && dist3(m->x + 3 * o_end[k], m->x + 3 * i_end[best]) > 1e-6,
+             FF_ERR_INPUT, "%s: ligament '%s': a rod of zero length (its two ends share a node)", f->path, L->name);
+    m->rod_id[r] = m->nhex + r + 1;
+    m->rod_mat[r] = B->mat_of[law_material(L->law)];
+    m->rod_area[r] = 1.0; /* nominal: the laws are bundle force-elongation curves (no area) */
+    m->rod_share[r] = 1.0 / n;
+    fm->rod_bundle[r] = i;
+    fm->node_label[o_end[k]] |= FF_LABEL_LIGAMENT;
+    fm->node_label[i_end[best]] |= FF_LABEL_LIGAMENT;
+  }
+  int k = 0;
+  for (int r = first; r < m->nrod; r++) B->buf[k++] = m->nhex + r;
+  FF_TRY(add_set(&m->elset, &m->nelset, k, B->buf, B->ctx, "LIG_%s", L->name));
+cleanup:
+  return err;
+}
+
+/* Rods: every ligament bundle's (bundle_rods), then the sets LIGAMENTS and FASCIA. */
+static int stage_rods(build *B) {
+  int err = FF_OK, maxrods = 1, *ends = NULL, *used = NULL;
+  const ff_foot *f = B->f;
+  ff_foot_mesh *fm = B->fm;
+  ff_model *m = &fm->model;
+  const int nrod = ff_foot_nrods(f);
+  FF_CALLOC(B->ctx, m->rod, 2 * (size_t)nrod);
+  FF_CALLOC(B->ctx, m->rod_id, nrod);
+  FF_CALLOC(B->ctx, m->rod_mat, nrod);
+  FF_CALLOC(B->ctx, m->rod_area, nrod);
+  FF_CALLOC(B->ctx, m->rod_share, nrod);
+  FF_CALLOC(B->ctx, fm->rod_bundle, nrod);
+  for (int i = 0; i < f->nlig; i++)
+    if (f->lig[i].rods > maxrods) maxrods = f->lig[i].rods;
+  FF_CALLOC(B->ctx, ends, 2 * maxrods);
+  FF_CALLOC(B->ctx, used, maxrods);
+  for (int i = 0; i < f->nlig; i++) FF_TRY(bundle_rods(B, i, ends, used));
+  int k = 0, kf = 0;
+  for (int r = 0; r < m->nrod; r++) B->buf[k++] = m->nhex + r;
+  FF_TRY(add_set(&m->elset, &m->nelset, k, B->buf, B->ctx, "LIGAMENTS"));
+  for (int r = 0; r < m->nrod; r++)
+    if (f->lig[fm->rod_bundle[r]].fascia) B->buf[kf++] = m->nhex + r;
+  FF_TRY(add_set(&m->elset, &m->nelset, kf, B->buf, B->ctx, "FASCIA"));
+  say(B->o, "rods: %d in %d ligament bundles%s", m->nrod, f->nlig,
+      fm->nrod_fallback ? " (some ends took the nearest nodes beyond their radius)" : "");
+cleanup:
+  free(ends);
+  free(used);
+  return err;
+}
+
+/* PLANTAR_SKIN: the fat-pad nodes kept on the ground plane. */
+static int stage_plantar_skin(build *B) {
+  ff_foot_mesh *fm = B->fm;
+  ff_model *m = &fm->model;
   int nskin = 0;
   for (int v = 0; v < m->nnode; v++)
-    if (fm->hm.node_flags[v] & FF_NODE_GROUND) buf[nskin++] = v, fm->node_label[v] |= FF_LABEL_PLANTAR_SKIN;
-  FF_TRY(add_set(&m->nset, &m->nnset, nskin, buf, ctx, "PLANTAR_SKIN"));
-  /* Load regions: the surface nodes of the part's bone within radius of 'at' (the nearest node
-   * if none lies within radius), REG_<name> for the union and REG_<name>_<k> per part. */
+    if (fm->hm.node_flags[v] & FF_NODE_GROUND) B->buf[nskin++] = v, fm->node_label[v] |= FF_LABEL_PLANTAR_SKIN;
+  return add_set(&m->nset, &m->nnset, nskin, B->buf, B->ctx, "PLANTAR_SKIN");
+}
+
+/* Load regions: the surface nodes of each part's bone within radius of 'at' (the nearest node if
+ * none lies within radius), REG_<name> for the union and REG_<name>_<k> per part. */
+static int stage_load_regions(build *B) {
+  int err = FF_OK;
+  const ff_foot *f = B->f;
+  ff_foot_mesh *fm = B->fm;
+  ff_model *m = &fm->model;
+  int *buf = B->buf, *part = B->part;
+  cand *c = B->w.c;
   for (int g = 0; g < f->nregion; g++) {
     const ff_foot_region *R = &f->region[g];
     int n = 0;
     for (int k = 0; k < R->npart; k++) {
       const ff_foot_part *pt = &R->part[k];
       double p[3];
-      xf_apply(xform + 12 * pt->bone, pt->at, p);
+      xf_apply(fm->bone_xform + 12 * pt->bone, pt->at, p);
       int nc, fb;
       char what[200];
       snprintf(what, sizeof(what), "region '%s'", R->name);
-      FF_TRY(region_nodes(fm, &S, f, pt, p, 1, c, &nc, &fb, what, ctx));
+      FF_TRY(region_nodes(fm, &B->S, f, pt, p, 1, c, &nc, &fb, what, B->ctx));
       for (int j = 0; j < nc; j++) {
         part[j] = c[j].node;
         int dup = 0;
@@ -800,32 +892,54 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
         if (fm->node_region[c[j].node] < 0) fm->node_region[c[j].node] = g;
         fm->node_label[c[j].node] |= FF_LABEL_LOAD_REGION;
       }
-      if (R->npart > 1) {
-        FF_TRY(add_set(&m->nset, &m->nnset, nc, part, ctx, "REG_%s_%d", R->name, k + 1));
-      }
+      if (R->npart > 1) FF_TRY(add_set(&m->nset, &m->nnset, nc, part, B->ctx, "REG_%s_%d", R->name, k + 1));
     }
-    FF_TRY(add_set(&m->nset, &m->nnset, n, buf, ctx, "REG_%s", R->name));
+    FF_TRY(add_set(&m->nset, &m->nnset, n, buf, B->ctx, "REG_%s", R->name));
   }
-  /* Plantar footprint regions: plantar skin nodes whose (x, y) lie in the box. */
+cleanup:
+  return err;
+}
+
+/* Plantar footprint regions PLANTAR_<box>: the plantar skin nodes whose (x, y) lie in the box. */
+static int stage_plantar_regions(build *B) {
+  int err = FF_OK;
+  const ff_foot *f = B->f;
+  ff_foot_mesh *fm = B->fm;
+  ff_model *m = &fm->model;
   for (int p = 0; p < f->nplantar; p++) {
-    const ff_foot_box *B = &f->plantar[p];
+    const ff_foot_box *box = &f->plantar[p];
     int n = 0;
     for (int v = 0; v < m->nnode; v++) {
       if (!(fm->hm.node_flags[v] & FF_NODE_GROUND)) continue;
       double px = m->x[3 * v], py = m->x[3 * v + 1];
-      if (px >= B->x[0] && px <= B->x[1] && py >= B->y[0] && py <= B->y[1])
-        buf[n++] = v, fm->node_label[v] |= FF_LABEL_PLANTAR_REGION;
+      if (px >= box->x[0] && px <= box->x[1] && py >= box->y[0] && py <= box->y[1])
+        B->buf[n++] = v, fm->node_label[v] |= FF_LABEL_PLANTAR_REGION;
     }
-    FF_TRY(add_set(&m->nset, &m->nnset, n, buf, ctx, "PLANTAR_%s", B->name));
+    FF_TRY(add_set(&m->nset, &m->nnset, n, B->buf, B->ctx, "PLANTAR_%s", box->name));
   }
-  /* Bone aspects. */
-  FF_CALLOC(ctx, cen, 3 * (size_t)nb);
-  FF_CALLOC(ctx, E, 9 * (size_t)nb);
-  FF_CALLOC(ctx, sd, 3 * (size_t)nb);
+cleanup:
+  return err;
+}
+
+/* Bone aspects: each bone-surface node's (bone_frames), and ASPECT_<bone>_<aspect>. */
+static int stage_aspects(build *B) {
+  /* k = 0 long axis (anterior +), 1 medial (+), 2 dorsal (+) */
+  static const int pos_a[3] = {FF_BONE_ASPECT_ANTERIOR, FF_BONE_ASPECT_MEDIAL, FF_BONE_ASPECT_DORSAL};
+  static const int neg_a[3] = {FF_BONE_ASPECT_POSTERIOR, FF_BONE_ASPECT_LATERAL, FF_BONE_ASPECT_PLANTAR};
+  int err = FF_OK;
+  const ff_foot *f = B->f;
+  const int nb = f->nbone;
+  const surf_nodes *S = &B->S;
+  ff_foot_mesh *fm = B->fm;
+  ff_model *m = &fm->model;
+  double *cen = NULL, *E = NULL, *sd = NULL;
+  FF_CALLOC(B->ctx, cen, 3 * (size_t)nb);
+  FF_CALLOC(B->ctx, E, 9 * (size_t)nb);
+  FF_CALLOC(B->ctx, sd, 3 * (size_t)nb);
   bone_frames(fm, nb, cen, E, sd);
   for (int b = 0; b < nb; b++) {
-    for (int i = S.so[b]; i < S.so[b + 1]; i++) {
-      int v = S.sn[i], best = 0;
+    for (int i = S->so[b]; i < S->so[b + 1]; i++) {
+      int v = S->sn[i], best = 0;
       double bq = 0, qk[3];
       for (int k = 0; k < 3; k++) {
         double d = 0;
@@ -833,52 +947,59 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
         qk[k] = d / sd[3 * b + k];
         if (fabs(qk[k]) > bq) bq = fabs(qk[k]), best = k;
       }
-      /* k = 0 long axis (anterior +), 1 medial (+), 2 dorsal (+) */
-      static const int pos_a[3] = {FF_BONE_ASPECT_ANTERIOR, FF_BONE_ASPECT_MEDIAL, FF_BONE_ASPECT_DORSAL};
-      static const int neg_a[3] = {FF_BONE_ASPECT_POSTERIOR, FF_BONE_ASPECT_LATERAL, FF_BONE_ASPECT_PLANTAR};
       fm->node_aspect[v] = qk[best] >= 0 ? pos_a[best] : neg_a[best];
     }
     for (int a = 0; a < FF_NBONE_ASPECT; a++) {
       int n = 0;
-      for (int i = S.so[b]; i < S.so[b + 1]; i++)
-        if (fm->node_aspect[S.sn[i]] == a) buf[n++] = S.sn[i];
-      FF_TRY(add_set(&m->nset, &m->nnset, n, buf, ctx, "ASPECT_%s_%s", f->bone[b].name, ff_bone_aspect_name[a]));
+      for (int i = S->so[b]; i < S->so[b + 1]; i++)
+        if (fm->node_aspect[S->sn[i]] == a) B->buf[n++] = S->sn[i];
+      FF_TRY(add_set(&m->nset, &m->nnset, n, B->buf, B->ctx, "ASPECT_%s_%s", f->bone[b].name, ff_bone_aspect_name[a]));
     }
   }
-
-  /* 7. Standing (docs/pipeline.md, "Standing step"). */
-  if (o->stand_load > 0) {
-    int ajl = ff_model_find_nset(m, "REG_AJL");
-    FF_CHECK(ctx, ajl >= 0, FF_ERR_INPUT, "%s: standing needs the region 'AJL' (talar trochlea)", f->path);
-    FF_CHECK(ctx, nskin > 0, FF_ERR_INPUT, "%s: standing needs a fat pad on the ground (no plantar skin nodes)", f->path);
-    int skin = ff_model_find_nset(m, "PLANTAR_SKIN");
-    FF_TRY(stand_step(m, o->stand_load, &m->nset[skin], &m->nset[ajl], ctx));
-  }
-  FF_TRY(measure(f, fm, ctx));
-  fm->time_label = ff_wtime() - t1;
-  fm->time_total = ff_wtime() - t0;
-  say(o, "labelled: %d element sets, %d node sets (%.2f s)", m->nelset, m->nnset, fm->time_label);
 cleanup:
-  if (surf)
-    for (int b = 0; b < nb; b++) ff_surface_free(&surf[b]);
-  free(surf);
-  free(xform);
-  free(names);
-  free(fat);
-  free(S.so);
-  free(S.sn);
-  free(c);
-  free(mind);
-  free(order);
-  free(buf);
-  free(ends);
-  free(used);
-  free(part);
-  free(cnt);
-  free(rem);
   free(cen);
   free(E);
   free(sd);
+  return err;
+}
+
+/* The standing step, if asked: on the talar trochlea (the region AJL, an anatomical landmark the
+ * load needs by name) and the plantar skin (docs/pipeline.md, "Standing step"). */
+static int stage_standing(build *B) {
+  int err = FF_OK;
+  ff_model *m = &B->fm->model;
+  if (!(B->o->stand_load > 0)) return FF_OK;
+  int ajl = ff_model_find_nset(m, "REG_AJL"), skin = ff_model_find_nset(m, "PLANTAR_SKIN");
+  FF_CHECK(B->ctx, ajl >= 0, FF_ERR_INPUT, "%s: standing needs the region 'AJL' (talar trochlea)", B->f->path);
+  FF_CHECK(B->ctx, skin >= 0 && m->nset[skin].n > 0, FF_ERR_INPUT,
+           "%s: standing needs a fat pad on the ground (no plantar skin nodes)", B->f->path);
+  FF_TRY(stand_step(m, B->o->stand_load, &m->nset[skin], &m->nset[ajl], B->ctx));
+cleanup:
+  return err;
+}
+
+int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opts *o, ff_foot_mesh *fm,
+                  ff_ctx *ctx) {
+  int err = FF_OK;
+  build B = {.f = f, .t = t, .o = o, .fm = fm, .ctx = ctx, .t0 = ff_wtime()};
+  ff_foot_mesh_init(fm);
+  FF_TRY(stage_bones(&B));
+  FF_TRY(stage_mesh(&B));
+  FF_TRY(stage_model(&B));
+  FF_TRY(stage_element_sets(&B));
+  FF_TRY(stage_surface_nodes(&B));
+  FF_TRY(stage_rods(&B));
+  FF_TRY(stage_plantar_skin(&B));
+  FF_TRY(stage_load_regions(&B));
+  FF_TRY(stage_plantar_regions(&B));
+  FF_TRY(stage_aspects(&B));
+  FF_TRY(stage_standing(&B));
+  FF_TRY(measure(f, fm, ctx));
+  fm->time_label = ff_wtime() - B.t1;
+  fm->time_total = ff_wtime() - B.t0;
+  say(o, "labelled: %d element sets, %d node sets (%.2f s)", fm->model.nelset, fm->model.nnset, fm->time_label);
+cleanup:
+  build_free(&B);
   if (err) ff_foot_mesh_free(fm);
   return err;
 }
