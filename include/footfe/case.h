@@ -9,6 +9,7 @@
 
 #include "footfe/core.h"
 #include "footfe/foot.h"
+#include "footfe/solver.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -98,7 +99,7 @@ typedef struct ff_case {
   double stance_pct;         /* the subphase's share of stance (%), informative (the stance report's x) */
   int has_stance_pct;
   double inclination_deg;    /* Table 1 convention: + heel down / toes up, 0 foot flat */
-  int pivot;                 /* FF_PIVOT_* */
+  ff_pivot pivot;            /* default: heel for an inclination >= 0, forefoot below */
   int toes_flat;             /* 1: the toes keep their orientation to the ground (flat on it) */
   double ankle_deg;          /* the shank's angle to the foot, + dorsiflexion */
   char *position_source, *shank_source;
@@ -109,7 +110,7 @@ typedef struct ff_case {
   int nload;
   ff_case_load *load;
   /* solver controls */
-  int method;                /* FF_METHOD_* */
+  ff_method method;
   double tol_force, tol_energy;
   double dt0, dtmin, dtmax;
   int max_increments, max_iterations;

@@ -66,15 +66,15 @@ int ff_diag_linsol_count(void);
 const char *ff_diag_linsol_name(int i);
 
 /* The outcome of a factorisation (values as the solver's own, FF_DIAG_FACTOR_*). */
-enum {
+typedef enum {
   FF_DIAG_FACTOR_OK = 0,         /* factorised exactly (cholmod: A is positive definite) */
   FF_DIAG_FACTOR_INDEFINITE = 1, /* cholmod: not positive definite, factorised by LDL' (inertia known) */
   FF_DIAG_FACTOR_SINGULAR = 2,   /* singular: no usable factor */
   FF_DIAG_FACTOR_DAMPED = 3      /* cholmod: A + beta diag(A) factorised instead */
-};
+} ff_diag_factor_status;
 
 typedef struct ff_diag_factor_info {
-  int status;      /* FF_DIAG_FACTOR_* */
+  ff_diag_factor_status status;
   int bad_dof;     /* singular: the dof of the zero or tiny pivot, -1 if not known */
   double beta;     /* damped: the damping used */
   int neg_pivots;  /* negative pivots of an LDL' factorisation (the inertia of A); -1 if not known */

@@ -42,22 +42,26 @@ typedef struct ff_foot_bone {
   double transform[12];  /* {A | t} row-major 3x4 as in ff_surface_import */
 } ff_foot_bone;
 
-enum { FF_LAW_LIGAMENT = 0, FF_LAW_PLANTAR_FASCIA = 1 };
+typedef enum { FF_LAW_LIGAMENT = 0, FF_LAW_PLANTAR_FASCIA = 1 } ff_foot_law;
 
 typedef struct ff_foot_ligament {
   char *name;
   ff_foot_region from, to;
   int rods;          /* rods in the bundle, >= 1 */
-  int law;           /* FF_LAW_* */
+  ff_foot_law law;
   int fascia;        /* 1 for the plantar aponeurosis components */
 } ff_foot_ligament;
 
-enum { FF_ASPECT_PLANTAR = 0, FF_ASPECT_PLANTAR_HEAD = 1, FF_ASPECT_PLANTAR_LAYER = 2 };
+/* The plantar aspect a fat-pad cover attaches to. */
+typedef enum {
+  FF_ASPECT_PLANTAR = 0,       /* the whole bone's underside, filled from the ground */
+  FF_ASPECT_PLANTAR_HEAD = 1,  /* its distal quarter, filled from the ground */
+  FF_ASPECT_PLANTAR_LAYER = 2  /* a layer of the cover's thickness under the bone (toes) */
+} ff_foot_cover_aspect;
 
 typedef struct ff_foot_cover {
   int bone;
-  int aspect;        /* FF_ASPECT_PLANTAR (whole bone) or FF_ASPECT_PLANTAR_HEAD (distal quarter): filled
-                        from the ground; FF_ASPECT_PLANTAR_LAYER: a layer under the bone (toes) */
+  ff_foot_cover_aspect aspect;
   double thickness;  /* mm, the layer's (plantar_layer only) */
 } ff_foot_cover;
 
@@ -184,14 +188,15 @@ int ff_tissue_material(const ff_tissue *t, ff_material *mat, ff_ctx *ctx);
 /* ------------------------------------------------------------------------------------------ */
 /* Building the FE model                                                                      */
 
-enum { FF_PIVOT_HEEL = 0, FF_PIVOT_ANKLE = 1, FF_PIVOT_FOREFOOT = 2 };
+/* The axis a whole-foot inclination turns about (ff_foot_positioning). */
+typedef enum { FF_PIVOT_HEEL = 0, FF_PIVOT_ANKLE = 1, FF_PIVOT_FOREFOOT = 2 } ff_pivot;
 
 typedef struct ff_foot_build_opts {
   ff_mesh_opts mesh;         /* mesher options; h, fatpad_margin and fatpad_xrange are set from
                                 the file unless mesh_h etc. below override (see ff_foot_build) */
   double incline_deg;        /* sagittal inclination of the whole foot (deg) about `pivot`'s axis
                                 (right-hand rule: + about the medial axis lifts the heel) */
-  int pivot;                 /* FF_PIVOT_* */
+  ff_pivot pivot;
   double toe_turn_deg;       /* each toe turned about its MTP axis by this (deg; + lowers the tip),
                                 before any inclination (the realigned toes of a stance subphase) */
   int toes_flat;             /* 1: each toe is turned by -incline_deg about its MTP axis first, so
@@ -214,7 +219,7 @@ void ff_foot_spread_nodes(const double *x, const int *node, int n, int m, int *o
  * (x' = A x + t), Rodrigues' formula. */
 void ff_foot_rotation(const double *point, const double *axis, double deg, double m[12]);
 /* The positioning axis of a pivot (FF_PIVOT_*): heel_pivot, ankle or forefoot_pivot. */
-const ff_foot_axis *ff_foot_pivot(const ff_foot *f, int pivot);
+const ff_foot_axis *ff_foot_pivot(const ff_foot *f, ff_pivot pivot);
 
 /* Figures measured on the finished mesh (mm), on the bones of ff_foot.landmarks; NaN where the
  * landmark is absent. */

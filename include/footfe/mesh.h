@@ -146,10 +146,10 @@ enum {
 };
 
 /* Kinds of soft-tissue part (docs/mesher.md 3.4). */
-enum {
+typedef enum {
   FF_FATPAD_FILL = 0,  /* the soft tissue fills from the ground up to the part (heel, metatarsal pads) */
   FF_FATPAD_LAYER = 1  /* a layer of constant thickness under the part, following it wherever it is (toes) */
-};
+} ff_fatpad_kind;
 
 /* A part of a bone's plantar aspect covered by the plantar soft tissue: the bone's voxels whose
  * centre lies in the fraction [from, to] of the bone's x extent (0 = posterior end, 1 = anterior
@@ -158,7 +158,7 @@ enum {
 typedef struct ff_fatpad_part {
   int bone;
   double from, to;
-  int kind;          /* FF_FATPAD_FILL (0) or FF_FATPAD_LAYER */
+  ff_fatpad_kind kind; /* FILL (0, the default) or LAYER */
   double thickness;  /* LAYER: thickness of the layer under the bone's plantar surface (mm, > 0) */
   double radius;     /* FILL: radius (mm) of the skin's rounded edge where it leaves the ground;
                         <= 0: the part's own pad thickness (its lowest point above the ground, at

@@ -12,13 +12,13 @@
 extern "C" {
 #endif
 
-/* A material as referenced by sections: a solid law, a rod law, or both (e.g. *ELASTIC used by
- * C3D8 and T3D2 elements alike). Parameter blocks are owned. */
 /* Hex8 formulations. FF_HEX_DEFAULT integrates split laws with the element's mean dilatation
  * (Q1/P0, no volumetric locking) and other laws fully; FF_HEX_FULL integrates every law fully
  * with 2x2x2 Gauss points (the plain element, e.g. to compare with a code that does so). */
 enum { FF_HEX_DEFAULT = 0, FF_HEX_FULL = 1 };
 
+/* A material as referenced by sections: a solid law, a rod law, or both (e.g. *ELASTIC used by
+ * C3D8 and T3D2 elements alike). Parameter blocks are owned. */
 typedef struct ff_material {
   char *name;
   const ff_solid_ops *solid; /* NULL if the material has no solid law */
@@ -63,8 +63,8 @@ typedef struct ff_step {
   char *name;
   int nlgeom;      /* 1: large deformation (NLGEOM), 0: linear (small strain, one solve) */
   int direct;      /* 1: fixed increments (*STATIC, DIRECT) */
-  double dt0;      /* initial increment, as a fraction of... the step time units */
-  double period;   /* step time period */
+  double dt0;      /* initial time increment, in step time (the first value of *STATIC) */
+  double period;   /* step time period (the load ramps from 0 to 1 over it) */
   double dtmin, dtmax;
   int max_inc;     /* maximum number of increments (*STEP, INC=), default 100 */
   int max_iter;    /* Newton iterations per increment, default 25 (seed 001) */

@@ -41,7 +41,7 @@ void ff_view_frame_project(const ff_view_frame *f, const double p[3], double *px
 /* ---------------------------------------------------------------------------------------- */
 /* Line / scatter chart                                                                       */
 
-enum { FF_CHART_LINE = 1, FF_CHART_MARKERS = 2, FF_CHART_LINE_MARKERS = 3 };
+typedef enum { FF_CHART_LINE = 1, FF_CHART_MARKERS = 2, FF_CHART_LINE_MARKERS = 3 } ff_chart_style;
 typedef enum {
   FF_MARKER_CIRCLE = 0, FF_MARKER_SQUARE, FF_MARKER_TRIANGLE, FF_MARKER_DIAMOND, FF_MARKER_CROSS
 } ff_marker;
@@ -53,12 +53,17 @@ typedef struct ff_chart_series {
   const double *x, *y;    /* n values each */
   const double *band_lo;  /* optional, n values: a band shaded between band_lo and band_hi (a */
   const double *band_hi;  /*   measured mean +- sd, say) in the series colour; NULL = none */
-  int style;              /* FF_CHART_LINE, FF_CHART_MARKERS or FF_CHART_LINE_MARKERS; 0 = line */
+  ff_chart_style style;   /* 0 (unset) = FF_CHART_LINE */
   ff_marker marker;       /* marker shape (style with markers) */
   int colour;             /* index into the palette (8 colour-blind-safe colours); < 0: the
                              series' own index */
   int dashed;             /* 1: dashed line */
 } ff_chart_series;
+
+typedef enum {
+  FF_LEGEND_AUTO = 0, FF_LEGEND_UPPER_RIGHT, FF_LEGEND_UPPER_LEFT, FF_LEGEND_LOWER_RIGHT, FF_LEGEND_LOWER_LEFT,
+  FF_LEGEND_NONE
+} ff_legend;
 
 typedef struct ff_chart {
   const char *title;      /* title line above the plot (may be NULL) */
@@ -69,11 +74,9 @@ typedef struct ff_chart {
   double xmin, xmax;      /* axis range; xmin == xmax (e.g. both 0): from the data, widened */
   double ymin, ymax;      /*   to round tick values */
   int width, height;      /* picture size (px); 0 = 900 x 600 */
-  int legend;             /* FF_LEGEND_*: where the legend goes; 0 = the corner of the plot that
-                             hides the fewest data points */
+  int legend;             /* an ff_legend: where the legend goes; FF_LEGEND_AUTO (0) = the corner
+                             of the plot that hides the fewest data points */
 } ff_chart;
-enum { FF_LEGEND_AUTO = 0, FF_LEGEND_UPPER_RIGHT, FF_LEGEND_UPPER_LEFT, FF_LEGEND_LOWER_RIGHT, FF_LEGEND_LOWER_LEFT,
-       FF_LEGEND_NONE };
 
 /* Where the chart put its data: pixel px = x0 + sx * x, py = y0 + sy * y (sy < 0). */
 typedef struct ff_chart_frame {

@@ -60,7 +60,7 @@ typedef struct ff_solver_options {
                            extrapolation of the last one; 0: from the tangent predictor */
   int damped_fallback;  /* 1 (default): an indefinite tangent after the first iteration of an increment is
                            factorised as K + beta diag(K) by Cholesky; 0: always LDL' */
-  int method;           /* FF_METHOD_BFGS (default) or FF_METHOD_NEWTON, see above */
+  ff_method method;     /* FF_METHOD_BFGS (default) or FF_METHOD_NEWTON, see above */
   int max_updates;      /* BFGS: quasi-Newton updates before a fresh tangent (default 12) */
   int nthreads;         /* assembly threads (<= 0: runtime default) */
   const char *linear_solver; /* sparse direct solver by name: "cholmod" (NULL, the default: supernodal

@@ -48,8 +48,10 @@ static double inv_transpose3(const double M[9], double Mit[9]) {
   return d;
 }
 
-/* Shape-function gradients G[8][3] with respect to X and weights at the 8 Gauss points.
- * Returns 0, or -1 if the reference element is inverted or degenerate. The reference-cube
+/* Shape-function gradients with respect to X at the 8 Gauss points, G[g][3a + A] = dN_a/dX_A at
+ * point g, and the weights w[g] = det(dX/dxi) (the 2x2x2 rule's own weights are 1). Returns 0, or
+ * -1 if the element's reference configuration X is inverted or degenerate at a Gauss point
+ * (det <= 0). The reference-cube
  * derivatives are the same for every element: a table fixed at compile time (constant, so
  * threads share it without synchronisation), written with ff_hex8_shape's formula in its order
  * of operations so that its entries are the same doubles ff_hex8_shape computes. */

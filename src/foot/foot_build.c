@@ -52,7 +52,7 @@ static void say(const ff_foot_build_opts *o, const char *fmt, ...) {
 /* ------------------------------------------------------------------------------------------ */
 /* Rigid motions as {A | t} (x' = A x + t, row-major 3x4, as ff_surface_transform takes them)   */
 
-const ff_foot_axis *ff_foot_pivot(const ff_foot *f, int pivot) {
+const ff_foot_axis *ff_foot_pivot(const ff_foot *f, ff_pivot pivot) {
   return pivot == FF_PIVOT_ANKLE ? &f->pos.ankle : pivot == FF_PIVOT_FOREFOOT ? &f->pos.forefoot_pivot : &f->pos.heel_pivot;
 }
 
@@ -477,7 +477,7 @@ cleanup:
 /* ------------------------------------------------------------------------------------------ */
 
 /* The tissue a ligament's law takes. */
-static ff_foot_material law_material(int law) {
+static ff_foot_material law_material(ff_foot_law law) {
   return law == FF_LAW_PLANTAR_FASCIA ? FF_FOOT_MAT_PLANTAR_FASCIA : FF_FOOT_MAT_LIGAMENT;
 }
 

@@ -13,7 +13,7 @@ void ff_case_init(ff_case *c) {
   memset(c, 0, sizeof(*c));
   c->h = FF_MESH_DEFAULT_H;
   c->body_weight = 600.0;
-  c->pivot = -1;
+  c->pivot = FF_PIVOT_HEEL;
   c->hold_ankle = FF_HOLD_ROTATION | FF_HOLD_HORIZONTAL;
   c->method = FF_METHOD_BFGS;
 }
@@ -74,6 +74,7 @@ static int read_position(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
   if ((err = ff_yaml_map(y, n, "the position", keys, v))) return err;
   if ((err = ff_yaml_required(y, n, v[0], "inclination_deg", "the position"))) return err;
   if ((err = number_in(y, v[0], "the inclination (deg, + heel down)", -45, 45, 0, &c->inclination_deg))) return err;
+  c->pivot = c->inclination_deg >= 0 ? FF_PIVOT_HEEL : FF_PIVOT_FOREFOOT; /* unless given */
   if (v[1]) {
     if (ff_yaml_is(v[1], "heel")) c->pivot = FF_PIVOT_HEEL;
     else if (ff_yaml_is(v[1], "forefoot")) c->pivot = FF_PIVOT_FOREFOOT;
@@ -285,7 +286,6 @@ int ff_case_read(const char *path, ff_case *c, ff_ctx *ctx) {
     }
   }
   FF_TRY(read_position(&y, v[10], c));
-  if (c->pivot < 0) c->pivot = c->inclination_deg >= 0 ? FF_PIVOT_HEEL : FF_PIVOT_FOREFOOT;
   if (v[11]) FF_TRY(read_shank(&y, v[11], c));
   FF_TRY(read_ground(&y, v[12], c));
   if (v[13]) FF_TRY(read_ankle(&y, v[13], c));
