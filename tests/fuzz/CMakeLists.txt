@@ -26,7 +26,8 @@ foreach(src ${FF_FUZZ_TARGETS})
   target_link_libraries(test_fuzz_${short}_found PRIVATE footfe_lib)
   # The harness's LLVMFuzzerTestOneInput is unused here; fuzz_harness.c only lends its check.
   add_test(NAME test_fuzz_${short}_found COMMAND test_fuzz_${short}_found ${CMAKE_CURRENT_SOURCE_DIR}/found/${short})
-  set_tests_properties(test_fuzz_${short}_found PROPERTIES LABELS unit TIMEOUT 300 SKIP_RETURN_CODE 77)
+  set_tests_properties(test_fuzz_${short}_found PROPERTIES LABELS unit TIMEOUT 300 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "FF_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
   if(FF_FUZZ AND ff_fuzz_clang)
     file(STRINGS ${src} seeds_line REGEX "fuzz-seeds:" LIMIT_COUNT 1)
