@@ -97,7 +97,7 @@ static void bad_files(void) {
     ff_ctx_init(&ctx);
     ff_case c;
     int err = read_and_check(path, &c, &ctx);
-    if (err == FF_OK) ff_case_free(&c);
+    ff_case_free(&c); /* also when the case read but its check failed */
     CHECK(err == FF_ERR_INPUT, "%s: error code %d, expected FF_ERR_INPUT (%s)", names[i], err, ctx.err_msg);
     /* "<path>:<line>:<col>: " first, then the text. */
     size_t pl = strlen(path);
