@@ -20,10 +20,18 @@ int ff_yaml_error(ff_yaml *y, const yaml_node_t *n, const char *fmt, ...) {
   return ff_error(y->ctx, FF_ERR_INPUT, __FILE__, __LINE__, "%s:%zu:%zu: %s", y->path, line, col, msg);
 }
 
+/* The parser's syntax error as FF_ERR_INPUT at its mark. */
+static int syntax_error(const char *path, const yaml_parser_t *p, ff_ctx *ctx) {
+  return ff_error(ctx, FF_ERR_INPUT, __FILE__, __LINE__, "%s:%zu:%zu: YAML syntax error: %s%s%s", path,
+                  p->problem_mark.line + 1, p->problem_mark.column + 1, p->problem ? p->problem : "unknown",
+                  p->context ? " " : "", p->context ? p->context : "");
+}
+
 int ff_yaml_open(ff_yaml *y, const char *path, yaml_node_t **root, ff_ctx *ctx) {
   int err = FF_OK, have_parser = 0;
   FILE *fp = NULL;
   yaml_parser_t parser;
+  yaml_document_t next;
   memset(y, 0, sizeof(*y));
   y->path = path;
   y->ctx = ctx;
@@ -38,13 +46,18 @@ int ff_yaml_open(ff_yaml *y, const char *path, yaml_node_t **root, ff_ctx *ctx) 
   FF_CHECK(ctx, yaml_parser_initialize(&parser), FF_ERR_MEMORY, "out of memory (YAML parser)");
   have_parser = 1;
   yaml_parser_set_input_file(&parser, fp);
-  if (!yaml_parser_load(&parser, &y->doc))
-    FF_RAISE(ctx, FF_ERR_INPUT, "%s:%zu:%zu: YAML syntax error: %s%s%s", path, parser.problem_mark.line + 1,
-             parser.problem_mark.column + 1, parser.problem ? parser.problem : "unknown", parser.context ? " " : "",
-             parser.context ? parser.context : "");
+  if (!yaml_parser_load(&parser, &y->doc)) FF_TRY(syntax_error(path, &parser, ctx));
   y->loaded = 1;
   *root = yaml_document_get_root_node(&y->doc);
   FF_CHECK(ctx, *root != NULL, FF_ERR_INPUT, "%s:1:1: expected a YAML map, found an empty file", path);
+  /* One document per file: the rest of the stream is parsed too, so that a second document (or a
+   * syntax error after the first) is an error rather than ignored. */
+  if (!yaml_parser_load(&parser, &next)) FF_TRY(syntax_error(path, &parser, ctx));
+  int second = yaml_document_get_root_node(&next) != NULL;
+  yaml_mark_t at = next.start_mark;
+  yaml_document_delete(&next);
+  FF_CHECK(ctx, !second, FF_ERR_INPUT, "%s:%zu:%zu: a second YAML document (the file must hold one)", path, at.line + 1,
+           at.column + 1);
 cleanup:
   if (have_parser) yaml_parser_delete(&parser);
   if (fp) fclose(fp);
@@ -70,8 +83,16 @@ static const char *type_name(const yaml_node_t *n) {
 
 static const char *sval(const yaml_node_t *n) { return (const char *)n->data.scalar.value; }
 
+/* 1 if the scalar holds a NUL character: libyaml decodes the escape \0 of a double-quoted scalar
+ * into one, where the C string of the value would silently end. */
+static int has_nul(const yaml_node_t *n) { return strlen(sval(n)) != n->data.scalar.length; }
+
 int ff_yaml_want(ff_yaml *y, const yaml_node_t *n, yaml_node_type_t t, const char *what) {
-  if (n && n->type == t) return FF_OK;
+  if (n && n->type == t) {
+    if (t == YAML_SCALAR_NODE && has_nul(n))
+      return ff_yaml_error(y, n, "expected %s, found a value with a NUL character (\\0) in it", what);
+    return FF_OK;
+  }
   return ff_yaml_error(y, n, "expected %s, found %s", what, type_name(n));
 }
 
@@ -133,7 +154,9 @@ yaml_node_t *ff_yaml_at(ff_yaml *y, const yaml_node_t *seq, int i) {
   return ff_yaml_node(y, seq->data.sequence.items.start[i]);
 }
 
-int ff_yaml_is(const yaml_node_t *n, const char *s) { return n && n->type == YAML_SCALAR_NODE && !strcmp(sval(n), s); }
+int ff_yaml_is(const yaml_node_t *n, const char *s) {
+  return n && n->type == YAML_SCALAR_NODE && !has_nul(n) && !strcmp(sval(n), s);
+}
 
 int ff_yaml_vec(ff_yaml *y, const yaml_node_t *n, const char *what, int count, double *out) {
   int err = FF_OK;
@@ -153,6 +176,7 @@ int ff_yaml_map(ff_yaml *y, const yaml_node_t *m, const char *what, const char *
   for (yaml_node_pair_t *p = m->data.mapping.pairs.start; p < m->data.mapping.pairs.top; p++) {
     yaml_node_t *k = ff_yaml_node(y, p->key);
     if (!k || k->type != YAML_SCALAR_NODE) FF_YAML_FAIL(y, k, "expected a key name in %s, found %s", what, type_name(k));
+    if (has_nul(k)) FF_YAML_FAIL(y, k, "expected a key name in %s, found one with a NUL character (\\0) in it", what);
     int i = 0;
     while (i < nk && strcmp(keys[i], sval(k))) i++;
     if (i == nk) {

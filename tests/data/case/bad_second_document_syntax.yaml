@@ -1,0 +1,12 @@
+# expect: 13:1: YAML syntax error
+format: footfe-case-1
+name: t
+model: ../../../meshes/foot.yaml
+tendons: ../../../meshes/tendons.yaml
+position: {inclination_deg: 0}
+ground: {friction: 0.6}
+loads:
+  - {load: AJL, force: 2100, region: AJL, direction: tibial_axis}
+---
+loads: [{load: TA,
+ground: 1
