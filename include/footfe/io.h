@@ -4,6 +4,8 @@
 #ifndef FOOTFE_IO_H
 #define FOOTFE_IO_H
 
+#include <stdint.h>
+
 #include "footfe/model.h"
 #include "footfe/result.h"
 
@@ -35,6 +37,43 @@ int ff_vtu_write(const char *path, const ff_model *m, const ff_result *r, const 
                  int nextra, ff_ctx *ctx);
 /* Write a ParaView collection of n VTU files (names relative to the .pvd) at the given times. */
 int ff_pvd_write(const char *path, int n, const char *const *files, const double *times, ff_ctx *ctx);
+
+/* Reading back a VTU file that ff_vtu_write wrote (src/io/vtu_read.c): footfe's own layout only
+ * (binary, zlib-compressed, UInt64 headers, little-endian, one Piece); String arrays are skipped.
+ * Every array keeps its section, name, components and values (integers as int64, reals as
+ * double). A file of another layout, truncated or garbled is FF_ERR_INPUT naming it (and the
+ * array); one that cannot be opened FF_ERR_IO. */
+typedef enum {
+  FF_VTU_FIELD = 0,     /* FieldData */
+  FF_VTU_POINT_DATA,    /* PointData: one tuple per point */
+  FF_VTU_CELL_DATA,     /* CellData: one tuple per cell */
+  FF_VTU_POINTS,        /* the Points array */
+  FF_VTU_CELLS          /* connectivity, offsets, types */
+} ff_vtu_section;
+
+typedef struct ff_vtu_array {
+  char *name;
+  ff_vtu_section section;
+  int ncomp;            /* components per tuple */
+  size_t ntuple;
+  int is_int;           /* 1: values in i, 0: in d */
+  double *d;            /* ntuple*ncomp values (real types) */
+  int64_t *i;           /* ntuple*ncomp values (integer types) */
+} ff_vtu_array;
+
+typedef struct ff_vtu_data {
+  char *path;
+  char version[32];     /* footfe version from the writer's comment, "" if none */
+  size_t npoint, ncell;
+  int narray;
+  ff_vtu_array *array;
+} ff_vtu_data;
+
+void ff_vtu_data_init(ff_vtu_data *v);
+void ff_vtu_data_free(ff_vtu_data *v);
+int ff_vtu_read(const char *path, ff_vtu_data *v, ff_ctx *ctx);
+/* The array of that section and name, NULL if absent. */
+const ff_vtu_array *ff_vtu_find(const ff_vtu_data *v, ff_vtu_section s, const char *name);
 
 /* nodes.csv: id,x,y,z,ux,uy,uz,rfx,rfy,rfz ; elements.csv:
  * id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force */

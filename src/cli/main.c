@@ -34,6 +34,14 @@ static void usage(FILE *f) {
           "  footfe stance -o DIR [--h H] [--cases DIR] [--threads N] [--quiet]\n"
           "      Run the six stance subphases of seed 001 (cases/<subphase>.yaml) into DIR/<subphase>/ and write\n"
           "      the stance report (stance.csv, stance_report.md, stance_grf.png).\n"
+          "  footfe sites RESULT_DIR [-o DIR] [--table4 FILE] [--no-pictures] [--quiet]\n"
+          "      Sites of elevated von Mises stress of a run's results (every run writes them too): per bone and\n"
+          "      aspect the max and a robust figure, where, the nearest landmark, attachments; compared with\n"
+          "      Table 4 of seed 001. Writes sites.csv, sites_table4.csv, sites.md, sites_<bone>.png (docs/sites.md).\n"
+          "  footfe compare BEFORE AFTER -o DIR [--quiet]\n"
+          "      Compare two run results (surgery, resolution): stresses per bone, sites that appear, vanish or\n"
+          "      move, plantar pressure, bundle forces, ground reaction; difference.vtu over the matched elements;\n"
+          "      compare.md with pictures (docs/sites.md).\n"
           "  footfe --help | --version\n"
           "\n"
           "exit codes: 0 converged, 1 bad input, 2 did not converge, 3 internal error\n",
@@ -63,6 +71,8 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "mesh")) return ff_cli_mesh(argc - 1, argv + 1);
   if (!strcmp(argv[1], "run")) return ff_cli_run(argc - 1, argv + 1);
   if (!strcmp(argv[1], "stance")) return ff_cli_stance(argc - 1, argv + 1);
+  if (!strcmp(argv[1], "sites")) return ff_cli_sites(argc - 1, argv + 1);
+  if (!strcmp(argv[1], "compare")) return ff_cli_compare(argc - 1, argv + 1);
   fprintf(stderr, "footfe: unknown command '%s' (try footfe --help)\n", argv[1]);
   return FF_EXIT_INPUT;
 }

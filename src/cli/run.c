@@ -13,6 +13,7 @@
 #include "cli/cli.h"
 #include "cli/run_job.h"
 #include "cli/run_post.h"
+#include "cli/run_sites.h"
 #include "footfe/io.h"
 
 static void line_progress(void *data, const char *line) {
@@ -305,6 +306,7 @@ int ff_run_write(ff_run_job *job, const char *outdir, double t_wall, ff_run_post
   FF_TRY(ff_run_post_write(job, &post, outdir, ctx));
   snprintf(path, sizeof(path), "%s/summary.json", outdir);
   FF_TRY(write_summary(path, job, &post, t_wall, ctx));
+  FF_TRY(ff_run_sites(job, outdir, ctx));
   snprintf(path, sizeof(path), "%s/report.md", outdir);
   FF_TRY(ff_run_report(path, job, &post, t_wall, ctx));
   if (keep) {
