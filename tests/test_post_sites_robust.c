@@ -1,7 +1,9 @@
 /* The robust figure of a site (docs/sites.md, "Rules"): one spiked element at a bone's peak
  * raises the max a hundredfold but moves the robust figure by less than 2 %, and no further than
  * between the two neighbouring order statistics of the smooth field; a genuine hot region of a
- * few elements does raise it. Synthetic box bone, 20 x 10 x 5 elements of 2 mm.
+ * few elements does raise it; a spike on an element that stands alone in its aspect (a one-element
+ * outcrop 6 mm beyond the bone's end: its ball widens until it holds three elements) does not
+ * set the figure either. Synthetic box bone, 20 x 10 x 5 elements of 2 mm.
  * ctest-label: unit */
 #include <math.h>
 #include <stdio.h>
@@ -93,6 +95,20 @@ int main(void) {
         s3.site[0].robust_vm);
   CHECK(fabs(s3.site[0].at[0] - 21) < 2.01 && fabs(s3.site[0].at[2] - 9) < 2.01, "hot site at (%g, %g, %g)",
         s3.site[0].at[0], s3.site[0].at[1], s3.site[0].at[2]);
+  /* An outcrop: one element of the same bone 6 mm beyond the anterior end. */
+  sp.vm = smooth;
+  sp.nbox = 2;
+  sp.box[1] = (ts_box){"calcaneus", {46, 8, 4}, {1, 1, 1}};
+  ff_result_dir r4, r5;
+  ff_sites s4, s5;
+  int out = 20 * 10 * 5; /* the outcrop's element */
+  if (compute(&sp, &r4, &s4, -1, 0) || compute(&sp, &r5, &s5, out, 500.0)) return 1;
+  CHECK(s4.aspect[out] == FF_BONE_ASPECT_ANTERIOR, "outcrop in aspect %d", s4.aspect[out]);
+  const ff_site *o4 = ff_sites_find(&s4, 0, FF_BONE_ASPECT_ANTERIOR), *o5 = ff_sites_find(&s5, 0, FF_BONE_ASPECT_ANTERIOR);
+  CHECK(o4 && o5 && o5->max_vm == 500.0 && fabs(o5->robust_vm - o4->robust_vm) <= 0.02 * o4->robust_vm,
+        "outcrop spike: robust %g -> %g (max %g)", o4 ? o4->robust_vm : 0, o5 ? o5->robust_vm : 0, o5 ? o5->max_vm : 0);
+  CHECK(s5.robust[out] < 500.0, "outcrop: its own ball figure is the spike");
+  ff_sites_free(&s4), ff_sites_free(&s5), ff_result_dir_free(&r4), ff_result_dir_free(&r5);
   ff_sites_free(&s0), ff_sites_free(&s1), ff_sites_free(&s2), ff_sites_free(&s3);
   ff_result_dir_free(&r0), ff_result_dir_free(&r1), ff_result_dir_free(&r2), ff_result_dir_free(&r3);
   return fails ? 1 : 0;

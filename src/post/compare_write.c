@@ -217,10 +217,10 @@ static int delta_picture(const char *path, ff_view view, const ff_result_dir *B,
   for (int e = 0; e < A->nhex; e++) keep[e] = c->match[e] >= 0;
   FF_TRY(ff_post_bone_faces(A, -1, keep, &quad, &own, &nq, ctx));
   if (!nq) goto cleanup;
-  FF_CALLOC(ctx, xyz, 3 * (size_t)A->nnode);
+  int nv = 0;
+  FF_TRY(ff_post_face_nodes(A, quad, nq, &xyz, &nv, ctx));
   FF_CALLOC(ctx, val, nq);
   FF_CALLOC(ctx, tmp, nq);
-  for (int v = 0; v < A->nnode; v++) ff_post_to_foot(&A->labels, A->x + 3 * (size_t)v, xyz + 3 * (size_t)v);
   for (int q = 0; q < nq; q++) val[q] = A->vm[own[q]] - B->vm[c->match[own[q]]], tmp[q] = fabs(val[q]);
   qsort(tmp, (size_t)nq, sizeof(double), cmp_double);
   double a = tmp[(int)floor(0.99 * (nq - 1))];
@@ -228,7 +228,7 @@ static int delta_picture(const char *path, ff_view view, const ff_result_dir *B,
   char title[512];
   snprintf(title, sizeof(title), "%s - %s: after - before von Mises on the bones (MPa), %s view", A->name, B->name,
            ff_view_name(view));
-  ff_view_surface s = {.nnode = A->nnode, .xyz = xyz, .nface = nq, .face = quad, .value = val};
+  ff_view_surface s = {.nnode = nv, .xyz = xyz, .nface = nq, .face = quad, .value = val};
   ff_view_opts o;
   ff_view_opts_default(&o);
   o.view = view;

@@ -119,6 +119,23 @@ cleanup:
   return err;
 }
 
+int ff_post_face_nodes(const ff_result_dir *r, int *quad, int nquad, double **xyz, int *n, ff_ctx *ctx) {
+  int err = FF_OK, *map = NULL;
+  *xyz = NULL, *n = 0;
+  FF_CALLOC(ctx, map, r->nnode);
+  for (int v = 0; v < r->nnode; v++) map[v] = -1;
+  for (int q = 0; q < 4 * nquad; q++)
+    if (quad[q] >= 0 && map[quad[q]] < 0) map[quad[q]] = (*n)++;
+  FF_CALLOC(ctx, *xyz, 3 * (size_t)*n);
+  for (int v = 0; v < r->nnode; v++)
+    if (map[v] >= 0) ff_post_to_foot(&r->labels, r->x + 3 * (size_t)v, *xyz + 3 * (size_t)map[v]);
+  for (int q = 0; q < 4 * nquad; q++)
+    if (quad[q] >= 0) quad[q] = map[quad[q]];
+cleanup:
+  free(map);
+  return err;
+}
+
 /* ---- the result directory ----------------------------------------------------------------- */
 
 int ff_subphase_known(const char *name) {

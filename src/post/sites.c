@@ -163,30 +163,40 @@ cleanup:
 
 /* ---- the robust figure -------------------------------------------------------------------- */
 
-/* For every element of one bone the lower median of von Mises over the bone's elements whose
- * centroids lie within radius of its own (itself included). With two or more values in a ball
- * the largest is never the lower median, so one element alone cannot set any ball's figure. */
+/* For every element of one bone the lower median of von Mises over the elements of the same
+ * bone and aspect whose centroids lie within radius of its own (itself included). With two or
+ * more values in a ball the largest is never the lower median, so one element alone cannot set
+ * any ball's figure; keeping the ball within the aspect keeps an aspect's robust figure at or
+ * below its max. */
 static int robust_bone(const ff_result_dir *r, ff_sites *s, const int *elems, int n, ff_ctx *ctx) {
-  int err = FF_OK, *near = NULL, cap = 0;
+  int err = FF_OK, *near = NULL, cap = 0, bcap = 0, in_aspect[FF_NBONE_ASPECT] = {0};
   ff_post_grid g = {0};
   double *buf = NULL;
-  int bcap = 0;
+  for (int k = 0; k < n; k++) in_aspect[s->aspect[elems[k]]]++;
   FF_TRY(ff_post_grid_build(s->centroid, elems, n, s->radius, &g, ctx));
   for (int k = 0; k < n; k++) {
-    const int e = elems[k];
-    int m = ff_post_grid_near(&g, s->centroid + 3 * (size_t)e, s->radius, &near, &cap, ctx);
-    if (m < 0) {
-      err = -m;
-      goto cleanup;
+    const int e = elems[k], want = in_aspect[s->aspect[e]] < 3 ? in_aspect[s->aspect[e]] : 3;
+    int q = 0;
+    /* At least three values where the aspect has them: the ball widens (x 1.5, up to 4 times) around
+     * an element with fewer than two neighbours of its aspect within the radius. */
+    for (double rr = s->radius; q < want; rr *= 1.5) {
+      int m = ff_post_grid_near(&g, s->centroid + 3 * (size_t)e, rr, &near, &cap, ctx);
+      if (m < 0) {
+        err = -m;
+        goto cleanup;
+      }
+      if (cap > bcap) {
+        free(buf);
+        bcap = cap;
+        FF_CALLOC(ctx, buf, bcap);
+      }
+      q = 0;
+      for (int i = 0; i < m; i++)
+        if (s->aspect[near[i]] == s->aspect[e]) buf[q++] = r->vm[near[i]];
+      if (rr > 4 * s->radius) break;
     }
-    if (m > bcap) {
-      free(buf);
-      bcap = cap;
-      FF_CALLOC(ctx, buf, bcap);
-    }
-    for (int i = 0; i < m; i++) buf[i] = r->vm[near[i]];
-    qsort(buf, (size_t)m, sizeof(double), cmp_double);
-    s->robust[e] = buf[(m - 1) / 2];
+    qsort(buf, (size_t)q, sizeof(double), cmp_double);
+    s->robust[e] = buf[(q - 1) / 2];
   }
 cleanup:
   ff_post_grid_free(&g);

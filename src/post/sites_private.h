@@ -38,6 +38,10 @@ void ff_post_aspect_dir(const double E[9], int aspect, double d[3]);
 int ff_post_bone_faces(const ff_result_dir *r, int bone, const unsigned char *keep, int **quad, int **hex_of,
                        int *nquad, ff_ctx *ctx);
 
+/* The nodes the quads use, in the foot frame: *xyz (3 * *n, allocated), quad renumbered to them
+ * in place (the pictures fit their view to the nodes they are given). */
+int ff_post_face_nodes(const ff_result_dir *r, int *quad, int nquad, double **xyz, int *n, ff_ctx *ctx);
+
 /* A uniform grid of cells over points pts[3*idx[k]] (k < n) for neighbour queries. */
 typedef struct ff_post_grid {
   const double *pts;

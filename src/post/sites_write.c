@@ -27,6 +27,18 @@ static void put_text(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
+/* The picture of a bone: sites_<bone>.png, the name kept to letters, digits, '_', '-' and '.'. */
+static void picture_name(char *buf, size_t n, const char *bone) {
+  size_t k = (size_t)snprintf(buf, n, "sites_");
+  for (const char *p = bone; *p && k + 5 < n; p++) {
+    char c = *p;
+    int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+             (c == '.' && p != bone);
+    buf[k++] = ok ? c : '_';
+  }
+  snprintf(buf + k, n - k, ".png");
+}
+
 static const char *landmark_name(const ff_result_labels *L, int k) { return k >= 0 ? L->landmark[k].name : ""; }
 
 /* ---- sites.csv ---------------------------------------------------------------------------- */
@@ -117,18 +129,18 @@ static ff_view view_of(int aspect) {
   }
 }
 
-/* An arrow onto a site from outside its aspect, in the picture's plane. */
+/* An arrow onto a site from outside its aspect, in the picture's plane, steered to come from above
+ * or below (60 deg from the horizontal at least, its tail on the side of the bone's centre) so that
+ * its label sits clear of the bone and of the picture's edges. */
 static void site_arrow(const ff_sites *s, const ff_site *S, ff_view v, double len, double vec[3]) {
-  double d[3], toward[3];
-  const double *R = view_axes[v][0], *U = view_axes[v][1];
+  double d[3];
+  const double *R = view_axes[v][0], *U = view_axes[v][1], *c = s->centre + 3 * S->bone;
   ff_post_aspect_dir(s->axes + 9 * S->bone, S->aspect, d);
-  toward[0] = R[1] * U[2] - R[2] * U[1], toward[1] = R[2] * U[0] - R[0] * U[2], toward[2] = R[0] * U[1] - R[1] * U[0];
-  double dt = d[0] * toward[0] + d[1] * toward[1] + d[2] * toward[2];
-  for (int i = 0; i < 3; i++) d[i] -= dt * toward[i];
-  double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  if (l < 0.3) /* the aspect faces the viewer: come from the upper right */
-    for (int i = 0; i < 3; i++) d[i] = (R[i] + U[i]) / sqrt(2.0), l = 1;
-  for (int i = 0; i < 3; i++) vec[i] = -len * d[i] / l;
+  double du = d[0] * U[0] + d[1] * U[1] + d[2] * U[2];
+  double inward = (c[0] - S->at_foot[0]) * R[0] + (c[1] - S->at_foot[1]) * R[1] + (c[2] - S->at_foot[2]) * R[2];
+  double dr = inward < 0 ? -0.45 : 0.45;
+  du = du < -0.2 ? -0.89 : 0.89;
+  for (int i = 0; i < 3; i++) vec[i] = -len * (dr * R[i] + du * U[i]);
 }
 
 static int bone_picture(const char *path, const ff_sites_report *rep, int b, ff_ctx *ctx) {
@@ -140,9 +152,9 @@ static int bone_picture(const char *path, const ff_sites_report *rep, int b, ff_
   const ff_result_dir *r = rep->r;
   const ff_sites *s = rep->s;
   FF_TRY(ff_post_bone_faces(r, b, NULL, &quad, &own, &nq, ctx));
-  FF_CALLOC(ctx, xyz, 3 * (size_t)r->nnode);
+  int nv = 0;
+  FF_TRY(ff_post_face_nodes(r, quad, nq, &xyz, &nv, ctx));
   FF_CALLOC(ctx, val, nq);
-  for (int v = 0; v < r->nnode; v++) ff_post_to_foot(&r->labels, r->x + 3 * (size_t)v, xyz + 3 * (size_t)v);
   for (int q = 0; q < nq; q++) val[q] = r->vm[own[q]];
   /* The bone's sites: the elevated ones, and its top site in any case. */
   const ff_site *top = NULL;
@@ -172,14 +184,14 @@ static int bone_picture(const char *path, const ff_sites_report *rep, int b, ff_
     if (S->bone != b || (S != top && !S->elevated) || na >= FF_NBONE_ASPECT) continue;
     snprintf(labels[na], sizeof(labels[na]), "#%d %s %.2f", S->rank, ff_post_aspect_name(S->aspect), S->robust_vm);
     memcpy(arrows[na].origin, S->at_foot, sizeof(S->at_foot));
-    site_arrow(s, S, view, 1.0, arrows[na].vector);
+    site_arrow(s, S, view, 1.0 + 0.45 * na, arrows[na].vector); /* staggered: labels one above another */
     arrows[na].label = labels[na];
     na++;
   }
   char title[256];
   snprintf(title, sizeof(title), "%s: %s, von Mises (MPa), %s view; sites #rank aspect robust figure", r->name,
            r->labels.bone[b], ff_view_name(view));
-  ff_view_surface surf = {.nnode = r->nnode, .xyz = xyz, .nface = nq, .face = quad, .value = val};
+  ff_view_surface surf = {.nnode = nv, .xyz = xyz, .nface = nq, .face = quad, .value = val};
   ff_view_opts o;
   ff_view_opts_default(&o);
   o.view = view;
@@ -190,7 +202,7 @@ static int bone_picture(const char *path, const ff_sites_report *rep, int b, ff_
   o.arrows = arrows;
   o.narrow = na;
   o.arrow_head_at_origin = 1;
-  o.arrow_scale = 0.25 * extent;
+  o.arrow_scale = 0.15 * extent;
   o.edges = 1;
   FF_TRY(ff_view_write_png(path, &surf, &o, NULL, ctx));
 cleanup:
@@ -271,16 +283,20 @@ static int write_md(const char *path, const ff_sites_report *rep, ff_ctx *ctx) {
   for (int b = 0; b < s->nbone; b++) {
     if (!s->bone_nelem[b]) continue;
     fprintf(f, "| %s | %d | %.2f | %.2f | ", r->labels.bone[b], s->bone_nelem[b], s->bone_robust[b], s->bone_max[b]);
-    if (rep->pictures && ff_sites_bone_loaded(s, b)) fprintf(f, "[sites_%s.png](sites_%s.png) |\n", r->labels.bone[b],
-                                                              r->labels.bone[b]);
+    char pic[300];
+    picture_name(pic, sizeof(pic), r->labels.bone[b]);
+    if (rep->pictures && ff_sites_bone_loaded(s, b)) fprintf(f, "[%s](%s) |\n", pic, pic);
     else fprintf(f, "- |\n");
   }
   if (rep->pictures) {
     fprintf(f, "\n## Pictures\n\nEach loaded bone (highest robust figure at least 0.1 of the model's), its element von "
                "Mises on its surface (colour scale to its highest robust figure), seen from its top site's aspect; "
                "arrows point at its elevated sites.\n\n");
-    for (int b = 0; b < s->nbone; b++)
-      if (ff_sites_bone_loaded(s, b)) fprintf(f, "![%s](sites_%s.png)\n", r->labels.bone[b], r->labels.bone[b]);
+    for (int b = 0; b < s->nbone; b++) {
+      char pic[300];
+      picture_name(pic, sizeof(pic), r->labels.bone[b]);
+      if (ff_sites_bone_loaded(s, b)) fprintf(f, "![%s](%s)\n", r->labels.bone[b], pic);
+    }
   }
   fprintf(f, "\n## All sites\n\n| rank | bone | aspect | robust (MPa) | max (MPa) | site (mm) | along the bone | nearest "
              "landmark | attachment |\n|---:|---|---|---:|---:|---|---|---|---|\n");
@@ -303,7 +319,9 @@ int ff_sites_write(const char *dir, const ff_sites_report *rep, ff_ctx *ctx) {
   FF_TRY(ff_post_written_add(&w, path, ctx));
   for (int b = 0; rep->pictures && b < rep->s->nbone; b++) {
     if (!ff_sites_bone_loaded(rep->s, b)) continue;
-    snprintf(path, sizeof(path), "%s/sites_%s.png", dir, rep->r->labels.bone[b]);
+    char pic[300];
+    picture_name(pic, sizeof(pic), rep->r->labels.bone[b]);
+    snprintf(path, sizeof(path), "%s/%s", dir, pic);
     FF_TRY(bone_picture(path, rep, b, ctx));
     FF_TRY(ff_post_written_add(&w, path, ctx));
   }
