@@ -53,9 +53,10 @@ static int write_csv(const char *path, const ff_sites_report *rep, ff_ctx *ctx) 
   fprintf(f, "# footfe stress sites of %s (case %s; docs/sites.md). Units: mm, MPa. One row per bone and aspect, "
              "ranked by robust_von_mises_mpa.\n", r->dir, r->name);
   fprintf(f, "# robust_von_mises_mpa: the largest, over the aspect's elements, of the lower median of element von "
-             "Mises over the bone's elements within %.2f mm; x_mm,y_mm,z_mm: that element's centroid (result.vtu's "
-             "frame); max_*: the largest element value and where; elevated: robust >= 0.8 x the bone's highest and "
-             ">= 0.1 x the model's; attachment: an active load region or rod end within h = %.2f mm\n",
+             "Mises over the elements of the same bone and aspect within %.2f mm (widened to hold 3); x_mm,y_mm,z_mm: "
+             "that element's centroid (result.vtu's frame); max_*: the largest element value and where; elevated: "
+             "robust >= 0.8 x the bone's highest and >= 0.1 x the model's; attachment: an active load region or rod end "
+             "within h = %.2f mm of the site or the max\n",
           s->radius, s->h);
   fprintf(f, "rank,bone,aspect,elevated,robust_von_mises_mpa,max_von_mises_mpa,x_mm,y_mm,z_mm,max_x_mm,max_y_mm,"
              "max_z_mm,third,landmark,landmark_distance_mm,attachment,elements\n");
@@ -241,8 +242,8 @@ static int write_md(const char *path, const ff_sites_report *rep, ff_ctx *ctx) {
           nbone_el);
   fprintf(f, "Each bone is divided into six aspects around its centroid in its principal frame; for each (bone, aspect) "
              "the **max** is the largest element von Mises and the **robust** figure the largest lower median of von "
-             "Mises over the bone's elements within %.2f mm of an element of the aspect (one bad element cannot set "
-             "it). A site is **elevated** when its robust figure is at least 0.8 of its bone's highest and 0.1 of the "
+             "Mises over the elements of the bone and aspect within %.2f mm of one of them (widened to hold three; one "
+             "bad element cannot set it). A site is **elevated** when its robust figure is at least 0.8 of its bone's highest and 0.1 of the "
              "model's. Rules: docs/sites.md.\n\n",
           s->radius);
   fprintf(f, "## Elevated sites\n\n%d of %d sites are elevated.\n\n", nel, s->nsite);
