@@ -104,7 +104,8 @@ int main(void) {
   int out = 20 * 10 * 5; /* the outcrop's element */
   if (compute(&sp, &r4, &s4, -1, 0) || compute(&sp, &r5, &s5, out, 500.0)) return 1;
   CHECK(s4.aspect[out] == FF_BONE_ASPECT_ANTERIOR, "outcrop in aspect %d", s4.aspect[out]);
-  const ff_site *o4 = ff_sites_find(&s4, 0, FF_BONE_ASPECT_ANTERIOR), *o5 = ff_sites_find(&s5, 0, FF_BONE_ASPECT_ANTERIOR);
+  const ff_site *o4 = ff_sites_find(&s4, 0, FF_BONE_ASPECT_ANTERIOR),
+                *o5 = ff_sites_find(&s5, 0, FF_BONE_ASPECT_ANTERIOR);
   CHECK(o4 && o5 && o5->max_vm == 500.0 && fabs(o5->robust_vm - o4->robust_vm) <= 0.02 * o4->robust_vm,
         "outcrop spike: robust %g -> %g (max %g)", o4 ? o4->robust_vm : 0, o5 ? o5->robust_vm : 0, o5 ? o5->max_vm : 0);
   CHECK(s5.robust[out] < 500.0, "outcrop: its own ball figure is the spike");

@@ -68,7 +68,8 @@ static void bad_table(const char *text, const char *want) {
   ff_ctx_init(&ctx);
   ff_table4 t;
   int e = ff_table4_read(path, &t, &ctx);
-  CHECK(e == FF_ERR_INPUT && strstr(ctx.err_msg, want), "bad table: error %d '%s', expected '%s'", e, ctx.err_msg, want);
+  CHECK(e == FF_ERR_INPUT && strstr(ctx.err_msg, want), "bad table: error %d '%s', expected '%s'", e, ctx.err_msg,
+        want);
   remove(path);
 }
 
@@ -133,11 +134,13 @@ int main(void) {
   run(&sp, &t, &m, &nm, &nmatched, &s, &r);
   CHECK(nm == 3 && nmatched == 2 && !m[1].matched, "talus plantar: %d of %d matched, talus row matched %d", nmatched,
         nm, nm > 1 ? m[1].matched : -1);
-  if (nm > 1) CHECK(fabs(m[1].ratio - 0.5 / 3.37) < 0.02, "talus D ratio %.4f, expected about %.4f", m[1].ratio, 0.5 / 3.37);
+  if (nm > 1)
+    CHECK(fabs(m[1].ratio - 0.5 / 3.37) < 0.02, "talus D ratio %.4f, expected about %.4f", m[1].ratio, 0.5 / 3.37);
   free(m), ff_sites_free(&s), ff_result_dir_free(&r);
 
   /* initial_contact: calcaneus Ps-M matched by a medial hot side; rows on absent bones unmatched. */
-  hotspec h2 = {{FF_BONE_ASPECT_MEDIAL, FF_BONE_ASPECT_DORSAL, -1, FF_BONE_ASPECT_DORSAL}, {1.21, 1.07, 0, 0.90}, {{0}}, {{0}}};
+  hotspec h2 = {
+      {FF_BONE_ASPECT_MEDIAL, FF_BONE_ASPECT_DORSAL, -1, FF_BONE_ASPECT_DORSAL}, {1.21, 1.07, 0, 0.90}, {{0}}, {{0}}};
   setup(&sp, &h2, "initial_contact");
   run(&sp, &t, &m, &nm, &nmatched, &s, &r);
   /* rows: calcaneus Pl, calcaneus Ps-M, talus D, cuboid D, cuneiforms D, metatarsal_3 D */

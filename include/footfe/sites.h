@@ -235,6 +235,7 @@ enum { FF_SITE_SAME = 0, FF_SITE_APPEARS = 1, FF_SITE_VANISHES = 2, FF_SITE_MOVE
 /* Distance beyond which a site that is elevated in both results has moved (mm). */
 #define FF_SITE_MOVE_MM 5.0
 
+/* Names in the comparison point into the two results' labels: valid while those live. */
 typedef struct ff_compare_bone {
   const char *name;
   int in[2];                 /* present (with elements) before / after */

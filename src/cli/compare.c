@@ -20,7 +20,8 @@ int ff_cli_compare(int argc, char **argv) {
     int k = ff_cli_common_option(argc, argv, &i, &cc);
     if (k < 0) return FF_EXIT_INPUT;
     if (k > 0) continue;
-    if (ff_cli_positional("compare", dirs[0] ? "AFTER directory" : "BEFORE directory", a, dirs[0] ? &dirs[1] : &dirs[0]))
+    if (ff_cli_positional("compare", dirs[0] ? "AFTER directory" : "BEFORE directory", a,
+                          dirs[0] ? &dirs[1] : &dirs[0]))
       return FF_EXIT_INPUT;
   }
   if (!dirs[0] || !dirs[1] || !cc.outdir) {
@@ -46,11 +47,12 @@ int ff_cli_compare(int argc, char **argv) {
   {
     int n[4] = {0};
     for (int i = 0; i < c.nsite; i++) n[c.site[i].change]++;
-    ff_log(&ctx, FF_LOG_INFO,
-           "compare: %d of %d elements matched (tolerance %.2f mm), largest |change| of bone von Mises %.3f MPa; sites: "
-           "%d appear, %d vanish, %d move; in %s/compare.md",
-           c.nmatched, r[1].nhex, c.tol, c.max_abs_delta, n[FF_SITE_APPEARS], n[FF_SITE_VANISHES], n[FF_SITE_MOVES],
-           cc.outdir);
+    ff_log(
+        &ctx, FF_LOG_INFO,
+        "compare: %d of %d elements matched (tolerance %.2f mm), largest |change| of bone von Mises %.3f MPa; sites: "
+        "%d appear, %d vanish, %d move; in %s/compare.md",
+        c.nmatched, r[1].nhex, c.tol, c.max_abs_delta, n[FF_SITE_APPEARS], n[FF_SITE_VANISHES], n[FF_SITE_MOVES],
+        cc.outdir);
   }
 cleanup:
   ff_compare_free(&c);

@@ -174,29 +174,31 @@ static int read_array(const char *path, const char *text, const char *tag, const
   int err = FF_OK;
   unsigned char *raw = NULL;
   char name[256], type[32], fmt[32], ncs[32];
-  const int line = line_of(text, tag);
   if (!attr(tag, tag_end, "Name", name, sizeof(name))) snprintf(name, sizeof(name), "(no name)");
   FF_CHECK(ctx, attr(tag, tag_end, "type", type, sizeof(type)), FF_ERR_INPUT,
-           "%s:%d: DataArray '%s' without a type", path, line, name);
+           "%s:%d: DataArray '%s' without a type", path, line_of(text, tag), name);
   FF_CHECK(ctx, attr(tag, tag_end, "format", fmt, sizeof(fmt)) && !strcmp(fmt, "binary"), FF_ERR_INPUT,
-           "%s:%d: DataArray '%s': format '%s' (footfe writes and reads format=\"binary\" only)", path, line, name, fmt);
+           "%s:%d: DataArray '%s': format '%s' (footfe writes and reads format=\"binary\" only)", path,
+           line_of(text, tag), name, fmt);
   int ncomp = 1;
   if (attr(tag, tag_end, "NumberOfComponents", ncs, sizeof(ncs))) ncomp = atoi(ncs);
-  FF_CHECK(ctx, ncomp >= 1 && ncomp <= 64, FF_ERR_INPUT, "%s:%d: DataArray '%s': %d components", path, line, name,
-           ncomp);
+  FF_CHECK(ctx, ncomp >= 1 && ncomp <= 64, FF_ERR_INPUT, "%s:%d: DataArray '%s': %d components", path,
+           line_of(text, tag), name, ncomp);
   const char *body = tag_end + 1, *close = strstr(body, "</DataArray>");
-  FF_CHECK(ctx, close != NULL, FF_ERR_INPUT, "%s:%d: DataArray '%s' is not closed (truncated file?)", path, line, name);
+  FF_CHECK(ctx, close != NULL, FF_ERR_INPUT, "%s:%d: DataArray '%s' is not closed (truncated file?)", path,
+           line_of(text, tag), name);
   *next = close + 12;
   if (!strcmp(type, "String")) goto cleanup; /* units, material names: not needed back */
   const vtu_type *t = NULL;
   for (size_t k = 0; k < sizeof(types) / sizeof(types[0]); k++)
     if (!strcmp(type, types[k].name)) t = &types[k];
-  FF_CHECK(ctx, t != NULL, FF_ERR_INPUT, "%s:%d: DataArray '%s': unsupported type '%s'", path, line, name, type);
+  FF_CHECK(ctx, t != NULL, FF_ERR_INPUT, "%s:%d: DataArray '%s': unsupported type '%s'", path, line_of(text, tag), name,
+           type);
   size_t nraw = 0;
   FF_TRY(decode_body(path, name, body, close, &raw, &nraw, ctx));
   FF_CHECK(ctx, nraw % ((size_t)t->bytes * ncomp) == 0, FF_ERR_INPUT,
-           "%s:%d: DataArray '%s': %zu bytes is not a whole number of %d-component %s tuples", path, line, name, nraw,
-           ncomp, type);
+           "%s:%d: DataArray '%s': %zu bytes is not a whole number of %d-component %s tuples", path, line_of(text, tag),
+           name, nraw, ncomp, type);
   ff_vtu_array *a = realloc(v->array, sizeof(*a) * (size_t)(v->narray + 1));
   FF_CHECK(ctx, a != NULL, FF_ERR_MEMORY, "out of memory (VTU arrays)");
   v->array = a;
@@ -300,7 +302,8 @@ int ff_vtu_read(const char *path, ff_vtu_data *v, ff_ctx *ctx) {
       have_file = 1;
     } else if (!strncmp(p, "<Piece", 6)) {
       char a[32], b[32];
-      FF_CHECK(ctx, !have_piece, FF_ERR_INPUT, "%s:%d: more than one Piece (footfe writes one)", path, line_of(text, p));
+      FF_CHECK(ctx, !have_piece, FF_ERR_INPUT, "%s:%d: more than one Piece (footfe writes one)", path,
+               line_of(text, p));
       FF_CHECK(ctx, attr(p, end, "NumberOfPoints", a, sizeof(a)) && attr(p, end, "NumberOfCells", b, sizeof(b)),
                FF_ERR_INPUT, "%s:%d: Piece without NumberOfPoints and NumberOfCells", path, line_of(text, p));
       char *ea, *eb;

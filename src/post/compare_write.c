@@ -119,8 +119,9 @@ static int write_forces(const char *path, const ff_compare *c, ff_ctx *ctx) {
   ff_outfile out = {0};
   FF_TRY(ff_outfile_open(&out, path, ctx));
   FILE *f = out.fp;
-  fprintf(f, "# footfe compare: ground reaction, plantar pressure and contact area, plantar region forces, ligament and "
-             "fascia bundle forces (sum of the bundle's rod forces, tension +) before and after (docs/sites.md).\n");
+  fprintf(f,
+          "# footfe compare: ground reaction, plantar pressure and contact area, plantar region forces, ligament and "
+          "fascia bundle forces (sum of the bundle's rod forces, tension +) before and after (docs/sites.md).\n");
   fprintf(f, "kind,name,unit,before,after,change,change_pct\n");
   static const char *const axis[3] = {"ground_x", "ground_y", "ground_z"};
   for (int i = 0; i < 3; i++)
@@ -293,8 +294,8 @@ static void md_header(FILE *f, const ff_result_dir *B, const ff_sites *sb, const
   fprintf(f, "| result | `%s` | `%s` |\n| case | %s | %s |\n", B->dir, A->dir, B->name, A->name);
   fprintf(f, "| subphase | %s | %s |\n", B->subphase ? B->subphase : "-", A->subphase ? A->subphase : "-");
   fprintf(f, "| converged | %s | %s |\n", B->converged ? "yes" : "**no**", A->converged ? "yes" : "**no**");
-  fprintf(f, "| element size h (mm) | %.2f | %.2f |\n| hex8 (bone) | %d (%d) | %d (%d) |\n\n", sb->h, sa->h, B->nhex, nb,
-          A->nhex, na);
+  fprintf(f, "| element size h (mm) | %.2f | %.2f |\n| hex8 (bone) | %d (%d) | %d (%d) |\n\n", sb->h, sa->h, B->nhex,
+          nb, A->nhex, na);
   fprintf(f, "Units MPa, N, mm. Changes are after - before (%% of before). Elements are matched by position: each "
              "element of AFTER to the element of BEFORE of the same tissue and bone whose centroid is nearest in the "
              "foot frame, within %.2f mm (the larger element size): %d of %d elements of AFTER matched (%d of %d bone "
@@ -326,18 +327,20 @@ static void md_bones(FILE *f, const ff_compare *c) {
 static void md_sites(FILE *f, const ff_compare *c) {
   int n[4] = {0};
   for (int i = 0; i < c->nsite; i++) n[c->site[i].change]++;
-  fprintf(f, "## Sites\n\nAmong the elevated sites (docs/sites.md): %d appear, %d vanish, %d move (same bone and aspect, "
-             "more than %.0f mm apart). `compare_sites.csv` lists every site.\n\n",
+  fprintf(f,
+          "## Sites\n\nAmong the elevated sites (docs/sites.md): %d appear, %d vanish, %d move (same bone and aspect, "
+          "more than %.0f mm apart). `compare_sites.csv` lists every site.\n\n",
           n[FF_SITE_APPEARS], n[FF_SITE_VANISHES], n[FF_SITE_MOVES], FF_SITE_MOVE_MM);
   if (n[1] + n[2] + n[3]) {
-    fprintf(f, "| bone | aspect | change | robust before | robust after | distance (mm) |\n|---|---|---|---:|---:|---:|\n");
+    fprintf(
+        f, "| bone | aspect | change | robust before | robust after | distance (mm) |\n|---|---|---|---:|---:|---:|\n");
     for (int i = 0; i < c->nsite; i++) {
       const ff_compare_site *S = &c->site[i];
       if (S->change == FF_SITE_SAME) continue;
       char d[32] = "-";
       if (isfinite(S->dist)) snprintf(d, sizeof(d), "%.1f", S->dist);
-      fprintf(f, "| %s | %s | %s | %.2f | %.2f | %s |\n", S->bone, ff_post_aspect_name(S->aspect), change_name(S->change),
-              S->robust[0], S->robust[1], d);
+      fprintf(f, "| %s | %s | %s | %.2f | %.2f | %s |\n", S->bone, ff_post_aspect_name(S->aspect),
+              change_name(S->change), S->robust[0], S->robust[1], d);
     }
     fprintf(f, "\n");
   }
@@ -351,10 +354,13 @@ static int md_largest(FILE *f, const ff_compare *c, ff_ctx *ctx) {
   FF_CALLOC(ctx, rk, n + 1);
   int k = 0;
   for (int i = 0; i < c->nsite; i++)
-    if (c->site[i].in[0] && c->site[i].in[1]) rk[k].i = i, rk[k++].key = fabs(c->site[i].robust[1] - c->site[i].robust[0]);
+    if (c->site[i].in[0] && c->site[i].in[1])
+      rk[k].i = i, rk[k++].key = fabs(c->site[i].robust[1] - c->site[i].robust[0]);
   qsort(rk, (size_t)k, sizeof(ranked), by_key);
-  fprintf(f, "## Largest changes\n\nBone aspects by the change of their robust figure:\n\n| bone | aspect | before | after "
-             "| change |\n|---|---|---:|---:|---:|\n");
+  fprintf(
+      f,
+      "## Largest changes\n\nBone aspects by the change of their robust figure:\n\n| bone | aspect | before | after "
+      "| change |\n|---|---|---:|---:|---:|\n");
   for (int j = 0; j < k && j < 10; j++) {
     const ff_compare_site *S = &c->site[rk[j].i];
     fmt_pct(p, sizeof(p), S->robust[0], S->robust[1]);
@@ -363,7 +369,8 @@ static int md_largest(FILE *f, const ff_compare *c, ff_ctx *ctx) {
   }
   k = 0;
   for (int i = 0; i < c->nregion; i++)
-    if (c->region[i].in[0] && c->region[i].in[1]) rk[k].i = i, rk[k++].key = fabs(c->region[i].v[1] - c->region[i].v[0]);
+    if (c->region[i].in[0] && c->region[i].in[1])
+      rk[k].i = i, rk[k++].key = fabs(c->region[i].v[1] - c->region[i].v[0]);
   qsort(rk, (size_t)k, sizeof(ranked), by_key);
   fprintf(f, "\nPlantar regions by the change of their force:\n\n| region | before (N) | after (N) | change |\n"
              "|---|---:|---:|---:|\n");

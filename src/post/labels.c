@@ -161,7 +161,8 @@ static int landmark(const char *path, const cJSON *e, int k, ff_result_labels *L
   m->bone = -1;
   const cJSON *name = cJSON_GetObjectItemCaseSensitive(e, "name"), *src = cJSON_GetObjectItemCaseSensitive(e, "source"),
               *kind = cJSON_GetObjectItemCaseSensitive(e, "kind"), *bone = cJSON_GetObjectItemCaseSensitive(e, "bone"),
-              *act = cJSON_GetObjectItemCaseSensitive(e, "active"), *nodes = cJSON_GetObjectItemCaseSensitive(e, "nodes");
+              *act = cJSON_GetObjectItemCaseSensitive(e, "active"),
+              *nodes = cJSON_GetObjectItemCaseSensitive(e, "nodes");
   FF_CHECK(ctx, cJSON_IsString(name) && cJSON_IsString(src) && cJSON_IsString(kind) && cJSON_IsBool(act),
            FF_ERR_INPUT, "%s: landmark %d lacks name, source, kind or active", path, k);
   FF_TRY(ff_strdup(name->valuestring, &m->name, ctx));

@@ -342,10 +342,10 @@ int ff_result_dir_read(const char *dir, ff_result_dir *r, ff_ctx *ctx) {
   static const char *const need_files[] = {"summary.json", "model_labels.json", "result.vtu"};
   for (int k = 0; k < 3; k++) {
     snprintf(path, sizeof(path), "%s/%s", dir, need_files[k]);
-    FF_CHECK(ctx, access(path, R_OK) == 0, FF_ERR_IO,
-             "%s: no %s%s", dir, need_files[k],
-             k == 1 ? " (written by footfe run from this version on; re-run the case, or it is a footfe solve directory)"
-                    : " (not a footfe run directory, or the run did not finish)");
+    FF_CHECK(ctx, access(path, R_OK) == 0, FF_ERR_IO, "%s: no %s%s", dir, need_files[k],
+             k == 1
+                 ? " (written by footfe run from this version on; re-run the case, or it is a footfe solve directory)"
+                 : " (not a footfe run directory, or the run did not finish)");
   }
   snprintf(path, sizeof(path), "%s/summary.json", dir);
   FF_TRY(read_summary(path, r, ctx));

@@ -52,11 +52,12 @@ static int write_csv(const char *path, const ff_sites_report *rep, ff_ctx *ctx) 
   FILE *f = out.fp;
   fprintf(f, "# footfe stress sites of %s (case %s; docs/sites.md). Units: mm, MPa. One row per bone and aspect, "
              "ranked by robust_von_mises_mpa.\n", r->dir, r->name);
-  fprintf(f, "# robust_von_mises_mpa: the largest, over the aspect's elements, of the lower median of element von "
-             "Mises over the elements of the same bone and aspect within %.2f mm (widened to hold 3); x_mm,y_mm,z_mm: "
-             "that element's centroid (result.vtu's frame); max_*: the largest element value and where; elevated: "
-             "robust >= 0.8 x the bone's highest and >= 0.1 x the model's; attachment: an active load region or rod end "
-             "within h = %.2f mm of the site or the max\n",
+  fprintf(f,
+          "# robust_von_mises_mpa: the largest, over the aspect's elements, of the lower median of element von "
+          "Mises over the elements of the same bone and aspect within %.2f mm (widened to hold 3); x_mm,y_mm,z_mm: "
+          "that element's centroid (result.vtu's frame); max_*: the largest element value and where; elevated: "
+          "robust >= 0.8 x the bone's highest and >= 0.1 x the model's; attachment: an active load region or rod end "
+          "within h = %.2f mm of the site or the max\n",
           s->radius, s->h);
   fprintf(f, "rank,bone,aspect,elevated,robust_von_mises_mpa,max_von_mises_mpa,x_mm,y_mm,z_mm,max_x_mm,max_y_mm,"
              "max_z_mm,third,landmark,landmark_distance_mm,attachment,elements\n");
@@ -240,11 +241,13 @@ static int write_md(const char *path, const ff_sites_report *rep, ff_ctx *ctx) {
              "MPa; locations in result.vtu's frame.\n\n",
           r->dir, r->version, r->converged ? "converged" : "**did not converge: the last converged state**", s->h,
           nbone_el);
-  fprintf(f, "Each bone is divided into six aspects around its centroid in its principal frame; for each (bone, aspect) "
-             "the **max** is the largest element von Mises and the **robust** figure the largest lower median of von "
-             "Mises over the elements of the bone and aspect within %.2f mm of one of them (widened to hold three; one "
-             "bad element cannot set it). A site is **elevated** when its robust figure is at least 0.8 of its bone's highest and 0.1 of the "
-             "model's. Rules: docs/sites.md.\n\n",
+  fprintf(f,
+          "Each bone is divided into six aspects around its centroid in its principal frame; for each (bone, aspect) "
+          "the **max** is the largest element von Mises and the **robust** figure the largest lower median of von "
+          "Mises over the elements of the bone and aspect within %.2f mm of one of them (widened to hold three; one "
+          "bad element cannot set it). A site is **elevated** when its robust figure is at least 0.8 of its bone's "
+          "highest and 0.1 of the "
+          "model's. Rules: docs/sites.md.\n\n",
           s->radius);
   fprintf(f, "## Elevated sites\n\n%d of %d sites are elevated.\n\n", nel, s->nsite);
   fprintf(f, "| rank | bone | aspect | robust (MPa) | max (MPa) | site (mm) | along the bone | nearest landmark | "
@@ -272,15 +275,16 @@ static int write_md(const char *path, const ff_sites_report *rep, ff_ctx *ctx) {
               M->matched ? "yes" : M->nbones ? "no" : "no (bone absent)");
       if (M->site >= 0) {
         const ff_site *S = &s->site[M->site];
-        fprintf(f, "%s %s | %d | %.2f | %.2f | %.2f | %.2f |\n", r->labels.bone[S->bone], ff_post_aspect_name(S->aspect),
-                S->rank, S->robust_vm, S->max_vm, M->ratio, M->ratio_max);
+        fprintf(f, "%s %s | %d | %.2f | %.2f | %.2f | %.2f |\n", r->labels.bone[S->bone],
+                ff_post_aspect_name(S->aspect), S->rank, S->robust_vm, S->max_vm, M->ratio, M->ratio_max);
       } else {
         fprintf(f, "- | | | | | |\n");
       }
     }
     fprintf(f, "\n");
   }
-  fprintf(f, "## Bones\n\n| bone | elements | highest robust (MPa) | max (MPa) | picture |\n|---|---:|---:|---:|---|\n");
+  fprintf(f,
+          "## Bones\n\n| bone | elements | highest robust (MPa) | max (MPa) | picture |\n|---|---:|---:|---:|---|\n");
   for (int b = 0; b < s->nbone; b++) {
     if (!s->bone_nelem[b]) continue;
     fprintf(f, "| %s | %d | %.2f | %.2f | ", r->labels.bone[b], s->bone_nelem[b], s->bone_robust[b], s->bone_max[b]);
@@ -299,8 +303,9 @@ static int write_md(const char *path, const ff_sites_report *rep, ff_ctx *ctx) {
       if (ff_sites_bone_loaded(s, b)) fprintf(f, "![%s](%s)\n", r->labels.bone[b], pic);
     }
   }
-  fprintf(f, "\n## All sites\n\n| rank | bone | aspect | robust (MPa) | max (MPa) | site (mm) | along the bone | nearest "
-             "landmark | attachment |\n|---:|---|---|---:|---:|---|---|---|---|\n");
+  fprintf(f,
+          "\n## All sites\n\n| rank | bone | aspect | robust (MPa) | max (MPa) | site (mm) | along the bone | nearest "
+          "landmark | attachment |\n|---:|---|---|---:|---:|---|---|---|---|\n");
   for (int k = 0; k < s->nsite; k++) md_site_row(f, r, &s->site[k]);
   FF_TRY(ff_outfile_commit(&out, ctx));
 cleanup:
