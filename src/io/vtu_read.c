@@ -150,6 +150,11 @@ static int decode_body(const char *path, const char *name, const char *b, const 
            "%s: array '%s': %ld compressed bytes, the header says %llu (truncated or garbled)", path, name, zn,
            (unsigned long long)ztotal);
   size_t total = nblocks ? (size_t)((nblocks - (last ? 1 : 0)) * bsize + last) : 0;
+  /* zlib inflates at most about 1032:1; a header claiming more is garbled (and must not make us
+   * allocate what it claims). */
+  FF_CHECK(ctx, total <= 1100 * (size_t)ztotal + 64 * nblocks + 64, FF_ERR_INPUT,
+           "%s: array '%s': %zu bytes claimed from %llu compressed (garbled header)", path, name, total,
+           (unsigned long long)ztotal);
   FF_CALLOC(ctx, *raw, total + 1);
   size_t zo = 0, ro = 0;
   for (size_t k = 0; k < nblocks; k++) {

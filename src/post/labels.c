@@ -221,9 +221,11 @@ int ff_result_labels_read(const char *path, ff_result_labels *L, ff_ctx *ctx) {
     const cJSON *e;
     cJSON_ArrayForEach(e, bu) L->fascia[i++] = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(e, "fascia"));
   }
+  const cJSON *rb = cJSON_GetObjectItemCaseSensitive(root, "rod_bundle");
+  FF_CHECK(ctx, cJSON_IsArray(rb) && cJSON_GetArraySize(rb) == L->nrod, FF_ERR_INPUT,
+           "%s: 'rod_bundle' is not a list of %d numbers", path, L->nrod);
   FF_CALLOC(ctx, L->rod_bundle, L->nrod);
-  FF_TRY(ints(path, cJSON_GetObjectItemCaseSensitive(root, "rod_bundle"), "rod_bundle", 0,
-              L->nbundle > 0 ? L->nbundle - 1 : 0, L->nrod, L->rod_bundle, ctx));
+  FF_TRY(ints(path, rb, "rod_bundle", 0, L->nbundle > 0 ? L->nbundle - 1 : 0, L->nrod, L->rod_bundle, ctx));
   const cJSON *lm = cJSON_GetObjectItemCaseSensitive(root, "landmarks");
   FF_CHECK(ctx, cJSON_IsArray(lm), FF_ERR_INPUT, "%s: no 'landmarks' list", path);
   FF_CALLOC(ctx, L->landmark, cJSON_GetArraySize(lm));
