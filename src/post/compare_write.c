@@ -294,6 +294,9 @@ static void md_header(FILE *f, const ff_result_dir *B, const ff_sites *sb, const
   fprintf(f, "| result | `%s` | `%s` |\n| case | %s | %s |\n", B->dir, A->dir, B->name, A->name);
   fprintf(f, "| subphase | %s | %s |\n", B->subphase ? B->subphase : "-", A->subphase ? A->subphase : "-");
   fprintf(f, "| converged | %s | %s |\n", B->converged ? "yes" : "**no**", A->converged ? "yes" : "**no**");
+  if (B->surgery || A->surgery)
+    fprintf(f, "| surgery | %s%s%s | %s%s%s |\n", B->surgery ? "`" : "", B->surgery ? B->surgery : "none",
+            B->surgery ? "`" : "", A->surgery ? "`" : "", A->surgery ? A->surgery : "none", A->surgery ? "`" : "");
   fprintf(f, "| element size h (mm) | %.2f | %.2f |\n| hex8 (bone) | %d (%d) | %d (%d) |\n\n", sb->h, sa->h, B->nhex,
           nb, A->nhex, na);
   fprintf(f, "Units MPa, N, mm. Changes are after - before (%% of before). Elements are matched by position: each "

@@ -138,6 +138,18 @@ cleanup:
 
 /* ---- the result directory ----------------------------------------------------------------- */
 
+/* The subphase a case name starts with ("midstance" in "midstance_fasciotomy"), NULL if none. */
+static const char *subphase_prefix(const char *name) {
+  static const char *const sub[] = {"initial_contact", "heel_strike", "midstance", "forefoot_contact", "push_off",
+                                    "toe_off"};
+  for (size_t k = 0; name && k < sizeof(sub) / sizeof(sub[0]); k++) {
+    size_t n = strlen(sub[k]);
+    if (!strncmp(name, sub[k], n) && (name[n] == '\0' || name[n] == '_' || name[n] == '-' || name[n] == '.'))
+      return sub[k];
+  }
+  return NULL;
+}
+
 int ff_subphase_known(const char *name) {
   static const char *const sub[] = {"initial_contact", "heel_strike", "midstance", "forefoot_contact", "push_off",
                                     "toe_off"};
@@ -157,6 +169,7 @@ void ff_result_dir_free(ff_result_dir *r) {
   free(r->name);
   free(r->subphase);
   free(r->version);
+  free(r->surgery);
   for (int i = 0; i < r->nregion; i++) free(r->region[i]);
   free(r->region);
   free(r->region_force);
@@ -199,10 +212,15 @@ static int read_summary(const char *path, ff_result_dir *r, ff_ctx *ctx) {
   FF_TRY(ff_strdup(name->valuestring, &r->name, ctx));
   const cJSON *sub = get(root, "subphase");
   if (cJSON_IsString(sub) && sub->valuestring[0]) FF_TRY(ff_strdup(sub->valuestring, &r->subphase, ctx));
-  else if (ff_subphase_known(r->name)) FF_TRY(ff_strdup(r->name, &r->subphase, ctx));
+  else if (subphase_prefix(r->name)) FF_TRY(ff_strdup(subphase_prefix(r->name), &r->subphase, ctx));
   r->converged = cJSON_IsTrue(get(root, "converged"));
   const cJSON *h = get(root, "h");
   r->h_case = cJSON_IsNumber(h) ? h->valuedouble : 0;
+  const cJSON *sg = get(root, "surgery");
+  if (sg && !cJSON_IsNull(sg)) {
+    r->surgery = cJSON_PrintUnformatted(sg);
+    FF_CHECK(ctx, r->surgery != NULL, FF_ERR_MEMORY, "out of memory (summary)");
+  }
   const cJSON *re = get(root, "reactions");
   r->has_grf = cJSON_IsObject(re) && vec3(get(re, "ground_N"), r->grf);
   const cJSON *pl = get(root, "plantar");

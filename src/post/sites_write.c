@@ -241,6 +241,7 @@ static int write_md(const char *path, const ff_sites_report *rep, ff_ctx *ctx) {
              "MPa; locations in result.vtu's frame.\n\n",
           r->dir, r->version, r->converged ? "converged" : "**did not converge: the last converged state**", s->h,
           nbone_el);
+  if (r->surgery) fprintf(f, "Surgery (summary.json): `%s`.\n\n", r->surgery);
   fprintf(f,
           "Each bone is divided into six aspects around its centroid in its principal frame; for each (bone, aspect) "
           "the **max** is the largest element von Mises and the **robust** figure the largest lower median of von "
