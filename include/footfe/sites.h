@@ -66,7 +66,7 @@ typedef struct ff_result_dir {
   /* summary.json */
   char *name;                /* the case's name */
   char *subphase;            /* the stance subphase (summary's "subphase", else the name if it is one of
-                                the six), NULL if none */
+                                the six or starts with one and '_', '-' or '.'), NULL if none */
   char *version;             /* footfe version that wrote it */
   int converged;
   double h_case;             /* the mesh size the run used (mm), 0 if not recorded */
