@@ -18,10 +18,87 @@
 #include <string.h>
 #include <unistd.h>
 #include "ff_test_util.h"
-#ifdef STAND_GOLDEN
 #include "stand_figures.h"
-#endif
 
+/* Golden figures (stand_figures.h) of the standing solve for the coarse run (h = 4,
+ * test_foot_stand_coarse.c, which says where they come from and how the bands were chosen).
+ * The default h = 2 run of this (slow) test has no table yet: its figures are printed with
+ * FF_GOLDEN_PRINT=1 for one to be added. */
+#define GOLD_TOL 2e-3
+
+#ifdef STAND_COARSE
+static const struct {
+  const char *bone;
+  double max, p90; /* MPa */
+} gold_bone[SF_MAX_BONES] = {
+    {"calcaneus", 4.91214, 1.32698},
+    {"talus", 2.64033, 1.44906},
+    {"navicular", 1.76575, 0.525966},
+    {"cuboid", 2.80236, 0.704838},
+    {"cuneiform_medial", 0.394317, 0.252754},
+    {"cuneiform_intermediate", 0.732089, 0.455049},
+    {"cuneiform_lateral", 0.852896, 0.402593},
+    {"metatarsal_1", 1.26762, 0.843179},
+    {"metatarsal_2", 1.28964, 0.721304},
+    {"metatarsal_3", 2.77026, 1.2644},
+    {"metatarsal_4", 5.40398, 2.45281},
+    {"metatarsal_5", 1.96896, 0.7397},
+    {"toe_1", 1.31858, 0.291256},
+    {"toe_2", 0.412696, 0.182443},
+    {"toe_3", 0.462762, 0.149358},
+    {"toe_4", 0.56289, 0.129988},
+    {"toe_5", 0.622945, 0.231992},
+};
+static const stand_figures gold = {.peak_rz = 17.8209,
+                                   .umax_bone = 11.3392,
+                                   .taut = 58,
+                                   .bundle_max = 83.482,
+                                   .bundle_name = "long_plantar_superficial",
+                                   .iterations = 171,
+                                   .factorisations = 53};
+
+
+static int near(const char *what, double got, double want, double rel) {
+  if (fabs(got - want) <= rel * fabs(want)) return 1;
+  fprintf(stderr, "test_foot_stand: %s = %.6g, golden %.6g (%+.3f %%, tolerance %.3g %%)\n", what, got, want,
+          100.0 * (got - want) / want, 100.0 * rel);
+  return 0;
+}
+
+static int check_golden(const char *dir) {
+  stand_figures F;
+  if (stand_figures_read(dir, &F)) return 1;
+  if (getenv("FF_GOLDEN_PRINT")) stand_figures_print(&F);
+  int ok = 1;
+  ok &= near("peak plantar node reaction (N)", F.peak_rz, gold.peak_rz, GOLD_TOL);
+  ok &= near("largest bone displacement (mm)", F.umax_bone, gold.umax_bone, GOLD_TOL);
+  ok &= near("largest bundle force (N)", F.bundle_max, gold.bundle_max, GOLD_TOL);
+  if (strcmp(F.bundle_name, gold.bundle_name)) {
+    fprintf(stderr, "test_foot_stand: the largest bundle force is in %s, golden %s\n", F.bundle_name,
+            gold.bundle_name);
+    ok = 0;
+  }
+  if (abs(F.taut - gold.taut) > 2) {
+    fprintf(stderr, "test_foot_stand: %d rods taut, golden %d (+- 2)\n", F.taut, gold.taut);
+    ok = 0;
+  }
+  ok &= near("Newton iterations", F.iterations, gold.iterations, 0.3);
+  ok &= near("factorisations", F.factorisations, gold.factorisations, 0.3);
+  for (int b = 0; b < SF_MAX_BONES; b++) {
+    char what[96];
+    if (strcmp(F.bone[b], gold_bone[b].bone)) {
+      fprintf(stderr, "test_foot_stand: bone %d is %s, golden %s\n", b, F.bone[b], gold_bone[b].bone);
+      ok = 0;
+      continue;
+    }
+    snprintf(what, sizeof(what), "%s: max von Mises (MPa)", F.bone[b]);
+    ok &= near(what, F.bone_max[b], gold_bone[b].max, GOLD_TOL);
+    snprintf(what, sizeof(what), "%s: 90th percentile von Mises (MPa)", F.bone[b]);
+    ok &= near(what, F.bone_p90[b], gold_bone[b].p90, GOLD_TOL);
+  }
+  return ok ? 0 : 1;
+}
+#endif
 
 int main(int argc, char **argv) {
   const char *src = getenv("FF_SOURCE_DIR"), *exe = getenv("FF_FOOTFE");
@@ -130,8 +207,13 @@ int main(int argc, char **argv) {
     printf("plantar reactions %.9g N, horizontal sum (%.3g, %.3g) N, sum of |horizontal| %.4g N; max von Mises "
            "bone %.4g, cartilage %.4g, fat pad %.4g MPa; max rod force %.4g N\n",
            rz, rx, ry, rh_abs, vmax[0], vmax[1], vmax[2], rodmax);
-#ifdef STAND_GOLDEN
+#ifdef STAND_COARSE
   fail |= check_golden(dir);
+#else
+  if (getenv("FF_GOLDEN_PRINT")) {
+    stand_figures F;
+    if (stand_figures_read(dir, &F) == 0) stand_figures_print(&F);
+  }
 #endif
   if (fail) {
     fprintf(stderr, "test_foot_stand: files kept in %s\n", dir);
