@@ -5,6 +5,7 @@
 #define FOOTFE_IO_H
 
 #include <stdint.h>
+#include <stdio.h>
 
 #include "footfe/model.h"
 #include "footfe/result.h"
@@ -77,6 +78,8 @@ const ff_vtu_array *ff_vtu_find(const ff_vtu_data *v, ff_vtu_section s, const ch
 
 /* nodes.csv: id,x,y,z,ux,uy,uz,rfx,rfy,rfz ; elements.csv:
  * id,type,material,von_mises,s11,s22,s33,s12,s23,s13,axial_force */
+/* A CSV text field, quoted (RFC 4180) when it holds a comma, a quote or a line break. */
+void ff_csv_put_text(FILE *fp, const char *s);
 int ff_csv_write_nodes(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx);
 int ff_csv_write_elements(const char *path, const ff_model *m, const ff_result *r, ff_ctx *ctx);
 /* The *NODE PRINT / *EL PRINT requests of step s, each as a CSV file in dir holding the one

@@ -17,7 +17,7 @@ static void put_num(FILE *fp, double v) {
   fputs(buf, fp);
 }
 
-static void put_text(FILE *fp, const char *s) {
+void ff_csv_put_text(FILE *fp, const char *s) {
   if (!s) return;
   if (!strpbrk(s, ",\"\r\n")) {
     fputs(s, fp);
@@ -112,14 +112,14 @@ static void node_row(FILE *fp, const ff_model *m, const ff_result *r, int n) {
 static void element_row(FILE *fp, const ff_model *m, const ff_result *r, int e) {
   if (e < m->nhex) {
     fprintf(fp, "%d,C3D8,", m->hex_id ? m->hex_id[e] : e + 1);
-    put_text(fp, material_name(m, m->hex_mat, e));
+    ff_csv_put_text(fp, material_name(m, m->hex_mat, e));
     put_nums(fp, r ? r->hex_vm + e : NULL, 1);
     put_nums(fp, r ? r->hex_stress + 6 * e : NULL, 6);
     fputs(",\n", fp);
   } else {
     e -= m->nhex;
     fprintf(fp, "%d,T3D2,", m->rod_id ? m->rod_id[e] : m->nhex + e + 1);
-    put_text(fp, material_name(m, m->rod_mat, e));
+    ff_csv_put_text(fp, material_name(m, m->rod_mat, e));
     fputs(",,,,,,,", fp);
     put_nums(fp, r ? r->rod_force + e : NULL, 1);
     fputc('\n', fp);

@@ -9,20 +9,6 @@
 #include "footfe/io.h"
 #include "post/plantar_private.h"
 
-/* A text field, quoted (RFC 4180) when it holds a comma, a quote or a line break. */
-static void csv_text(FILE *fp, const char *s) {
-  if (!s) return;
-  if (!strpbrk(s, ",\"\r\n")) {
-    fputs(s, fp);
-    return;
-  }
-  fputc('"', fp);
-  for (; *s; s++) {
-    if (*s == '"') fputc('"', fp);
-    fputc(*s, fp);
-  }
-  fputc('"', fp);
-}
 
 static void pressure_header(FILE *fp, const ff_plantar_grid *g) {
   fprintf(fp, "# footfe plantar pressure on a grid of square sensors (docs/plantar.md)\n");
@@ -51,7 +37,7 @@ int ff_plantar_write_csv(const char *path, const ff_plantar_grid *g, ff_ctx *ctx
     ff_plantar_sensor_centre(g, k, &x, &y);
     fprintf(fp, "%.9g,%.9g,%ld,%ld,%.9g,%.9g,%d,%.6g,", x, y, k % g->nx, k / g->nx, g->pressure[k],
             1e3 * g->pressure[k], g->contact[k], g->coverage[k]);
-    if (g->region[k] >= 0) csv_text(fp, g->regions[g->region[k]].name);
+    if (g->region[k] >= 0) ff_csv_put_text(fp, g->regions[g->region[k]].name);
     if (g->shear) fprintf(fp, ",%.9g,%.9g", g->shear[2 * k], g->shear[2 * k + 1]);
     fputc('\n', fp);
   }
@@ -62,7 +48,7 @@ cleanup:
 }
 
 static void region_row(FILE *fp, const char *name, const ff_plantar_region *r) {
-  csv_text(fp, name);
+  ff_csv_put_text(fp, name);
   fprintf(fp, ",%.9g,%.9g,%.9g,%.9g,%.9g,", r->force, r->share, r->peak, 1e3 * r->peak, r->contact_area);
   if (r->grid_force > 0) fprintf(fp, "%.9g,%.9g", r->cop[0], r->cop[1]);
   else fputc(',', fp);
@@ -109,11 +95,11 @@ int ff_sip_write_csv(const char *path, int n, const char *const *subphase, const
   for (int k = 0; k < FF_NSIP; k++)
     for (int s = 0; s < n; s++) {
       fprintf(fp, "%s,", ff_sip_name((ff_sip_kind)k));
-      csv_text(fp, subphase[s]);
+      ff_csv_put_text(fp, subphase[s]);
       if (sip[s].defined[k]) fprintf(fp, ",%.9g,\n", sip[s].value[k]);
       else {
         fputs(",,", fp);
-        csv_text(fp, sip[s].why[k]);
+        ff_csv_put_text(fp, sip[s].why[k]);
         fputc('\n', fp);
       }
     }

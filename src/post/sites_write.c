@@ -13,19 +13,6 @@
 #include "footfe/sites.h"
 #include "post/sites_private.h"
 
-static void put_text(FILE *fp, const char *s) {
-  if (!s) return;
-  if (!strpbrk(s, ",\"\r\n")) {
-    fputs(s, fp);
-    return;
-  }
-  fputc('"', fp);
-  for (; *s; s++) {
-    if (*s == '"') fputc('"', fp);
-    fputc(*s, fp);
-  }
-  fputc('"', fp);
-}
 
 /* The picture of a bone: sites_<bone>.png, the name kept to letters, digits, '_', '-' and '.'. */
 static void picture_name(char *buf, size_t n, const char *bone) {
@@ -67,9 +54,9 @@ static int write_csv(const char *path, const ff_sites_report *rep, ff_ctx *ctx) 
     fprintf(f, "%d,%s,%s,%d,%.4f,%.4f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%s,", S->rank, r->labels.bone[S->bone],
             ff_post_aspect_name(S->aspect), S->elevated, S->robust_vm, S->max_vm, S->at[0], S->at[1], S->at[2], mx[0],
             mx[1], mx[2], ff_post_third_name(S->third));
-    put_text(f, landmark_name(&r->labels, S->landmark));
+    ff_csv_put_text(f, landmark_name(&r->labels, S->landmark));
     fprintf(f, ",%.2f,", S->landmark >= 0 ? S->landmark_dist : NAN);
-    put_text(f, landmark_name(&r->labels, S->attachment));
+    ff_csv_put_text(f, landmark_name(&r->labels, S->attachment));
     fprintf(f, ",%d\n", S->nelem);
   }
   FF_TRY(ff_outfile_commit(&out, ctx));
