@@ -20,10 +20,12 @@
 #include "ff_test_util.h"
 #include "stand_figures.h"
 
-/* Golden figures (stand_figures.h) of the standing solve for the coarse run (h = 4,
- * test_foot_stand_coarse.c, which says where they come from and how the bands were chosen).
- * The default h = 2 run of this (slow) test has no table yet: its figures are printed with
- * FF_GOLDEN_PRINT=1 for one to be added. */
+/* Golden figures (stand_figures.h) of the standing solve: for the coarse run (h = 4,
+ * test_foot_stand_coarse.c, which says where they come from and how the bands were chosen) and,
+ * measured the same way on 2026-12-17 (footfe mesh meshes/foot.yaml --stand 600, footfe solve;
+ * 2 threads; 193 iterations, 55 factorisations, 41 min on a machine shared with two other jobs),
+ * for this test's default h = 2 run, with the same bands. FF_GOLDEN_PRINT=1 prints a run's figures
+ * in the tables' form. */
 #define GOLD_TOL 2e-3
 
 #ifdef STAND_COARSE
@@ -57,6 +59,38 @@ static const stand_figures gold = {.peak_rz = 17.8209,
                                    .iterations = 171,
                                    .factorisations = 53};
 
+
+#else
+static const struct {
+  const char *bone;
+  double max, p90; /* MPa */
+} gold_bone[SF_MAX_BONES] = {
+    {"calcaneus", 9.57332, 1.23209},
+    {"talus", 14.212, 1.44508},
+    {"navicular", 2.78732, 0.663492},
+    {"cuboid", 8.90435, 0.723831},
+    {"cuneiform_medial", 0.753445, 0.284353},
+    {"cuneiform_intermediate", 2.04973, 0.556222},
+    {"cuneiform_lateral", 2.69198, 0.511642},
+    {"metatarsal_1", 1.70378, 0.749374},
+    {"metatarsal_2", 1.56779, 0.764171},
+    {"metatarsal_3", 2.50785, 1.05659},
+    {"metatarsal_4", 5.03472, 2.3781},
+    {"metatarsal_5", 1.83764, 1.04135},
+    {"toe_1", 2.99487, 0.382474},
+    {"toe_2", 1.22583, 0.515565},
+    {"toe_3", 2.04587, 0.361323},
+    {"toe_4", 1.90948, 0.231084},
+    {"toe_5", 1.30324, 0.392426},
+};
+static const stand_figures gold = {.peak_rz = 5.17498,
+                                   .umax_bone = 10.1419,
+                                   .taut = 60,
+                                   .bundle_max = 92.8135,
+                                   .bundle_name = "long_plantar_superficial",
+                                   .iterations = 193,
+                                   .factorisations = 55};
+#endif
 
 static int near(const char *what, double got, double want, double rel) {
   if (fabs(got - want) <= rel * fabs(want)) return 1;
@@ -98,7 +132,7 @@ static int check_golden(const char *dir) {
   }
   return ok ? 0 : 1;
 }
-#endif
+
 
 int main(int argc, char **argv) {
   const char *src = getenv("FF_SOURCE_DIR"), *exe = getenv("FF_FOOTFE");
@@ -207,14 +241,7 @@ int main(int argc, char **argv) {
     printf("plantar reactions %.9g N, horizontal sum (%.3g, %.3g) N, sum of |horizontal| %.4g N; max von Mises "
            "bone %.4g, cartilage %.4g, fat pad %.4g MPa; max rod force %.4g N\n",
            rz, rx, ry, rh_abs, vmax[0], vmax[1], vmax[2], rodmax);
-#ifdef STAND_COARSE
   fail |= check_golden(dir);
-#else
-  if (getenv("FF_GOLDEN_PRINT")) {
-    stand_figures F;
-    if (stand_figures_read(dir, &F) == 0) stand_figures_print(&F);
-  }
-#endif
   if (fail) {
     fprintf(stderr, "test_foot_stand: files kept in %s\n", dir);
     return 1;
