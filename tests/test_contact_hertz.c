@@ -1,3 +1,4 @@
+/* ctest-timeout: 1500 (about 10 s in the release build; the sanitizer build, Debug with ASan and UBSan, takes about 7 minutes alone) */
 /* Hertz contact: an elastic body with a paraboloidal sole z = r^2 / (2R) pressed onto a rigid
  * frictionless plane by a force F. Hertz (Johnson, Contact Mechanics, 1985, sec. 4.2, with a rigid
  * plane): contact radius a = (3 F R / (4 E*))^(1/3), E* = E / (1 - nu^2), pressure

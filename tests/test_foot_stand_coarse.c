@@ -1,6 +1,6 @@
 /* ctest-label: regression */
 /* ctest-args: "--h 4" */
-/* ctest-timeout: 1200 */
+/* ctest-timeout: 2400 (the sanitizer build takes about 20 minutes under load) */
 /* The standing example of test_foot_stand.c (same checks) on the coarse h = 4 mm mesh, so the
  * default suite covers the standing solve end to end (the default h = 2 mm run stays in the slow
  * label), and against golden figures: a changed answer fails.
