@@ -143,7 +143,7 @@ cleanup:
 }
 
 /* mesh.vtu with the labels as cell and point arrays. */
-static int write_vtu(const char *path, const ff_foot_mesh *fm, ff_ctx *ctx) {
+static int write_vtu(const char *path, const ff_foot *f, const ff_foot_mesh *fm, ff_ctx *ctx) {
   int err = FF_OK;
   const ff_model *m = &fm->model;
   int nc = m->nhex + m->nrod;
@@ -162,8 +162,9 @@ static int write_vtu(const char *path, const ff_foot_mesh *fm, ff_ctx *ctx) {
   }
   for (int r = 0; r < m->nrod; r++) {
     int e = m->nhex + r;
-    /* 3 ligament, 4 plantar fascia (by material: the fascia law is the fourth or fifth) */
-    tissue[e] = ff_strcasecmp(m->mat[m->rod_mat[r]].name, "plantar_fascia") == 0 ? 4 : 3;
+    /* 3 ligament, 4 plantar fascia: by the bundle's law (not the material's name, which the
+     * model file may choose) */
+    tissue[e] = f->lig[fm->rod_bundle[r]].law == FF_LAW_PLANTAR_FASCIA ? 4 : 3;
     bone[e] = art[e] = -1;
     lig[e] = fm->rod_bundle[r];
   }
@@ -264,7 +265,7 @@ int ff_cli_mesh(int argc, char **argv) {
   snprintf(path, sizeof(path), "%s/mesh.inp", outdir);
   FF_TRY(ff_inp_write(path, &fm.model, &ctx));
   snprintf(path, sizeof(path), "%s/mesh.vtu", outdir);
-  FF_TRY(write_vtu(path, &fm, &ctx));
+  FF_TRY(write_vtu(path, &f, &fm, &ctx));
   double t_write = ff_wtime() - t0;
   snprintf(path, sizeof(path), "%s/mesh_report.json", outdir);
   FF_TRY(write_report(path, &f, &o, &fm, t_write, &ctx));
