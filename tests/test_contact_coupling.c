@@ -11,16 +11,6 @@
 /* ctest-label: verification */
 #include "test_contact_util.h"
 
-static int fails = 0;
-#define CHECK(cond, ...)                              \
-  do {                                                \
-    if (!(cond)) {                                    \
-      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                   \
-      fputc('\n', stderr);                            \
-      fails++;                                        \
-    }                                                 \
-  } while (0)
 
 enum { NX = 2, NZ = 20 };
 static const double B = 2.0, L = 40.0, P = 1.0;

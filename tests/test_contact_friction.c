@@ -13,16 +13,6 @@
 /* ctest-label: verification */
 #include "test_contact_util.h"
 
-static int fails = 0;
-#define CHECK(cond, ...)                              \
-  do {                                                \
-    if (!(cond)) {                                    \
-      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                   \
-      fputc('\n', stderr);                            \
-      fails++;                                        \
-    }                                                 \
-  } while (0)
 
 enum { NX = 6, NY = 6, NZ = 3 };
 static const double L = 10.0, H = 5.0, E = 100.0, NU = 0.3, MU = 0.5, P = 0.1; /* N = P L^2 = 10 N */

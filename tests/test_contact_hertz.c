@@ -12,16 +12,6 @@
 /* ctest-label: verification */
 #include "test_contact_util.h"
 
-static int fails = 0;
-#define CHECK(cond, ...)                              \
-  do {                                                \
-    if (!(cond)) {                                    \
-      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                   \
-      fputc('\n', stderr);                            \
-      fails++;                                        \
-    }                                                 \
-  } while (0)
 
 static const double R = 100.0, E = 10.0, NU = 0.3, A_TARGET = 1.5, LEN = 20.0;
 

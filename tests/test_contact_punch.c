@@ -9,17 +9,6 @@
 /* ctest-label: verification */
 #include "test_contact_util.h"
 
-static int fails = 0;
-#define CHECK(cond, ...) TU_CHECK_(cond, __VA_ARGS__)
-#define TU_CHECK_(cond, ...)                          \
-  do {                                                \
-    if (!(cond)) {                                    \
-      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                   \
-      fputc('\n', stderr);                            \
-      fails++;                                        \
-    }                                                 \
-  } while (0)
 
 enum { NX = 8, NY = 8, NZ = 4 };
 static const double L = 10.0, H = 5.0, E = 1.0, NU = 0.3;

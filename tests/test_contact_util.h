@@ -1,9 +1,22 @@
-/* Helpers of the contact tests: node sets, a rigid plane under a model, uniform pressure on a
+/* Helpers of the contact tests: a counting check, node sets, a rigid plane under a model, uniform pressure on a
  * box face, and a solve with the result allocated. Header-only, test use only. */
 #ifndef FF_TEST_CONTACT_UTIL_H
 #define FF_TEST_CONTACT_UTIL_H
 
 #include "ff_test_model.h"
+
+/* A check that reports (file:line and the message) and counts the failure; the test's main
+ * returns fails ? 1 : 0, so that one run reports every failed check. */
+static int fails = 0;
+#define CHECK(cond, ...)                              \
+  do {                                                \
+    if (!(cond)) {                                    \
+      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__); \
+      fprintf(stderr, __VA_ARGS__);                   \
+      fputc('\n', stderr);                            \
+      fails++;                                        \
+    }                                                 \
+  } while (0)
 
 /* Add a node set of n nodes; returns its index. */
 static inline int tc_nset(ff_model *m, const char *name, int n, const int *items) {
