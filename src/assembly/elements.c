@@ -124,22 +124,19 @@ static int rod2_augment(void *data, const ff_term_state *s, double *measure) {
   rod_term *t = data;
   const ff_model *m = t->m;
   int changed = 0;
-  double worst = 0;
   if (!s->nlgeom) return 0;
   for (int q = 0; q < m->nrod; q++) {
-    if (t->hold[q] == FF_ROD_FREE || t->flips[q] >= ROD_FLIPS_FREEZE) continue;
+    if (t->flips[q] >= ROD_FLIPS_FREEZE) continue;
     const double e = rod_strain(m, s->u, q);
     int flip = (t->hold[q] == FF_ROD_HOLD_TAUT && e < -ROD_STRAIN_TOL) ||
                (t->hold[q] == FF_ROD_HOLD_SLACK && e > ROD_STRAIN_TOL);
     if (!flip) continue;
-    if (fabs(e) > worst) worst = fabs(e);
     t->flips[q]++;
     t->changes++;
     changed = 1;
     t->hold[q] = t->hold[q] == FF_ROD_HOLD_TAUT ? FF_ROD_HOLD_SLACK : FF_ROD_HOLD_TAUT;
   }
   *measure = 0; /* the measure reported is the contact's penetration (mm); a strain would not mix */
-  (void)worst;
   return changed ? FF_AUGMENT_TANGENT : 0;
 }
 

@@ -66,7 +66,9 @@ typedef struct plane {
 
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-enum { NODE_FREE = 0, NODE_CLOSED = 1, NODE_OPEN = 2 }; /* a node's hold in the active set */
+/* A node's hold in the active set; NODE_FREE (the law max(0, ...) at every evaluation) only
+ * before the first increment sets the holds, e.g. for a tangent assembled at set-up. */
+enum { NODE_FREE = 0, NODE_CLOSED = 1, NODE_OPEN = 2 };
 enum { FLIPS_FREEZE = 3 };
 
 /* What node j of the set does at state u: gap, normal force, tangential force, state, and
