@@ -105,6 +105,20 @@ static inline long tu_file_size(const char *path) {
 
 static inline int tu_exists(const char *path) { return tu_file_size(path) >= 0; }
 
+/* The project's ../shared folder (beside the source tree, or beside its parent for a worktree
+ * one level down) holding the file probe (a path relative to it), into shared (size n): 1 if
+ * found, 0 if not (the tests that read it then skip). */
+static inline int tu_find_shared(const char *src, const char *probe, char *shared, size_t n) {
+  static const char *const rel[2] = {"../shared", "../../shared"};
+  for (int i = 0; i < 2; i++) {
+    char path[8192];
+    if ((size_t)snprintf(shared, n, "%s/%s", src, rel[i]) >= n) return 0;
+    snprintf(path, sizeof(path), "%s/%s", shared, probe);
+    if (tu_exists(path)) return 1;
+  }
+  return 0;
+}
+
 /* A fresh directory /tmp/<prefix>_XXXXXX; its name in dir (size n). 0 on success. */
 static inline int tu_mkdtemp(char *dir, size_t n, const char *prefix) {
   if ((size_t)snprintf(dir, n, "/tmp/%s_XXXXXX", prefix) >= n) return -1;

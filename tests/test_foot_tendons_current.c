@@ -28,15 +28,8 @@ static int same_file(const char *a, const char *b) {
 int main(void) {
   const char *src = getenv("FF_SOURCE_DIR");
   if (!src) src = FF_SOURCE_DIR;
-  char shared[4200], probe[4400];
-  const char *const rel[2] = {"../shared", "../../shared"};
-  int found = 0;
-  for (int i = 0; i < 2 && !found; i++) {
-    snprintf(shared, sizeof(shared), "%.4000s/%s", src, rel[i]);
-    snprintf(probe, sizeof(probe), "%s/anatomy/opensim_gait2392_right/muscle_paths.csv", shared);
-    found = tu_exists(probe);
-  }
-  if (!found) {
+  char shared[4200];
+  if (!tu_find_shared(src, "anatomy/opensim_gait2392_right/muscle_paths.csv", shared, sizeof(shared))) {
     printf("skipped: no ../shared beside %s (the OpenSim data the tool derives from)\n", src);
     return 77;
   }

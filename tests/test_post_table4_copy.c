@@ -12,17 +12,12 @@
 int main(void) {
   const char *src = getenv("FF_SOURCE_DIR");
   if (!src) src = FF_SOURCE_DIR;
-  char shared[4200], copy[4200];
-  const char *const rel[2] = {"../shared", "../../shared"};
-  int found = 0;
-  for (int i = 0; i < 2 && !found; i++) {
-    snprintf(shared, sizeof(shared), "%.4000s/%s/spec/elevated_stress_sites.csv", src, rel[i]);
-    found = tu_exists(shared);
-  }
-  if (!found) {
+  char dir[4200], shared[4300], copy[4200];
+  if (!tu_find_shared(src, "spec/elevated_stress_sites.csv", dir, sizeof(dir))) {
     printf("skipped: no ../shared/spec/elevated_stress_sites.csv beside %s\n", src);
     return 77;
   }
+  snprintf(shared, sizeof(shared), "%s/spec/elevated_stress_sites.csv", dir);
   snprintf(copy, sizeof(copy), "%.4000s/cases/reference/elevated_stress_sites.csv", src);
   size_t na = 0, nb = 0;
   char *a = tu_slurp(shared, &na), *b = tu_slurp(copy, &nb);
