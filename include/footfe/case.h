@@ -10,6 +10,7 @@
 #include "footfe/core.h"
 #include "footfe/foot.h"
 #include "footfe/solver.h"
+#include "footfe/surgery.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -109,6 +110,8 @@ typedef struct ff_case {
   double ankle_stiffness;    /* rotational hold, N mm/rad (0: default) */
   int nload;
   ff_case_load *load;
+  char *subphase;             /* the stance subphase it is (one of the six, or NULL), for Table 4 */
+  ff_surgery surgery;        /* the `surgery:` list, then footfe run's options (docs/surgery.md) */
   /* solver controls */
   ff_method method;
   double tol_force, tol_energy;

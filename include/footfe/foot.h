@@ -203,6 +203,9 @@ typedef struct ff_foot_build_opts {
                                 the toes keep their orientation to the ground */
   int tolerate_self_crossing; /* 1: a bone surface crossing itself is a warning, not an error (the
                                 other checks stay); default 0 (ff_surfaces_validate) */
+  const struct ff_surgery *surgery; /* applied by ff_surgery_apply to the model file; its mesh-level
+                                parts (cut planes, fusions, partial releases, stiffness scales)
+                                are done here (NULL: none; docs/surgery.md) */
   double stand_load;         /* > 0: add a static NLGEOM step, plantar skin fixed, this many N
                                 downwards over the AJL (talar trochlea) region nodes */
   /* Called after each stage with a short line (may be NULL); the library itself never prints. */
@@ -247,6 +250,8 @@ typedef struct ff_foot_mesh {
   ff_foot_dims dims;
   double time_import, time_mesh, time_label, time_total; /* s */
   int nrod_fallback;         /* ligament ends that had to take nearest nodes beyond `radius` */
+  int nsurgery;              /* the surgery's operations (opts.surgery->nop), and per operation */
+  int *surgery_count;        /* what the mesh-level part did: elements fused or scaled, rods removed */
 } ff_foot_mesh;
 
 enum {

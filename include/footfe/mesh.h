@@ -125,6 +125,13 @@ int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_repo
  * problem is FF_ERR_INPUT naming both surfaces. */
 int ff_surfaces_validate(int n, ff_surface *s, ff_ctx *ctx);
 
+/* The part of a closed outward surface on the side n.x <= d of a plane (n need not be unit; d is
+ * then taken as n.x <= d as given), with each loop of the section closed by a flat cap
+ * (virtual surgery: src/mesh/clip.c). *state: 1 cut, 0 nothing lay beyond (out is a copy), -1
+ * nothing lay on the kept side (out is empty). The plane moves by at most ~1e-8 of the
+ * surface's size so that no vertex lies on it. A section with a hole or a loop crossing itself
+ * is FF_ERR_INPUT naming the surface and the place. */
+int ff_surface_clip(const ff_surface *s, const double n[3], double d, ff_surface *out, int *state, ff_ctx *ctx);
 /* Test shapes (also handy for users): an icosphere of 20*4^level triangles, and a box. */
 int ff_surface_make_sphere(ff_surface *s, const double centre[3], double radius, int level, ff_ctx *ctx);
 int ff_surface_make_box(ff_surface *s, const double lo[3], const double hi[3], ff_ctx *ctx);
@@ -198,6 +205,11 @@ typedef struct ff_mesh_opts {
                                 surface but flatten more elements towards the guard and, with
                                 straight element faces between surface points, shrink bones) */
   int keep_fragments;        /* 0 (default): drop bone voxels not in the bone's largest component */
+  int ncut;                  /* planes that cut the body (virtual surgery; default 0): no voxel whose */
+  const double *cut;         /* centre lies beyond one (n.x > d) is meshed, and the pad's skin closes
+                                flat on it; 4 numbers {n (unit), d} per plane, in the mesh's frame.
+                                The bones are cut by the caller (ff_surface_clip), so that their
+                                nodes are projected onto the cut surface */
   int check_surfaces;        /* 1 (default): check each bone is closed and outward first */
   size_t parallel_min;       /* loops over fewer items (voxels, ...) than this run on one thread:
                                 a small parallel region costs more than it saves on a busy

@@ -26,6 +26,8 @@ typedef struct ff_material {
   const ff_rod_ops *rod;     /* NULL if the material has no rod law */
   void *rod_params;
   double rod_scale;          /* factor on the rod law's force (plantar fascia 0.70), default 1 */
+  double solid_scale;        /* factor on the solid law's energy, so on its stress and tangent (a
+                                stiffness scale of virtual surgery); 0 or 1: none */
 } ff_material;
 
 /* A named set of node indices or of element indices. Element indices are unified: e < nhex is

@@ -30,7 +30,10 @@ static void usage(FILE *f) {
           "  footfe run CASE.yaml -o DIR [--h H] [--threads N] [--quiet] [--dry-run]\n"
           "      Run one load case (a stance subphase, cases/*.yaml): mesh and position the foot, put it on the\n"
           "      ground by contact, apply the case's loads, solve; write result.vtu and summary.json into DIR.\n"
-          "      --dry-run: build and print the loads and their balance only.\n"
+          "      --dry-run: build and print the loads and their balance only. Virtual surgery on top of the\n"
+          "      case's own 'surgery:' list (docs/surgery.md): --remove BONE|BUNDLE[:R1,R2..]  --cut\n"
+          "      PX,PY,PZ,NX,NY,NZ  --fuse A,B  --scale TISSUE=F[@BONE|@BUNDLE]  --reattach LOAD=REGION\n"
+          "      --drop-load LOAD (each may repeat).\n"
           "  footfe stance -o DIR [--h H] [--cases DIR] [--threads N] [--quiet]\n"
           "      Run the six stance subphases of seed 001 (cases/<subphase>.yaml) into DIR/<subphase>/ and write\n"
           "      the stance report (stance.csv, stance_report.md, stance_grf.png).\n"
@@ -42,6 +45,10 @@ static void usage(FILE *f) {
           "      Compare two run results (surgery, resolution): stresses per bone, sites that appear, vanish or\n"
           "      move, plantar pressure, bundle forces, ground reaction; difference.vtu over the matched elements;\n"
           "      compare.md with pictures (docs/sites.md).\n"
+          "  footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--quiet]\n"
+          "      Run a case and its variants (e.g. cases/standing.yaml cases/surgery/*.yaml) into DIR/<name>/,\n"
+          "      compare each with the base (DIR/<name>/compare/) and rank them by the largest rise of a bone's\n"
+          "      robust von Mises stress: ranking.md, ranking.csv (docs/surgery.md).\n"
           "  footfe --help | --version\n"
           "\n"
           "exit codes: 0 converged, 1 bad input, 2 did not converge, 3 internal error\n",
@@ -73,6 +80,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "stance")) return ff_cli_stance(argc - 1, argv + 1);
   if (!strcmp(argv[1], "sites")) return ff_cli_sites(argc - 1, argv + 1);
   if (!strcmp(argv[1], "compare")) return ff_cli_compare(argc - 1, argv + 1);
+  if (!strcmp(argv[1], "sweep")) return ff_cli_sweep(argc - 1, argv + 1);
   fprintf(stderr, "footfe: unknown command '%s' (try footfe --help)\n", argv[1]);
   return FF_EXIT_INPUT;
 }

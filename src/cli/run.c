@@ -15,6 +15,7 @@
 #include "cli/run_post.h"
 #include "cli/run_sites.h"
 #include "footfe/io.h"
+#include "footfe/sites.h"
 
 static void line_progress(void *data, const char *line) {
   const int *quiet = data;
@@ -47,10 +48,21 @@ static int tissue_path(const ff_case *c, char *buf, size_t n, ff_ctx *ctx) {
   return FF_OK;
 }
 
-int ff_run_load(const char *path, ff_run_job *job, ff_ctx *ctx) {
+int ff_run_load(const char *path, ff_surgery *extra, ff_run_job *job, ff_ctx *ctx) {
   int err = FF_OK;
   char tpath[4096];
   FF_TRY(ff_case_read(path, &job->c, ctx));
+  if (extra && extra->nop) { /* the command line's operations after the case file's */
+    ff_surgery *s = &job->c.surgery;
+    ff_surgery_op *op = realloc(s->op, ((size_t)s->nop + extra->nop) * sizeof(*op));
+    FF_CHECK(ctx, op != NULL, FF_ERR_MEMORY, "out of memory (surgery)");
+    s->op = op;
+    memcpy(s->op + s->nop, extra->op, (size_t)extra->nop * sizeof(*op));
+    s->nop += extra->nop;
+    free(extra->op);
+    extra->op = NULL;
+    extra->nop = 0;
+  }
   FF_TRY(ff_foot_read(job->c.model, &job->f, ctx));
   FF_TRY(tissue_path(&job->c, tpath, sizeof(tpath), ctx));
   FF_TRY(ff_tissues_read(tpath, &job->t, ctx));
@@ -58,6 +70,7 @@ int ff_run_load(const char *path, ff_run_job *job, ff_ctx *ctx) {
     FF_TRY(ff_tendons_read(job->c.tendons, &job->f, &job->td, ctx));
     job->have_td = 1;
   }
+  FF_TRY(ff_surgery_apply(&job->c.surgery, &job->f, job->have_td ? &job->td : NULL, &job->c, ctx));
   FF_TRY(ff_case_check(&job->c, &job->f, job->have_td ? &job->td : NULL, ctx));
 cleanup:
   return err;
@@ -223,6 +236,21 @@ static int write_summary(const char *path, const ff_run_job *job, const ff_run_p
   cJSON_AddStringToObject(root, "footfe_version", FF_VERSION);
   cJSON_AddStringToObject(root, "case", c->path);
   cJSON_AddStringToObject(root, "name", c->name);
+  if (c->subphase) cJSON_AddStringToObject(root, "subphase", c->subphase);
+  else if (ff_subphase_known(c->name)) cJSON_AddStringToObject(root, "subphase", c->name);
+  else cJSON_AddNullToObject(root, "subphase");
+  cJSON *sg = cJSON_AddArrayToObject(root, "surgery");
+  for (int k = 0; k < c->surgery.nop; k++) {
+    const ff_surgery_op *op = &c->surgery.op[k];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddItemToArray(sg, o);
+    cJSON_AddStringToObject(o, "operation", ff_surgery_kind_name[op->kind]);
+    cJSON_AddStringToObject(o, "origin", op->origin ? op->origin : "");
+    char done[1024];
+    ff_surgery_describe(op, cm->fm.surgery_count ? cm->fm.surgery_count[k] : 0, done, sizeof(done));
+    cJSON_AddStringToObject(o, "done", done);
+    if (op->note) cJSON_AddStringToObject(o, "note", op->note);
+  }
   cJSON_AddNumberToObject(root, "h", cm->fm.hm.h);
   cJSON_AddNumberToObject(root, "body_weight", c->body_weight);
   cJSON_AddBoolToObject(root, "converged", st->converged);
@@ -319,7 +347,16 @@ cleanup:
 }
 
 static void usage_error(void) {
-  fprintf(stderr, "footfe: error: usage: footfe run CASE.yaml -o DIR [--h H] [--threads N] [--quiet] [--dry-run]\n");
+  fprintf(stderr, "footfe: error: usage: footfe run CASE.yaml -o DIR [--h H] [--threads N] [--quiet] [--dry-run]\n"
+                  "       [--remove BONE|BUNDLE[:RODS]] [--cut PX,PY,PZ,NX,NY,NZ] [--fuse A,B] [--scale TISSUE=F[@WHERE]]\n"
+                  "       [--reattach LOAD=REGION] [--drop-load LOAD]   (virtual surgery: docs/surgery.md)\n");
+}
+
+static int is_surgery_option(const char *a) {
+  static const char *const opt[] = {"--remove", "--cut", "--fuse", "--scale", "--reattach", "--drop-load"};
+  for (size_t k = 0; k < sizeof(opt) / sizeof(opt[0]); k++)
+    if (!strcmp(a, opt[k])) return 1;
+  return 0;
 }
 
 int ff_run_option(int argc, char **argv, int *i, ff_cli_common *cc, ff_run_opts *o) {
@@ -335,17 +372,38 @@ int ff_cli_run(int argc, char **argv) {
   const char *casefile = NULL;
   ff_cli_common cc = {0};
   ff_run_opts o = {0};
+  ff_surgery extra;
+  ff_surgery_init(&extra);
   int dry = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     int k = ff_run_option(argc, argv, &i, &cc, &o);
-    if (k < 0) return FF_EXIT_INPUT;
+    if (k < 0) {
+      ff_surgery_free(&extra);
+      return FF_EXIT_INPUT;
+    }
     if (k > 0) continue;
     if (!strcmp(a, "--dry-run")) dry = 1;
-    else if (ff_cli_positional("run", "case file", a, &casefile)) return FF_EXIT_INPUT;
+    else if (is_surgery_option(a)) {
+      const char *v = ff_cli_value(argc, argv, &i);
+      ff_ctx pctx;
+      ff_cli_ctx_init(&pctx, &cc.quiet, 1);
+      if (!v) {
+        ff_surgery_free(&extra);
+        return FF_EXIT_INPUT;
+      }
+      if (ff_surgery_parse_option(&extra, a, v, &pctx)) {
+        ff_surgery_free(&extra);
+        return ff_cli_report(&pctx, pctx.err_code);
+      }
+    } else if (ff_cli_positional("run", "case file", a, &casefile)) {
+      ff_surgery_free(&extra);
+      return FF_EXIT_INPUT;
+    }
   }
   if (!casefile || (!cc.outdir && !dry)) {
     usage_error();
+    ff_surgery_free(&extra);
     return FF_EXIT_INPUT;
   }
   o.quiet = cc.quiet;
@@ -356,7 +414,7 @@ int ff_cli_run(int argc, char **argv) {
   int err = FF_OK, code = FF_EXIT_OK;
   ff_run_job job;
   ff_run_job_init(&job);
-  FF_TRY(ff_run_load(casefile, &job, &ctx));
+  FF_TRY(ff_run_load(casefile, &extra, &job, &ctx));
   if (!o.quiet) printf("case %s (%s): %s\n", job.c.name, casefile, job.c.description ? job.c.description : "");
   FF_TRY(ff_run_build(&job, &o, &ctx));
   FF_TRY(ff_case_check_balance(&job.c, &job.cm, &ctx));
@@ -383,5 +441,6 @@ int ff_cli_run(int argc, char **argv) {
 cleanup:
   if (err) code = ff_cli_report(&ctx, err);
   ff_run_job_free(&job);
+  ff_surgery_free(&extra);
   return code;
 }

@@ -27,8 +27,9 @@ typedef struct ff_run_job {
 
 void ff_run_job_init(ff_run_job *job);
 void ff_run_job_free(ff_run_job *job);
-/* Read the case and the files it names, and check it against them. */
-int ff_run_load(const char *path, ff_run_job *job, ff_ctx *ctx);
+/* Read the case and the files it names, add the operations of extra (may be NULL; they are
+ * moved, extra is left empty) to its surgery, apply it, and check the case against the files. */
+int ff_run_load(const char *path, ff_surgery *extra, ff_run_job *job, ff_ctx *ctx);
 /* Build the model (progress lines and the load table unless quiet). */
 /* The options footfe run and footfe stance share (the common ones and --h): 1 if argv[*i] was
  * one (and its value taken), 0 if not, -1 on a bad value (reported). */

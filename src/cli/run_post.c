@@ -398,6 +398,16 @@ int ff_run_report(const char *path, const ff_run_job *job, const ff_run_post *p,
              "state changes, %.1f s wall time, %.0f MB peak memory.\n\n",
           st->converged ? "Converged" : "Did not converge", st->message, st->nincrements, st->niterations,
           st->nfactorisations, st->naugment, st->contact_changes, t_wall, ff_peak_rss() / 1048576.0);
+  if (c->surgery.nop) {
+    fprintf(f, "## Surgery\n\nApplied to the model before meshing (docs/surgery.md), in this order:\n\n");
+    for (int k = 0; k < c->surgery.nop; k++) {
+      char done[1024];
+      ff_surgery_describe(&c->surgery.op[k], cm->fm.surgery_count ? cm->fm.surgery_count[k] : 0, done, sizeof(done));
+      fprintf(f, "%d. `%s` (%s): %s.%s%s\n", k + 1, ff_surgery_kind_name[c->surgery.op[k].kind], c->surgery.op[k].origin,
+              done, c->surgery.op[k].note ? " " : "", c->surgery.op[k].note ? c->surgery.op[k].note : "");
+    }
+    fprintf(f, "\n");
+  }
   fprintf(f, "## Position\n\nInclination %+.1f deg (Table 1 convention: + heel down) about the %s pivot, toes %s, "
              "shank at %+.2f deg to the foot (+ dorsiflexion; %s). The ground is z = 0 under the lowest skin node; "
              "friction %.2f.\n\n",

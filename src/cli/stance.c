@@ -45,7 +45,7 @@ static int run_phase(const char *cases, const char *name, const char *outdir, co
            FF_ERR_INPUT, "the case or output folder's name is too long (%s, %s)", cases, outdir);
   P->name = name;
   if (!o->quiet) printf("\n== %s (%s)\n", name, path);
-  FF_TRY(ff_run_load(path, &job, ctx));
+  FF_TRY(ff_run_load(path, NULL, &job, ctx));
   P->stance_pct = job.c.has_stance_pct ? job.c.stance_pct : NAN;
   P->body_weight = job.c.body_weight;
   FF_TRY(ff_run_build(&job, o, ctx));

@@ -140,8 +140,27 @@ static void mirror_blocks(double *K) {
         for (int k = 0; k < 3; k++) K[24 * (3 * a + i) + 3 * b + k] = K[24 * (3 * b + k) + 3 * a + i];
 }
 
+static int hex8_eval(const double X[24], const double u[24], const ff_material *mat, int form, int nlgeom,
+                     int want_K, int want_stress, ff_hex8_out *out);
+
+/* A stiffness scale c multiplies the energy density, so the forces, the tangent, the energy and
+ * the stress, and leaves the strain. */
 int ff_hex8_eval(const double X[24], const double u[24], const ff_material *mat, int form, int nlgeom,
                  int want_K, int want_stress, ff_hex8_out *out) {
+  int rc = hex8_eval(X, u, mat, form, nlgeom, want_K, want_stress, out);
+  const double c = mat->solid_scale;
+  if (rc != FF_OK || c == 0.0 || c == 1.0) return rc;
+  for (int k = 0; k < 24; k++) out->f[k] *= c;
+  if (want_K)
+    for (int k = 0; k < 576; k++) out->K[k] *= c;
+  out->energy *= c;
+  if (want_stress)
+    for (int k = 0; k < 6; k++) out->stress[k] *= c;
+  return rc;
+}
+
+static int hex8_eval(const double X[24], const double u[24], const ff_material *mat, int form, int nlgeom,
+                     int want_K, int want_stress, ff_hex8_out *out) {
   const ff_solid_ops *ops = mat->solid;
   double G[8][24], w[8];
   double F[72], P[72], A[648], Wd[8];

@@ -3,6 +3,7 @@
  * materials from the tissue set, ligament bundles as T3D2 rods between surface nodes of their
  * regions, and the node / element sets every later stage refers to by name. */
 #include "footfe/foot.h"
+#include "footfe/surgery.h"
 
 #include <float.h>
 #include <stdarg.h>
@@ -35,6 +36,7 @@ void ff_foot_mesh_free(ff_foot_mesh *fm) {
   free(fm->node_label);
   free(fm->node_aspect);
   free(fm->bone_xform);
+  free(fm->surgery_count);
   memset(fm, 0, sizeof(*fm));
 }
 
@@ -135,6 +137,20 @@ int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surfac
     const ff_foot_bone *B = &f->bone[b];
     FF_TRY(ff_surface_import(B->file, B->scale, B->has_transform ? B->transform : NULL, &surf[b], ctx));
     xf_identity(xf + 12 * b);
+    /* a surgery's cuts, in the model file's frame: what lies beyond goes, the section is capped */
+    for (int q = 0; o->surgery && q < o->surgery->ncut; q++) {
+      const double *c = o->surgery->cut + 4 * q;
+      ff_surface cut;
+      int state;
+      FF_TRY(ff_surface_clip(&surf[b], c, c[3], &cut, &state, ctx));
+      if (state < 0) {
+        ff_surface_free(&cut);
+        FF_RAISE(ctx, FF_ERR_INPUT, "%s: bone '%s' lies wholly beyond a cut plane (the surgery should have removed it)",
+                 f->path, B->name);
+      }
+      ff_surface_free(&surf[b]);
+      surf[b] = cut;
+    }
   }
   /* Toes first, about their own MTP axes in the unmoved foot: by toe_turn_deg, and with
    * toes_flat by the opposite of the inclination, which the whole-foot turn then undoes so that
@@ -643,12 +659,40 @@ cleanup:
   return err;
 }
 
+/* Arthrodesis: the cartilage of each fused articulation becomes bone of its first bone (its
+ * elements join that bone's set and take the bone material; the joint's nodes stay). */
+static int fuse_joints(build *B) {
+  int err = FF_OK;
+  const ff_surgery *sg = B->o->surgery;
+  ff_foot_mesh *fm = B->fm;
+  ff_hexmesh *hm = &fm->hm;
+  for (int k = 0; k < sg->nop; k++) {
+    const ff_surgery_op *op = &sg->op[k];
+    if (op->kind != FF_SURGERY_FUSE) continue;
+    int n = 0;
+    for (int e = 0; e < hm->nhex; e++)
+      if (hm->tissue[e] == FF_TISSUE_CARTILAGE && hm->owner[e] == op->art) {
+        hm->tissue[e] = FF_TISSUE_BONE, hm->owner[e] = op->bone;
+        n++;
+      }
+    FF_CHECK(B->ctx, n > 0, FF_ERR_INPUT, "%s: fuse: the joint %s - %s has no cartilage element at h = %g mm to fuse",
+             op->origin, op->name, op->name2, hm->h);
+    hm->stats.nhex_tissue[FF_TISSUE_CARTILAGE] -= n;
+    hm->stats.nhex_tissue[FF_TISSUE_BONE] += n;
+    fm->surgery_count[k] = n;
+    say(B->o, "surgery: joint %s - %s fused: %d cartilage hex8 meshed as bone of %s", op->name, op->name2, n, op->name);
+  }
+cleanup:
+  return err;
+}
+
 /* Mesh: the bones voxelised with their cartilage and fat pad, and smoothed (ff_hexmesh_build). */
 static int stage_mesh(build *B) {
   int err = FF_OK;
   const ff_foot *f = B->f;
   ff_foot_mesh *fm = B->fm;
   ff_fatpad_part *fat = NULL;
+  double *cut = NULL;
   const char **names = NULL;
   FF_CALLOC(B->ctx, names, f->nbone);
   for (int b = 0; b < f->nbone; b++) names[b] = f->bone[b].name;
@@ -668,8 +712,31 @@ static int stage_mesh(build *B) {
   if (f->fat.has_x_range) mo.fatpad_xrange[0] = f->fat.x_range[0], mo.fatpad_xrange[1] = f->fat.x_range[1];
   ff_mesh_input in = {.nbone = f->nbone, .bone = B->surf, .bone_name = names, .nart = f->nart, .art = f->art,
                       .nfat = f->fat.ncover, .fat = fat};
+  const ff_surgery *sg = B->o->surgery;
+  if (sg && sg->ncut) {
+    /* the planes are the model file's: turned with the whole foot, as the bones were (the toes'
+     * own turns do not move them) */
+    FF_CALLOC(B->ctx, cut, 4 * (size_t)sg->ncut);
+    double r[12];
+    const ff_foot_axis *pv = ff_foot_pivot(f, B->o->pivot);
+    if (B->o->incline_deg != 0.0) ff_foot_rotation(pv->point, pv->axis, B->o->incline_deg, r);
+    else xf_identity(r);
+    for (int q = 0; q < sg->ncut; q++) {
+      const double *c = sg->cut + 4 * q;
+      double *n = cut + 4 * q;
+      for (int i = 0; i < 3; i++) n[i] = r[4 * i] * c[0] + r[4 * i + 1] * c[1] + r[4 * i + 2] * c[2];
+      n[3] = c[3] + n[0] * r[3] + n[1] * r[7] + n[2] * r[11];
+    }
+    mo.ncut = sg->ncut;
+    mo.cut = cut;
+  }
   FF_TRY(ff_hexmesh_build(&in, &mo, &fm->hm, B->ctx));
   fm->nbone = f->nbone;
+  if (sg) {
+    fm->nsurgery = sg->nop;
+    FF_CALLOC(B->ctx, fm->surgery_count, sg->nop + 1);
+    FF_TRY(fuse_joints(B));
+  }
   const ff_hexmesh_stats *q = &fm->hm.stats;
   fm->time_mesh = ff_wtime() - B->t1;
   say(B->o, "voxelised: h = %g mm, %d bone hex8 (%.2f s)", fm->hm.h, q->nhex_tissue[FF_TISSUE_BONE], q->time_voxelise);
@@ -682,6 +749,7 @@ static int stage_mesh(build *B) {
 cleanup:
   free(names);
   free(fat);
+  free(cut);
   return err;
 }
 
@@ -788,6 +856,12 @@ static int bundle_rods(build *B, int i, int *ends, int *used) {
   for (int k = 0; k < n; k++)
     for (int j = 0; j < 3; j++) co[j] += m->x[3 * o_end[k] + j] / n, ci[j] += m->x[3 * i_end[k] + j] / n;
   for (int k = 0; k < n; k++) used[k] = 0;
+  /* a partial release: the rods the surgery lists (1-based, in origin order) are not made */
+  const ff_surgery_op *cut_rods = NULL;
+  for (int q = 0; B->o->surgery && q < B->o->surgery->nop; q++) {
+    const ff_surgery_op *op = &B->o->surgery->op[q];
+    if (op->kind == FF_SURGERY_REMOVE_LIGAMENT && op->nrods > 0 && op->bundle == i) cut_rods = op;
+  }
   int first = m->nrod;
   for (int k = 0; k < n; k++) {
     int best = -1;
@@ -802,6 +876,12 @@ static int bundle_rods(build *B, int i, int *ends, int *used) {
       if (d < bd) bd = d, best = j;
     }
     used[best] = 1;
+    int released = 0;
+    for (int j = 0; cut_rods && j < cut_rods->nrods; j++) released |= cut_rods->rods[j] == k + 1;
+    if (released) {
+      fm->surgery_count[cut_rods - B->o->surgery->op]++;
+      continue;
+    }
     int r = m->nrod++;
     m->rod[2 * r] = o_end[k];
     m->rod[2 * r + 1] = i_end[best];
@@ -851,6 +931,78 @@ static int stage_rods(build *B) {
 cleanup:
   free(ends);
   free(used);
+  return err;
+}
+
+/* Whether element e (a hex, reference centroid c) or rod is selected by the scale op. */
+static int scale_selects(const build *B, const ff_surgery_op *op, int e, const double *c) {
+  const ff_hexmesh *hm = &B->fm->hm;
+  switch (op->where) {
+    case FF_WHERE_ALL: return 1;
+    case FF_WHERE_BONE:
+      if (hm->tissue[e] == FF_TISSUE_BONE) return hm->owner[e] == op->bone;
+      return B->f->art[2 * hm->owner[e]] == op->bone || B->f->art[2 * hm->owner[e] + 1] == op->bone; /* cartilage */
+    case FF_WHERE_BOX:
+      for (int d = 0; d < 3; d++)
+        if (c[d] < op->box[d] || c[d] > op->box[3 + d]) return 0;
+      return 1;
+    case FF_WHERE_BALL: {
+      double r2 = 0;
+      for (int d = 0; d < 3; d++) r2 += (c[d] - op->at[d]) * (c[d] - op->at[d]);
+      return r2 <= op->radius * op->radius;
+    }
+    case FF_WHERE_BUNDLE: return 0; /* rods only */
+  }
+  return 0;
+}
+
+/* Stiffness scales: each a copy of its tissue's material, times the factor (solids: the energy;
+ * rods: the force), on the elements or rods it selects, which also form SCALED_<k>. The
+ * regions are in the model file's frame, the mesh's before any inclination. */
+static int stage_scale(build *B) {
+  int err = FF_OK;
+  const ff_surgery *sg = B->o->surgery;
+  ff_foot_mesh *fm = B->fm;
+  ff_model *m = &fm->model;
+  if (!sg) return FF_OK;
+  for (int k = 0; k < sg->nop; k++) {
+    const ff_surgery_op *op = &sg->op[k];
+    if (op->kind != FF_SURGERY_SCALE) continue;
+    const int t = op->tissue, rod = t >= FF_FOOT_MAT_LIGAMENT, old = B->mat_of[t];
+    FF_CHECK(B->ctx, old >= 0, FF_ERR_INPUT, "%s: scale: the model has no %s", op->origin, ff_foot_material_key[t]);
+    ff_material *mat = realloc(m->mat, ((size_t)m->nmat + 1) * sizeof(*mat));
+    FF_CHECK(B->ctx, mat != NULL, FF_ERR_MEMORY, "out of memory (surgery)");
+    m->mat = mat;
+    mat = &m->mat[m->nmat];
+    memset(mat, 0, sizeof(*mat));
+    FF_TRY(ff_tissue_material(&B->t->item[B->entry[t]], mat, B->ctx));
+    m->nmat++;
+    char name[256];
+    snprintf(name, sizeof(name), "%s_x%g_%d", B->t->item[B->entry[t]].name, op->factor, k + 1);
+    FF_TRY(ff_strdup(name, &mat->name, B->ctx));
+    if (rod) mat->rod_scale *= op->factor;
+    else mat->solid_scale = op->factor;
+    int n = 0;
+    if (rod) {
+      for (int r = 0; r < m->nrod; r++)
+        if (m->rod_mat[r] == old && (op->where == FF_WHERE_ALL || fm->rod_bundle[r] == op->bundle))
+          m->rod_mat[r] = m->nmat - 1, B->buf[n++] = m->nhex + r;
+    } else {
+      for (int e = 0; e < m->nhex; e++) {
+        if (m->hex_mat[e] != old || (int)fm->hm.tissue[e] != t) continue;
+        double c[3] = {0, 0, 0};
+        for (int a = 0; a < 8; a++)
+          for (int d = 0; d < 3; d++) c[d] += m->x[3 * m->hex[8 * e + a] + d] / 8;
+        if (scale_selects(B, op, e, c)) m->hex_mat[e] = m->nmat - 1, B->buf[n++] = e;
+      }
+    }
+    FF_CHECK(B->ctx, n > 0, FF_ERR_INPUT, "%s: scale: the region selects no %s element (h = %g mm)", op->origin,
+             ff_foot_material_key[t], fm->hm.h);
+    FF_TRY(add_set(&m->elset, &m->nelset, n, B->buf, B->ctx, "SCALED_%d_%s", k + 1, ff_foot_material_key[t]));
+    fm->surgery_count[k] = n;
+    say(B->o, "surgery: %s stiffness x %g on %d %s", ff_foot_material_key[t], op->factor, n, rod ? "rods" : "hex8");
+  }
+cleanup:
   return err;
 }
 
@@ -989,6 +1141,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
   FF_TRY(stage_element_sets(&B));
   FF_TRY(stage_surface_nodes(&B));
   FF_TRY(stage_rods(&B));
+  FF_TRY(stage_scale(&B));
   FF_TRY(stage_plantar_skin(&B));
   FF_TRY(stage_load_regions(&B));
   FF_TRY(stage_plantar_regions(&B));

@@ -31,6 +31,8 @@ void ff_case_free(ff_case *c) {
     free(l->source);
   }
   free(c->load);
+  free(c->subphase);
+  ff_surgery_free(&c->surgery);
   memset(c, 0, sizeof(*c));
 }
 
@@ -232,6 +234,112 @@ static int read_load(ff_yaml *y, const yaml_node_t *n, ff_case *c, ff_case_load 
   return FF_OK;
 }
 
+/* One entry of `surgery:` (docs/surgery.md): a map whose kind key names the operation. */
+static int read_surgery_op(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
+  enum { K_REMOVE_BONE, K_REMOVE_LIGAMENT, K_CUT, K_FUSE, K_SCALE, K_REATTACH, K_DROP_LOAD, K_RODS, K_FACTOR, K_BONE,
+         K_BUNDLE, K_BOX, K_BALL, K_REGION, K_NOTE, NK };
+  static const char *const keys[] = {"remove_bone", "remove_ligament", "cut",  "fuse", "scale",  "reattach",
+                                     "drop_load",   "rods",            "factor", "bone", "bundle", "box",
+                                     "ball",        "region",          "note", NULL};
+  /* the keys each kind takes besides its own (and note) */
+  static const unsigned extra[FF_SURGERY_NKIND] = {
+      0, 1u << K_RODS, 0, 0, (1u << K_FACTOR) | (1u << K_BONE) | (1u << K_BUNDLE) | (1u << K_BOX) | (1u << K_BALL),
+      1u << K_REGION, 0};
+  int err = FF_OK, kind = -1;
+  yaml_node_t *v[NK];
+  char origin[4200];
+  FF_TRY(ff_yaml_map(y, n, "a surgery operation", keys, v));
+  for (int k = 0; k < FF_SURGERY_NKIND; k++)
+    if (v[k]) {
+      if (kind >= 0) FF_YAML_FAIL(y, v[k], "one operation per entry: '%s' and '%s' are both here", keys[kind], keys[k]);
+      kind = k;
+    }
+  if (kind < 0)
+    FF_YAML_FAIL(y, n, "a surgery operation needs one of remove_bone, remove_ligament, cut, fuse, scale, reattach, drop_load");
+  for (int k = FF_SURGERY_NKIND; k < K_NOTE; k++)
+    if (v[k] && !(extra[kind] & (1u << k))) FF_YAML_FAIL(y, v[k], "'%s' does not go with %s", keys[k], keys[kind]);
+  ff_surgery_op *op = ff_surgery_add(&c->surgery, (ff_surgery_kind)kind, y->ctx);
+  if (!op) return FF_ERR_MEMORY;
+  snprintf(origin, sizeof(origin), "%s:%d:%d", y->path, (int)n->start_mark.line + 1, (int)n->start_mark.column + 1);
+  FF_TRY(ff_strdup(origin, &op->origin, y->ctx));
+  if (v[K_NOTE]) FF_TRY(copy_string(y, v[K_NOTE], "the note", &op->note));
+  switch ((ff_surgery_kind)kind) {
+    case FF_SURGERY_REMOVE_BONE:
+    case FF_SURGERY_DROP_LOAD: FF_TRY(copy_string(y, v[kind], kind == K_DROP_LOAD ? "the load" : "the bone", &op->name)); break;
+    case FF_SURGERY_REMOVE_LIGAMENT:
+      FF_TRY(copy_string(y, v[kind], "the bundle", &op->name));
+      if (v[K_RODS]) {
+        FF_TRY(ff_yaml_want(y, v[K_RODS], YAML_SEQUENCE_NODE, "'rods' as a list of rod numbers"));
+        int m = ff_yaml_len(v[K_RODS]);
+        if (m == 0) FF_YAML_FAIL(y, v[K_RODS], "'rods' lists no rod (leave it out to remove the whole bundle)");
+        FF_CALLOC(y->ctx, op->rods, m);
+        for (int i = 0; i < m; i++) {
+          FF_TRY(ff_yaml_int(y, ff_yaml_at(y, v[K_RODS], i), "a rod number", 1, &op->rods[i]));
+          op->nrods++;
+        }
+      }
+      break;
+    case FF_SURGERY_CUT: {
+      static const char *const ck[] = {"point", "normal", NULL};
+      yaml_node_t *cv[2];
+      FF_TRY(ff_yaml_map(y, v[K_CUT], "the cut", ck, cv));
+      FF_TRY(ff_yaml_required(y, v[K_CUT], cv[0], "point", "the cut"));
+      FF_TRY(ff_yaml_required(y, v[K_CUT], cv[1], "normal", "the cut"));
+      FF_TRY(ff_yaml_vec(y, cv[0], "the cut's point (mm)", 3, op->point));
+      FF_TRY(ff_yaml_vec(y, cv[1], "the cut's normal (towards the part removed)", 3, op->normal));
+      if (op->normal[0] == 0 && op->normal[1] == 0 && op->normal[2] == 0)
+        FF_YAML_FAIL(y, cv[1], "the cut's normal is zero");
+      break;
+    }
+    case FF_SURGERY_FUSE:
+      FF_TRY(ff_yaml_want(y, v[K_FUSE], YAML_SEQUENCE_NODE, "'fuse' as a list of two bones"));
+      if (ff_yaml_len(v[K_FUSE]) != 2)
+        FF_YAML_FAIL(y, v[K_FUSE], "'fuse' takes two bones, found %d", ff_yaml_len(v[K_FUSE]));
+      FF_TRY(copy_string(y, ff_yaml_at(y, v[K_FUSE], 0), "a bone", &op->name));
+      FF_TRY(copy_string(y, ff_yaml_at(y, v[K_FUSE], 1), "a bone", &op->name2));
+      if (!strcmp(op->name, op->name2)) FF_YAML_FAIL(y, v[K_FUSE], "'fuse' takes two different bones");
+      break;
+    case FF_SURGERY_SCALE: {
+      FF_TRY(copy_string(y, v[K_SCALE], "the tissue", &op->name));
+      FF_TRY(ff_yaml_required(y, n, v[K_FACTOR], "factor", "a scale"));
+      FF_TRY(number_in(y, v[K_FACTOR], "the factor", 0, INFINITY, 1, &op->factor));
+      int nw = !!v[K_BONE] + !!v[K_BUNDLE] + !!v[K_BOX] + !!v[K_BALL];
+      if (nw > 1) FF_YAML_FAIL(y, n, "a scale acts at one of bone, bundle, box or ball (or, with none, everywhere)");
+      if (v[K_BONE]) op->where = FF_WHERE_BONE, err = copy_string(y, v[K_BONE], "the bone", &op->where_name);
+      if (v[K_BUNDLE]) op->where = FF_WHERE_BUNDLE, err = copy_string(y, v[K_BUNDLE], "the bundle", &op->where_name);
+      FF_TRY(err);
+      if (v[K_BOX]) {
+        op->where = FF_WHERE_BOX;
+        FF_TRY(ff_yaml_want(y, v[K_BOX], YAML_SEQUENCE_NODE, "'box' as two corners [[x, y, z], [x, y, z]]"));
+        if (ff_yaml_len(v[K_BOX]) != 2) FF_YAML_FAIL(y, v[K_BOX], "'box' takes two corners, found %d", ff_yaml_len(v[K_BOX]));
+        FF_TRY(ff_yaml_vec(y, ff_yaml_at(y, v[K_BOX], 0), "a corner (mm)", 3, op->box));
+        FF_TRY(ff_yaml_vec(y, ff_yaml_at(y, v[K_BOX], 1), "a corner (mm)", 3, op->box + 3));
+        for (int d = 0; d < 3; d++)
+          if (!(op->box[d] < op->box[3 + d])) FF_YAML_FAIL(y, v[K_BOX], "the box's first corner must be below its second in x, y and z");
+      }
+      if (v[K_BALL]) {
+        static const char *const bk[] = {"at", "radius", NULL};
+        yaml_node_t *bv[2];
+        op->where = FF_WHERE_BALL;
+        FF_TRY(ff_yaml_map(y, v[K_BALL], "the ball", bk, bv));
+        FF_TRY(ff_yaml_required(y, v[K_BALL], bv[0], "at", "the ball"));
+        FF_TRY(ff_yaml_required(y, v[K_BALL], bv[1], "radius", "the ball"));
+        FF_TRY(ff_yaml_vec(y, bv[0], "the ball's centre (mm)", 3, op->at));
+        FF_TRY(number_in(y, bv[1], "the ball's radius (mm)", 0, 1e4, 1, &op->radius));
+      }
+      break;
+    }
+    case FF_SURGERY_REATTACH:
+      FF_TRY(copy_string(y, v[K_REATTACH], "the load", &op->name));
+      FF_TRY(ff_yaml_required(y, n, v[K_REGION], "region", "a reattach"));
+      FF_TRY(copy_string(y, v[K_REGION], "the region", &op->name2));
+      break;
+    case FF_SURGERY_NKIND: break;
+  }
+cleanup:
+  return err;
+}
+
 static int read_file_key(ff_yaml *y, const yaml_node_t *n, const char *what, char **out) {
   const char *s = NULL;
   int err = ff_yaml_string(y, n, what, &s);
@@ -241,11 +349,11 @@ static int read_file_key(ff_yaml *y, const yaml_node_t *n, const char *what, cha
 int ff_case_read(const char *path, ff_case *c, ff_ctx *ctx) {
   int err = FF_OK;
   ff_yaml y;
-  yaml_node_t *root = NULL, *v[16];
+  yaml_node_t *root = NULL, *v[18];
   const char *s = NULL;
   static const char *const keys[] = {"format", "units",  "name",   "description", "model",  "tissues",
                                      "tendons", "mesh",  "body_weight", "timing", "position", "shank",
-                                     "ground",  "ankle", "loads",  "solver",      NULL};
+                                     "ground",  "ankle", "loads",  "solver",      "subphase", "surgery", NULL};
   ff_case_init(c);
   FF_TRY(ff_yaml_open(&y, path, &root, ctx));
   FF_TRY(ff_strdup(path, &c->path, ctx));
@@ -300,6 +408,21 @@ int ff_case_read(const char *path, ff_case *c, ff_ctx *ctx) {
     }
   }
   if (v[15]) FF_TRY(read_solver(&y, v[15], c));
+  if (v[16]) {
+    static const char *const sub[] = {"initial_contact", "heel_strike", "midstance", "forefoot_contact", "push_off",
+                                      "toe_off"};
+    FF_TRY(ff_yaml_string(&y, v[16], "the subphase", &s));
+    int ok = 0;
+    for (int k = 0; k < 6; k++) ok |= !strcmp(s, sub[k]);
+    if (!ok)
+      FF_TRY(ff_yaml_error(&y, v[16], "unknown subphase '%s' (expected initial_contact, heel_strike, midstance, "
+                                      "forefoot_contact, push_off or toe_off)", s));
+    FF_TRY(ff_strdup(s, &c->subphase, ctx));
+  }
+  if (v[17]) {
+    FF_TRY(ff_yaml_want(&y, v[17], YAML_SEQUENCE_NODE, "'surgery' as a list of operations"));
+    for (int i = 0; i < ff_yaml_len(v[17]); i++) FF_TRY(read_surgery_op(&y, ff_yaml_at(&y, v[17], i), c));
+  }
 cleanup:
   ff_yaml_close(&y);
   if (err) ff_case_free(c);

@@ -189,6 +189,9 @@ static int write_material(writer *w, const ff_material *mat) {
   FF_CHECK(w->ctx, !mat->rod || mat->rod->params, FF_ERR_INPUT,
            "ff_inp_write: material '%s': rod law '%s' cannot write its parameters (no params entry)", mat->name,
            mat->rod->name);
+  FF_CHECK(w->ctx, mat->solid_scale == 0.0 || mat->solid_scale == 1.0, FF_ERR_INPUT,
+           "ff_inp_write: material '%s' has a stiffness scale (%g, virtual surgery) that a deck cannot state",
+           mat->name, mat->solid_scale);
   if (mat->solid) FF_TRY(mat->solid->params(mat->solid_params, &sp, w->ctx));
   if (mat->rod) FF_TRY(mat->rod->params(mat->rod_params, &rp, w->ctx));
   fprintf(w->fp, "*MATERIAL, NAME=%s\n", mat->name);

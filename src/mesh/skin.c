@@ -425,6 +425,11 @@ int ffm_skin_build(ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, 
       for (int i = 0; i < g->n[0]; i++) {
         size_t v = ffm_vid(g, i, j, k);
         if (sk->phi[v] < below) sk->phi[v] = below;
+        for (int q = 0; q < o->ncut; q++) { /* a cut plane's own field: the skin closes flat on it */
+          const double *c = o->cut + 4 * q;
+          double beyond = c[0] * centre(g, 0, i) + c[1] * centre(g, 1, j) + c[2] * centre(g, 2, k) - c[3];
+          if (sk->phi[v] < beyond) sk->phi[v] = beyond;
+        }
         if (k >= kground && g->lab[v] == FFM_EMPTY && sk->phi[v] <= 0.0) g->lab[v] = lfat;
       }
   }

@@ -665,6 +665,17 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   for (int b = 0; b < nb; b++) label_box(&g, b, blo[b], bhi[b]);
   for (int a = 0; a < na; a++) FF_TRY(cartilage(&g, in, &o, a, (const int(*)[3])blo, (const int(*)[3])bhi,
                                                 &m.stats.art_gap_vox[a], ctx));
+  /* the cut planes of a virtual surgery: nothing beyond them (the bones' surfaces are cut by the
+   * caller; this takes the cartilage, and any bone cut only here) */
+  for (int q = 0; q < o.ncut; q++) {
+    const double *c = o.cut + 4 * q;
+    for (int k = 0; k < g.n[2]; k++)
+      for (int j = 0; j < g.n[1]; j++)
+        for (int i = 0; i < g.n[0]; i++) {
+          double p[3] = {g.o[0] + (i + 0.5) * g.h, g.o[1] + (j + 0.5) * g.h, g.o[2] + (k + 0.5) * g.h};
+          if (c[0] * p[0] + c[1] * p[1] + c[2] * p[2] > c[3]) g.lab[vid(&g, i, j, k)] = FFM_EMPTY;
+        }
+  }
   m.stats.time_cartilage = ff_wtime() - t;
 
   /* 3. fat pad */

@@ -217,7 +217,21 @@ static int read_summary(const char *path, ff_result_dir *r, ff_ctx *ctx) {
   const cJSON *h = get(root, "h");
   r->h_case = cJSON_IsNumber(h) ? h->valuedouble : 0;
   const cJSON *sg = get(root, "surgery");
-  if (sg && !cJSON_IsNull(sg)) {
+  if (cJSON_IsArray(sg) && cJSON_GetArraySize(sg) > 0) {
+    /* footfe run's list of operations: what each did, joined */
+    size_t len = 1;
+    const cJSON *op;
+    cJSON_ArrayForEach(op, sg) {
+      const cJSON *d = get(op, "done");
+      len += (cJSON_IsString(d) ? strlen(d->valuestring) : 1) + 2;
+    }
+    FF_CALLOC(ctx, r->surgery, len);
+    cJSON_ArrayForEach(op, sg) {
+      const cJSON *d = get(op, "done");
+      if (r->surgery[0]) strcat(r->surgery, "; ");
+      strcat(r->surgery, cJSON_IsString(d) ? d->valuestring : "?");
+    }
+  } else if (sg && !cJSON_IsNull(sg) && !cJSON_IsArray(sg)) {
     r->surgery = cJSON_PrintUnformatted(sg);
     FF_CHECK(ctx, r->surgery != NULL, FF_ERR_MEMORY, "out of memory (summary)");
   }

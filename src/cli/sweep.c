@@ -1,0 +1,295 @@
+/* footfe sweep BASE.yaml VARIANT.yaml... -o DIR: one case and its variants (surgical
+ * alternatives, cases/surgery/), each run as footfe run would into DIR/<name>/, each variant
+ * compared with the base as footfe compare would into DIR/<name>/compare/, and the variants
+ * ranked by how much they raise the stress of the bones: ranking.csv and ranking.md
+ * (docs/surgery.md). A variant that fails is reported and ranked last; the others go on. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "cli/run_job.h"
+#include "footfe/io.h"
+#include "footfe/sites.h"
+
+typedef struct variant {
+  const char *path;
+  char name[256];
+  char dir[4096];
+  int ran, converged;
+  char message[1200];
+  double wall;
+  /* against the base */
+  int compared;
+  double rise_pct;           /* the largest rise of a bone's robust von Mises (%) */
+  char rise_bone[128];
+  double fall_pct;           /* the largest fall (%, negative) */
+  char fall_bone[128];
+  double mean_abs_pct;       /* mean |change| over the bones in both */
+  double peak_pct, area_pct; /* plantar peak pressure and contact area */
+  char bundle[128];          /* the bundle whose force changes most (N) */
+  double bundle_delta;
+  int appear, vanish, move;
+  char surgery[1024];
+} variant;
+
+/* One case run into dir (as footfe run). */
+static int run_one(variant *V, const ff_run_opts *o, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_run_job job;
+  ff_run_job_init(&job);
+  double t0 = ff_wtime();
+  if (!o->quiet) printf("\n== %s\n", V->path);
+  FF_TRY(ff_run_load(V->path, NULL, &job, ctx));
+  snprintf(V->name, sizeof(V->name), "%s", job.c.name);
+  FF_CHECK(ctx, (size_t)snprintf(V->dir + strlen(V->dir), sizeof(V->dir) - strlen(V->dir), "/%s", job.c.name) <
+                    sizeof(V->dir) - strlen(V->dir),
+           FF_ERR_INPUT, "the output folder's name is too long");
+  V->surgery[0] = '\0';
+  for (int k = 0; k < job.c.surgery.nop; k++) {
+    size_t n = strlen(V->surgery);
+    snprintf(V->surgery + n, sizeof(V->surgery) - n, "%s%s %s", k ? "; " : "", ff_surgery_kind_name[job.c.surgery.op[k].kind],
+             job.c.surgery.op[k].name ? job.c.surgery.op[k].name : "");
+  }
+  FF_TRY(ff_run_build(&job, o, ctx));
+  V->ran = 1;
+  FF_TRY(ff_case_check_balance(&job.c, &job.cm, ctx));
+  FF_TRY(ff_run_solve(&job, o, ctx));
+  V->converged = job.st.converged;
+  snprintf(V->message, sizeof(V->message), "%s", job.st.message);
+  FF_TRY(ff_run_write(&job, V->dir, ff_wtime() - t0, NULL, ctx));
+cleanup:
+  V->wall = ff_wtime() - t0;
+  if (err) {
+    snprintf(V->message, sizeof(V->message), "%.*s", (int)sizeof(V->message) - 1, ctx->err_msg);
+    fprintf(stderr, "footfe: %s: %s\n", V->path, ctx->err_msg);
+    ff_error_clear(ctx);
+  }
+  ff_run_job_free(&job);
+  return err == FF_ERR_MEMORY || err == FF_ERR_INTERNAL ? err : FF_OK;
+}
+
+static double pct(double before, double after) { return before > 0 ? 100.0 * (after - before) / before : NAN; }
+
+/* A converged variant against the converged base: the comparison written, the figures kept. */
+static int compare_one(const ff_result_dir *rb, const ff_sites *sb, variant *V, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_result_dir ra;
+  ff_sites sa;
+  ff_compare c;
+  char out[4200];
+  ff_result_dir_init(&ra);
+  ff_sites_init(&sa);
+  ff_compare_init(&c);
+  FF_TRY(ff_result_dir_read(V->dir, &ra, ctx));
+  FF_TRY(ff_sites_compute(&ra, NULL, &sa, ctx));
+  FF_TRY(ff_compare_compute(rb, sb, &ra, &sa, &c, ctx));
+  snprintf(out, sizeof(out), "%s/compare", V->dir);
+  FF_TRY(ff_cli_mkdirs(out, ctx));
+  FF_TRY(ff_compare_write(out, rb, sb, &ra, &sa, &c, ctx));
+  V->rise_pct = -HUGE_VAL, V->fall_pct = HUGE_VAL;
+  double sum = 0;
+  int n = 0;
+  for (int b = 0; b < c.nbone; b++) {
+    const ff_compare_bone *B = &c.bone[b];
+    if (!B->in[0] || !B->in[1]) continue;
+    double p = pct(B->robust[0], B->robust[1]);
+    if (!isfinite(p)) continue;
+    sum += fabs(p), n++;
+    if (p > V->rise_pct) V->rise_pct = p, snprintf(V->rise_bone, sizeof(V->rise_bone), "%s", B->name);
+    if (p < V->fall_pct) V->fall_pct = p, snprintf(V->fall_bone, sizeof(V->fall_bone), "%s", B->name);
+  }
+  V->mean_abs_pct = n ? sum / n : NAN;
+  V->peak_pct = c.has_plantar[0] && c.has_plantar[1] ? pct(c.plantar_peak[0], c.plantar_peak[1]) : NAN;
+  V->area_pct = c.has_plantar[0] && c.has_plantar[1] ? pct(c.contact_area[0], c.contact_area[1]) : NAN;
+  V->bundle_delta = 0;
+  for (int i = 0; i < c.nbundle; i++) {
+    const ff_compare_value *B = &c.bundle[i];
+    if (!B->in[0] || !B->in[1]) continue;
+    double d = B->v[1] - B->v[0];
+    if (fabs(d) > fabs(V->bundle_delta)) V->bundle_delta = d, snprintf(V->bundle, sizeof(V->bundle), "%s", B->name);
+  }
+  for (int i = 0; i < c.nsite; i++) {
+    V->appear += c.site[i].change == FF_SITE_APPEARS;
+    V->vanish += c.site[i].change == FF_SITE_VANISHES;
+    V->move += c.site[i].change == FF_SITE_MOVES;
+  }
+  V->compared = 1;
+cleanup:
+  ff_compare_free(&c);
+  ff_sites_free(&sa);
+  ff_result_dir_free(&ra);
+  return err;
+}
+
+static int rank_cmp(const void *a, const void *b) {
+  const variant *x = *(variant *const *)a, *y = *(variant *const *)b;
+  if (x->compared != y->compared) return x->compared ? -1 : 1;
+  if (!x->compared) return 0;
+  return (x->rise_pct > y->rise_pct) - (x->rise_pct < y->rise_pct);
+}
+
+static int write_ranking(const char *outdir, const variant *base, variant **order, int n, ff_ctx *ctx) {
+  int err = FF_OK;
+  char path[4200];
+  ff_outfile csv = {0}, md = {0};
+  snprintf(path, sizeof(path), "%s/ranking.csv", outdir);
+  FF_TRY(ff_outfile_open(&csv, path, ctx));
+  fprintf(csv.fp, "# footfe sweep: variants of %s ranked by the largest rise of a bone's robust von Mises stress "
+                  "(docs/surgery.md). Units: %%, N, s.\n", base->path);
+  fprintf(csv.fp, "rank,variant,case,converged,largest_rise_pct,rise_bone,largest_fall_pct,fall_bone,mean_abs_change_pct,"
+                  "plantar_peak_change_pct,contact_area_change_pct,bundle_most_changed,bundle_change_n,sites_appear,"
+                  "sites_vanish,sites_move,wall_s,surgery\n");
+  for (int i = 0; i < n; i++) {
+    const variant *V = order[i];
+    fprintf(csv.fp, "%d,", V->compared ? i + 1 : 0);
+    ff_csv_put_text(csv.fp, V->name[0] ? V->name : V->path);
+    fprintf(csv.fp, ",");
+    ff_csv_put_text(csv.fp, V->path);
+    fprintf(csv.fp, ",%d,", V->converged);
+    if (V->compared)
+      fprintf(csv.fp, "%.2f,%s,%.2f,%s,%.2f,%.2f,%.2f,%s,%.1f,%d,%d,%d,", V->rise_pct, V->rise_bone, V->fall_pct,
+              V->fall_bone, V->mean_abs_pct, V->peak_pct, V->area_pct, V->bundle, V->bundle_delta,
+              V->appear, V->vanish, V->move);
+    else fprintf(csv.fp, ",,,,,,,,,,,,");
+    fprintf(csv.fp, "%.1f,", V->wall);
+    ff_csv_put_text(csv.fp, V->surgery);
+    fprintf(csv.fp, "\n");
+  }
+  FF_TRY(ff_outfile_commit(&csv, ctx));
+  snprintf(path, sizeof(path), "%s/ranking.md", outdir);
+  FF_TRY(ff_outfile_open(&md, path, ctx));
+  FILE *f = md.fp;
+  fprintf(f, "# Surgical alternatives ranked\n\nBase case `%s` (%s, %s in %.1f s). Each variant is compared with it "
+             "(its `compare/compare.md`); they are ranked by the **largest rise of a bone's robust peak von Mises "
+             "stress** (the mean over the 3 mm ball at the bone's peak, docs/sites.md): the variant that raises no "
+             "bone's stress much ranks first. Units: %%, N, s.\n\n",
+          base->path, base->name, base->converged ? "converged" : "did not converge", base->wall);
+  fprintf(f, "| rank | variant | largest rise | largest fall | mean abs. change | plantar peak | contact area | "
+             "bundle most changed | sites +/-/moved | time |\n|---:|---|---|---|---:|---:|---:|---|---|---:|\n");
+  for (int i = 0; i < n; i++) {
+    const variant *V = order[i];
+    if (!V->compared) {
+      fprintf(f, "| - | %s | %s | | | | | | | %.1f s |\n", V->name[0] ? V->name : V->path,
+              V->ran ? (V->converged ? "not compared" : "did not converge") : "failed", V->wall);
+      continue;
+    }
+    fprintf(f, "| %d | %s | %+.1f %% (%s) | %+.1f %% (%s) | %.1f %% | %+.1f %% | %+.1f %% | %s %+.1f N | %d / %d / %d | "
+               "%.1f s |\n",
+            i + 1, V->name, V->rise_pct, V->rise_bone, V->fall_pct, V->fall_bone, V->mean_abs_pct, V->peak_pct,
+            V->area_pct, V->bundle[0] ? V->bundle : "-", V->bundle_delta, V->appear, V->vanish, V->move, V->wall);
+  }
+  fprintf(f, "\n## The variants\n\n");
+  for (int i = 0; i < n; i++) {
+    const variant *V = order[i];
+    fprintf(f, "- **%s** (`%s`): %s%s%s\n", V->name[0] ? V->name : V->path, V->path, V->surgery[0] ? V->surgery : "no surgery",
+            V->converged ? "" : "; ", V->converged ? "" : V->message);
+  }
+  FF_TRY(ff_outfile_commit(&md, ctx));
+cleanup:
+  ff_outfile_abort(&csv);
+  ff_outfile_abort(&md);
+  return err;
+}
+
+static void usage_error(void) {
+  fprintf(stderr, "footfe: error: usage: footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--quiet]\n");
+}
+
+int ff_cli_sweep(int argc, char **argv) {
+  ff_cli_common cc = {0};
+  ff_run_opts o = {0};
+  int n = 0, err = FF_OK, code = FF_EXIT_OK;
+  variant *V = calloc((size_t)argc, sizeof(*V));
+  variant **order = calloc((size_t)argc, sizeof(*order));
+  ff_result_dir rb;
+  ff_sites sb;
+  ff_result_dir_init(&rb);
+  ff_sites_init(&sb);
+  if (!V || !order) {
+    fprintf(stderr, "footfe: error: out of memory\n");
+    free(V);
+    free(order);
+    return FF_EXIT_INPUT;
+  }
+  for (int i = 1; i < argc; i++) {
+    int k = ff_run_option(argc, argv, &i, &cc, &o);
+    if (k < 0) {
+      code = FF_EXIT_INPUT;
+      goto done;
+    }
+    if (k > 0) continue;
+    if (argv[i][0] == '-') {
+      fprintf(stderr, "footfe: error: sweep: unknown option '%s'\n", argv[i]);
+      usage_error();
+      code = FF_EXIT_INPUT;
+      goto done;
+    }
+    V[n++].path = argv[i];
+  }
+  if (n < 2 || !cc.outdir) {
+    usage_error();
+    code = FF_EXIT_INPUT;
+    goto done;
+  }
+  o.quiet = cc.quiet;
+  o.nthreads = cc.nthreads;
+  ff_ctx ctx;
+  ff_cli_ctx_init(&ctx, &o.quiet, o.nthreads);
+  /* every case read and checked first: a typo in the last one should not cost the others' runs */
+  for (int i = 0; i < n; i++) {
+    ff_run_job job;
+    ff_run_job_init(&job);
+    err = ff_run_load(V[i].path, NULL, &job, &ctx);
+    ff_run_job_free(&job);
+    FF_TRY(err);
+  }
+  FF_TRY(ff_cli_mkdirs(cc.outdir, &ctx));
+  for (int i = 0; i < n; i++) {
+    snprintf(V[i].dir, sizeof(V[i].dir), "%s", cc.outdir);
+    FF_TRY(run_one(&V[i], &o, &ctx));
+  }
+  if (V[0].converged) {
+    FF_TRY(ff_result_dir_read(V[0].dir, &rb, &ctx));
+    FF_TRY(ff_sites_compute(&rb, NULL, &sb, &ctx));
+    for (int i = 1; i < n; i++)
+      if (V[i].converged) {
+        err = compare_one(&rb, &sb, &V[i], &ctx);
+        if (err == FF_ERR_MEMORY || err == FF_ERR_INTERNAL) goto cleanup;
+        if (err) {
+          snprintf(V[i].message, sizeof(V[i].message), "%.*s", (int)sizeof(V[i].message) - 1, ctx.err_msg);
+          fprintf(stderr, "footfe: comparing %s: %s\n", V[i].path, ctx.err_msg);
+          ff_error_clear(&ctx);
+          err = FF_OK;
+        }
+      }
+  }
+  for (int i = 1; i < n; i++) order[i - 1] = &V[i];
+  qsort(order, (size_t)n - 1, sizeof(*order), rank_cmp);
+  FF_TRY(write_ranking(cc.outdir, &V[0], order, n - 1, &ctx));
+  if (!o.quiet) {
+    printf("\nranking (largest rise of a bone's robust von Mises against %s):\n", V[0].name);
+    for (int i = 0; i < n - 1; i++) {
+      const variant *W = order[i];
+      if (W->compared)
+        printf("  %d. %-32s %+7.1f %% (%s)  %.1f s\n", i + 1, W->name, W->rise_pct, W->rise_bone, W->wall);
+      else printf("  -. %-32s %s  %.1f s\n", W->name[0] ? W->name : W->path, W->ran ? "did not converge" : "failed", W->wall);
+    }
+    printf("in %s/ranking.md\n", cc.outdir);
+  }
+  if (!V[0].converged) {
+    fprintf(stderr, "footfe: the base case %s did not converge: nothing to compare with\n", V[0].path);
+    code = FF_EXIT_NOT_CONVERGED;
+  }
+  for (int i = 1; i < n; i++)
+    if (!V[i].converged) code = FF_EXIT_NOT_CONVERGED;
+cleanup:
+  if (err) code = ff_cli_report(&ctx, err);
+done:
+  ff_sites_free(&sb);
+  ff_result_dir_free(&rb);
+  free(V);
+  free(order);
+  return code;
+}

@@ -1,0 +1,12 @@
+# expect: 12:5: remove_bone: bone 'toe_2' is removed already
+format: footfe-case-1
+name: t
+model: ../../../meshes/foot.yaml
+position: {inclination_deg: 0}
+ground: {friction: 0.6}
+loads:
+  - {load: AJL, force: 600, region: AJL, direction: [0, 0, -1], split: area}
+  - {load: FHL, force: 100, region: FHL, direction: [-1, 0, 0]}
+surgery:
+  - {remove_bone: toe_2}
+  - {remove_bone: toe_2}

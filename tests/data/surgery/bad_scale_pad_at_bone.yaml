@@ -1,0 +1,11 @@
+# expect: the fat pad is one body under all its bones
+format: footfe-case-1
+name: t
+model: ../../../meshes/foot.yaml
+position: {inclination_deg: 0}
+ground: {friction: 0.6}
+loads:
+  - {load: AJL, force: 600, region: AJL, direction: [0, 0, -1], split: area}
+  - {load: FHL, force: 100, region: FHL, direction: [-1, 0, 0]}
+surgery:
+  - {scale: fat_pad, factor: 2, bone: calcaneus}
