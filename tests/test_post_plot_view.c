@@ -149,7 +149,29 @@ static void box(const char *dir) {
   free(rgb);
 }
 
+/* The diverging map: blue at 0, the neutral grey at 1/2, red at 1, lightness rising to the middle
+ * and falling after it on both arms (no band darker than its neighbours towards the centre). */
+static void diverging(void) {
+  double lo[3], mid[3], hi[3], prev = -1;
+  ff_colormap_diverging(0.0, lo);
+  ff_colormap_diverging(0.5, mid);
+  ff_colormap_diverging(1.0, hi);
+  CHECK(lo[2] > lo[0] + 0.3 && hi[0] > hi[2] + 0.3, "diverging ends: (%.2f %.2f %.2f) should be blue, (%.2f %.2f %.2f) red",
+        lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  CHECK(fabs(mid[0] - mid[1]) < 0.02 && fabs(mid[1] - mid[2]) < 0.02 && mid[0] > 0.8, "diverging middle (%.3f %.3f %.3f) "
+        "should be a light neutral grey", mid[0], mid[1], mid[2]);
+  for (int i = 0; i <= 100; i++) {
+    double c[3];
+    ff_colormap_diverging(i / 100.0, c);
+    double Y = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    if (i > 0 && i <= 50) CHECK(Y >= prev - 1e-9, "diverging: darker towards the middle at t = %.2f", i / 100.0);
+    if (i > 50) CHECK(Y <= prev + 1e-9, "diverging: lighter away from the middle at t = %.2f", i / 100.0);
+    prev = Y;
+  }
+}
+
 int main(void) {
+  diverging();
   char dir[256];
   if (tu_mkdtemp(dir, sizeof(dir), "ff_view")) {
     fprintf(stderr, "test_post_plot_view: no scratch directory\n");

@@ -17,6 +17,9 @@ extern "C" {
  * five anchor colours of matplotlib's viridis, so lightness rises monotonically and evenly.
  * rgb in [0, 1]. reversed != 0 reads the map from yellow (t = 0) to violet (t = 1). */
 void ff_colormap(double t, int reversed, double rgb[3]);
+/* A diverging map for signed values (a difference, zero at t = 1/2): blue (t = 0) through light
+ * grey to red (t = 1), perceptually even (interpolated in CIELAB). */
+void ff_colormap_diverging(double t, double rgb[3]);
 
 /* The i-th colour of an 8-colour qualitative palette safe for colour-blind readers (Okabe & Ito
  * 2008, "Color Universal Design"), ordered for lines on white: blue, vermillion, bluish green,
@@ -140,6 +143,7 @@ typedef struct ff_view_opts {
                               application); 0: they start there. An arrow along the line of
                               sight is a circle with a dot (towards the viewer) or a cross */
   int edges;               /* 1: outline every face (thin dark lines) */
+  int diverging;           /* 1: the diverging colour map (signed values such as a difference) */
 } ff_view_opts;
 
 /* Defaults: medial view, 1000 x 700, data range, no arrows, no edges. */

@@ -163,7 +163,7 @@ static int write_ranking(const char *outdir, const variant *base, variant **orde
   FILE *f = md.fp;
   fprintf(f, "# Surgical alternatives ranked\n\nBase case `%s` (%s, %s in %.1f s). Each variant is compared with it "
              "(its `compare/compare.md`); they are ranked by the **largest rise of a bone's robust peak von Mises "
-             "stress** (the mean over the 3 mm ball at the bone's peak, docs/sites.md): the variant that raises no "
+             "stress** (the robust figure of docs/sites.md: one bad element cannot make it): the variant that raises no "
              "bone's stress much ranks first. Units: %%, N, s.\n\n",
           base->path, base->name, base->converged ? "converged" : "did not converge", base->wall);
   fprintf(f, "| rank | variant | largest rise | largest fall | mean abs. change | plantar peak | contact area | "

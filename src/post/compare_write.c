@@ -236,6 +236,7 @@ static int delta_picture(const char *path, ff_view view, const ff_result_dir *B,
   o.title = title;
   o.value_label = "after - before von Mises (MPa)";
   o.vmin = -a, o.vmax = a;
+  o.diverging = 1; /* grey where nothing changed, blue where the stress fell, red where it rose */
   FF_TRY(ff_view_write_png(path, &s, &o, NULL, ctx));
 cleanup:
   free(quad);

@@ -64,6 +64,22 @@ void ff_colormap(double t, int reversed, double rgb[3]) {
   lab_to_rgb(lab, rgb);
 }
 
+/* Blue through light grey to red (Moreland 2009's cool-warm end and mid colours), interpolated in
+ * CIELAB: for signed differences, zero in the middle. */
+static const unsigned char coolwarm_anchor[3][3] = {{0x3b, 0x4c, 0xc0}, {0xdd, 0xdd, 0xdd}, {0xb4, 0x04, 0x26}};
+
+void ff_colormap_diverging(double t, double rgb[3]) {
+  if (!(t >= 0)) t = 0; /* NaN too */
+  if (t > 1) t = 1;
+  int k = t < 0.5 ? 0 : 1;
+  double w = 2 * t - k, la[3], lb[3], ca[3], cb[3], lab[3];
+  for (int d = 0; d < 3; d++) ca[d] = coolwarm_anchor[k][d] / 255.0, cb[d] = coolwarm_anchor[k + 1][d] / 255.0;
+  rgb_to_lab(ca, la);
+  rgb_to_lab(cb, lb);
+  for (int d = 0; d < 3; d++) lab[d] = (1 - w) * la[d] + w * lb[d];
+  lab_to_rgb(lab, rgb);
+}
+
 void ff_palette(int i, double rgb[3]) {
   static const unsigned char okabe_ito[8][3] = {{0, 114, 178}, {213, 94, 0},  {0, 158, 115},  {204, 121, 167},
                                                 {230, 159, 0}, {86, 180, 233}, {0, 0, 0},      {240, 228, 66}};
@@ -207,7 +223,8 @@ void ff_draw_colorbar(cairo_t *cr, const ff_colorbar *b) {
   double span = b->vmax > b->vmin ? b->vmax - b->vmin : 1.0;
   for (int s = 0; s < nstep; s++) {
     double rgb[3];
-    ff_colormap((s + 0.5) / nstep, b->reversed, rgb);
+    if (b->diverging) ff_colormap_diverging((s + 0.5) / nstep, rgb);
+    else ff_colormap((s + 0.5) / nstep, b->reversed, rgb);
     double y1 = b->y + b->h * (1.0 - (double)(s + 1) / nstep), y0 = b->y + b->h * (1.0 - (double)s / nstep);
     cairo_set_source_rgb(cr, rgb[0], rgb[1], rgb[2]);
     cairo_rectangle(cr, b->x, floor(y1), b->w, ceil(y0) - floor(y1));

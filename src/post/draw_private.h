@@ -48,6 +48,7 @@ typedef struct ff_colorbar {
   double x, y, w, h;
   double vmin, vmax;
   int reversed;           /* passed to ff_colormap */
+  int diverging;          /* 1: ff_colormap_diverging instead (reversed ignored) */
   const char *label;
 } ff_colorbar;
 void ff_draw_colorbar(cairo_t *cr, const ff_colorbar *b);

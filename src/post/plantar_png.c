@@ -251,7 +251,8 @@ int ff_plantar_write_png(const char *path, const ff_plantar_grid *g, const ff_pl
   if (o->sip) draw_sip_areas(cv.cr, g, &f, o->sip);
   draw_cop(cv.cr, g, &f);
   draw_labels(cv.cr, g, &f, &L, o->title, W, H);
-  ff_colorbar bar = {L.bar_x, L.bar_y, 18, L.bar_h, 0.0, pmax_kpa, 1, "pressure (kPa)"};
+  ff_colorbar bar = {.x = L.bar_x, .y = L.bar_y, .w = 18, .h = L.bar_h, .vmin = 0.0, .vmax = pmax_kpa, .reversed = 1,
+                     .label = "pressure (kPa)"};
   ff_draw_colorbar(cv.cr, &bar);
   draw_zero_swatch(cv.cr, L.bar_x, L.bar_y + L.bar_h + 28);
   FF_TRY(ff_canvas_write_png(&cv, path, ctx));

@@ -172,7 +172,11 @@ static void draw_faces(cairo_t *cr, const ff_view_surface *s, const ff_view_opts
     int fc = ord[q].face, n = nvert(s, fc);
     double c[3], nrm[3], rgb[3] = {0.75, 0.75, 0.75};
     face_geometry(s, fc, c, nrm);
-    if (s->value) ff_colormap(vmax > vmin ? (face_value(s, fc) - vmin) / (vmax - vmin) : 0.5, 0, rgb);
+    if (s->value) {
+      double t = vmax > vmin ? (face_value(s, fc) - vmin) / (vmax - vmin) : 0.5;
+      if (o->diverging) ff_colormap_diverging(t, rgb);
+      else ff_colormap(t, 0, rgb);
+    }
     double shade = 0.35 + 0.65 * fabs(dot3(nrm, f->toward));
     for (int k = 0; k < n; k++) {
       double px, py;
@@ -298,8 +302,9 @@ static void draw_decorations(cairo_t *cr, const ff_view_opts *o, const ff_view_f
   vt.rgb[0] = vt.rgb[1] = vt.rgb[2] = 0.35;
   ff_draw_text(cr, 0.5 * W, 38, &vt, buf);
   if (has_value) {
-    ff_colorbar bar = {W - 110, L->t + 40, 18, 0.55 * L->h, vmin, vmax > vmin ? vmax : vmin + 1, 0,
-                       o->value_label ? o->value_label : "value"};
+    ff_colorbar bar = {.x = W - 110, .y = L->t + 40, .w = 18, .h = 0.55 * L->h, .vmin = vmin,
+                       .vmax = vmax > vmin ? vmax : vmin + 1, .diverging = o->diverging,
+                       .label = o->value_label ? o->value_label : "value"};
     ff_draw_colorbar(cr, &bar);
   }
   ff_draw_scalebar(cr, L->l, H - 30, f->scale, ff_nice_length(0.2 * extent));
