@@ -300,6 +300,13 @@ static int resolve(ff_surgery *s, const ff_foot *f, const ff_case *c, plan *P, f
           k--;
           continue;
         }
+        if (b < 0 && op->origin && !strncmp(op->origin, "option", 6)) { /* --remove takes either */
+          char bundles[1600];
+          bone_list(f, NULL, list, sizeof(list));
+          bundle_list(f, bundles, sizeof(bundles));
+          FF_TRY(op_error(op, ctx, "no bone or ligament bundle '%s' in %s (its bones: %s; its bundles: %s)", op->name,
+                          f->path, list, bundles));
+        }
         if (b < 0) {
           bone_list(f, NULL, list, sizeof(list));
           FF_TRY(op_error(op, ctx, "no bone '%s' in %s (its bones: %s)", op->name, f->path, list));
