@@ -22,16 +22,16 @@ typedef struct variant {
   double wall;
   /* against the base */
   int compared;
-  double rise_pct;           /* the largest rise of a bone's robust von Mises (%) */
+  double rise, rise_pct;     /* the largest rise of a bone's robust von Mises (MPa, and % of before) */
   char rise_bone[128];
-  double fall_pct;           /* the largest fall (%, negative) */
+  double fall, fall_pct;     /* the largest fall (MPa, negative) */
   char fall_bone[128];
   double mean_abs_pct;       /* mean |change| over the bones in both */
   double peak_pct, area_pct; /* plantar peak pressure and contact area */
   char bundle[128];          /* the bundle whose force changes most (N) */
   double bundle_delta;
   int appear, vanish, move;
-  char surgery[1024];
+  char surgery[4096];
 } variant;
 
 /* One case run into dir (as footfe run). */
@@ -46,13 +46,14 @@ static int run_one(variant *V, const ff_run_opts *o, ff_ctx *ctx) {
   FF_CHECK(ctx, (size_t)snprintf(V->dir + strlen(V->dir), sizeof(V->dir) - strlen(V->dir), "/%s", job.c.name) <
                     sizeof(V->dir) - strlen(V->dir),
            FF_ERR_INPUT, "the output folder's name is too long");
+  FF_TRY(ff_run_build(&job, o, ctx));
   V->surgery[0] = '\0';
   for (int k = 0; k < job.c.surgery.nop; k++) {
+    char done[1024];
     size_t n = strlen(V->surgery);
-    snprintf(V->surgery + n, sizeof(V->surgery) - n, "%s%s %s", k ? "; " : "", ff_surgery_kind_name[job.c.surgery.op[k].kind],
-             job.c.surgery.op[k].name ? job.c.surgery.op[k].name : "");
+    ff_surgery_describe(&job.c.surgery.op[k], job.cm.fm.surgery_count ? job.cm.fm.surgery_count[k] : 0, done, sizeof(done));
+    snprintf(V->surgery + n, sizeof(V->surgery) - n, "%s%s", k ? "; " : "", done);
   }
-  FF_TRY(ff_run_build(&job, o, ctx));
   V->ran = 1;
   FF_TRY(ff_case_check_balance(&job.c, &job.cm, ctx));
   FF_TRY(ff_run_solve(&job, o, ctx));
@@ -88,17 +89,17 @@ static int compare_one(const ff_result_dir *rb, const ff_sites *sb, variant *V, 
   snprintf(out, sizeof(out), "%s/compare", V->dir);
   FF_TRY(ff_cli_mkdirs(out, ctx));
   FF_TRY(ff_compare_write(out, rb, sb, &ra, &sa, &c, ctx));
-  V->rise_pct = -HUGE_VAL, V->fall_pct = HUGE_VAL;
+  V->rise = -HUGE_VAL, V->fall = HUGE_VAL;
   double sum = 0;
   int n = 0;
   for (int b = 0; b < c.nbone; b++) {
     const ff_compare_bone *B = &c.bone[b];
     if (!B->in[0] || !B->in[1]) continue;
-    double p = pct(B->robust[0], B->robust[1]);
+    double p = pct(B->robust[0], B->robust[1]), d = B->robust[1] - B->robust[0];
     if (!isfinite(p)) continue;
     sum += fabs(p), n++;
-    if (p > V->rise_pct) V->rise_pct = p, snprintf(V->rise_bone, sizeof(V->rise_bone), "%s", B->name);
-    if (p < V->fall_pct) V->fall_pct = p, snprintf(V->fall_bone, sizeof(V->fall_bone), "%s", B->name);
+    if (d > V->rise) V->rise = d, V->rise_pct = p, snprintf(V->rise_bone, sizeof(V->rise_bone), "%s", B->name);
+    if (d < V->fall) V->fall = d, V->fall_pct = p, snprintf(V->fall_bone, sizeof(V->fall_bone), "%s", B->name);
   }
   V->mean_abs_pct = n ? sum / n : NAN;
   V->peak_pct = c.has_plantar[0] && c.has_plantar[1] ? pct(c.plantar_peak[0], c.plantar_peak[1]) : NAN;
@@ -127,7 +128,7 @@ static int rank_cmp(const void *a, const void *b) {
   const variant *x = *(variant *const *)a, *y = *(variant *const *)b;
   if (x->compared != y->compared) return x->compared ? -1 : 1;
   if (!x->compared) return 0;
-  return (x->rise_pct > y->rise_pct) - (x->rise_pct < y->rise_pct);
+  return (x->rise > y->rise) - (x->rise < y->rise);
 }
 
 static int write_ranking(const char *outdir, const variant *base, variant **order, int n, ff_ctx *ctx) {
@@ -138,7 +139,8 @@ static int write_ranking(const char *outdir, const variant *base, variant **orde
   FF_TRY(ff_outfile_open(&csv, path, ctx));
   fprintf(csv.fp, "# footfe sweep: variants of %s ranked by the largest rise of a bone's robust von Mises stress "
                   "(docs/surgery.md). Units: %%, N, s.\n", base->path);
-  fprintf(csv.fp, "rank,variant,case,converged,largest_rise_pct,rise_bone,largest_fall_pct,fall_bone,mean_abs_change_pct,"
+  fprintf(csv.fp, "rank,variant,case,converged,largest_rise_mpa,largest_rise_pct,rise_bone,largest_fall_mpa,largest_fall_pct,"
+                  "fall_bone,mean_abs_change_pct,"
                   "plantar_peak_change_pct,contact_area_change_pct,bundle_most_changed,bundle_change_n,sites_appear,"
                   "sites_vanish,sites_move,wall_s,surgery\n");
   for (int i = 0; i < n; i++) {
@@ -149,10 +151,10 @@ static int write_ranking(const char *outdir, const variant *base, variant **orde
     ff_csv_put_text(csv.fp, V->path);
     fprintf(csv.fp, ",%d,", V->converged);
     if (V->compared)
-      fprintf(csv.fp, "%.2f,%s,%.2f,%s,%.2f,%.2f,%.2f,%s,%.1f,%d,%d,%d,", V->rise_pct, V->rise_bone, V->fall_pct,
-              V->fall_bone, V->mean_abs_pct, V->peak_pct, V->area_pct, V->bundle, V->bundle_delta,
+      fprintf(csv.fp, "%.3f,%.2f,%s,%.3f,%.2f,%s,%.2f,%.2f,%.2f,%s,%.1f,%d,%d,%d,", V->rise, V->rise_pct, V->rise_bone,
+              V->fall, V->fall_pct, V->fall_bone, V->mean_abs_pct, V->peak_pct, V->area_pct, V->bundle, V->bundle_delta,
               V->appear, V->vanish, V->move);
-    else fprintf(csv.fp, ",,,,,,,,,,,,");
+    else fprintf(csv.fp, ",,,,,,,,,,,,,,");
     fprintf(csv.fp, "%.1f,", V->wall);
     ff_csv_put_text(csv.fp, V->surgery);
     fprintf(csv.fp, "\n");
@@ -163,8 +165,8 @@ static int write_ranking(const char *outdir, const variant *base, variant **orde
   FILE *f = md.fp;
   fprintf(f, "# Surgical alternatives ranked\n\nBase case `%s` (%s, %s in %.1f s). Each variant is compared with it "
              "(its `compare/compare.md`); they are ranked by the **largest rise of a bone's robust peak von Mises "
-             "stress** (the robust figure of docs/sites.md: one bad element cannot make it): the variant that raises no "
-             "bone's stress much ranks first. Units: %%, N, s.\n\n",
+             "stress** in MPa (the robust figure of docs/sites.md: one bad element cannot make it; the %% of the bone's "
+             "own figure beside it): the variant that overloads no bone ranks first. Units: MPa, %%, N, s.\n\n",
           base->path, base->name, base->converged ? "converged" : "did not converge", base->wall);
   fprintf(f, "| rank | variant | largest rise | largest fall | mean abs. change | plantar peak | contact area | "
              "bundle most changed | sites +/-/moved | time |\n|---:|---|---|---|---:|---:|---:|---|---|---:|\n");
@@ -175,9 +177,9 @@ static int write_ranking(const char *outdir, const variant *base, variant **orde
               V->ran ? (V->converged ? "not compared" : "did not converge") : "failed", V->wall);
       continue;
     }
-    fprintf(f, "| %d | %s | %+.1f %% (%s) | %+.1f %% (%s) | %.1f %% | %+.1f %% | %+.1f %% | %s %+.1f N | %d / %d / %d | "
-               "%.1f s |\n",
-            i + 1, V->name, V->rise_pct, V->rise_bone, V->fall_pct, V->fall_bone, V->mean_abs_pct, V->peak_pct,
+    fprintf(f, "| %d | %s | %+.2f MPa, %+.0f %% (%s) | %+.2f MPa, %+.0f %% (%s) | %.1f %% | %+.1f %% | %+.1f %% | %s %+.1f N "
+               "| %d / %d / %d | %.1f s |\n",
+            i + 1, V->name, V->rise, V->rise_pct, V->rise_bone, V->fall, V->fall_pct, V->fall_bone, V->mean_abs_pct, V->peak_pct,
             V->area_pct, V->bundle[0] ? V->bundle : "-", V->bundle_delta, V->appear, V->vanish, V->move, V->wall);
   }
   fprintf(f, "\n## The variants\n\n");
@@ -273,7 +275,8 @@ int ff_cli_sweep(int argc, char **argv) {
     for (int i = 0; i < n - 1; i++) {
       const variant *W = order[i];
       if (W->compared)
-        printf("  %d. %-32s %+7.1f %% (%s)  %.1f s\n", i + 1, W->name, W->rise_pct, W->rise_bone, W->wall);
+        printf("  %d. %-30s %+6.2f MPa (%+.0f %%, %s)  %.1f s\n", i + 1, W->name, W->rise, W->rise_pct, W->rise_bone,
+               W->wall);
       else printf("  -. %-32s %s  %.1f s\n", W->name[0] ? W->name : W->path, W->ran ? "did not converge" : "failed", W->wall);
     }
     printf("in %s/ranking.md\n", cc.outdir);
