@@ -257,6 +257,41 @@ static void mesh_level(void) {
   CHECK(es == FF_OK, "scale build: %s", ctx.err_msg);
   int ec = build("--cut", "150,0,0,0.94,-0.34,0", &C, &LC, &ctx);
   CHECK(ec == FF_OK, "cut build: %s", ctx.err_msg);
+  /* a fifth-ray resection: the plane through the fifth metatarsal's neck cuts that ray only */
+  ff_case_model R;
+  loaded LR;
+  int er = build("--cut", "138,-36,20,1,-0.2,0@metatarsal_5,toe_5", &R, &LR, &ctx);
+  CHECK(er == FF_OK, "ray resection build: %s", ctx.err_msg);
+  if (!ei && !er) {
+    const ff_model *a = &I.fm.model, *b = &R.fm.model;
+    static const char *const same[] = {"BONE_metatarsal_4", "BONE_toe_4", "BONE_metatarsal_1", "BONE_calcaneus"};
+    for (int k = 0; k < 4; k++)
+      CHECK(set_size(a, 0, same[k]) == set_size(b, 0, same[k]), "ray resection: %s %d -> %d elements (should not change)",
+            same[k], set_size(a, 0, same[k]), set_size(b, 0, same[k]));
+    CHECK(ff_model_find_elset(b, "BONE_toe_5") < 0, "ray resection: toe_5 should be gone");
+    int m5a = set_size(a, 0, "BONE_metatarsal_5"), m5b = set_size(b, 0, "BONE_metatarsal_5");
+    CHECK(m5b > 0.5 * m5a && m5b < 0.95 * m5a, "ray resection: metatarsal_5 %d -> %d elements (its head goes)", m5a, m5b);
+    int pa = set_size(a, 0, "FAT_PAD"), pb = set_size(b, 0, "FAT_PAD");
+    CHECK(pb < pa && pb > 0.9 * pa, "ray resection: fat pad %d -> %d elements (the fifth ray's soft tissue only)", pa, pb);
+    /* the soft tissue under the fourth metatarsal head stays where it was */
+    int near4a = 0, near4b = 0;
+    const ff_model *mm[2] = {a, b};
+    int *cnt[2] = {&near4a, &near4b};
+    const ff_case_model *cmm[2] = {&I, &R};
+    for (int q = 0; q < 2; q++)
+      for (int e = 0; e < mm[q]->nhex; e++) {
+        if (cmm[q]->fm.hm.tissue[e] != FF_TISSUE_FAT_PAD) continue;
+        double c[3] = {0, 0, 0};
+        for (int j = 0; j < 8; j++)
+          for (int d = 0; d < 3; d++) c[d] += cmm[q]->x_neutral[3 * mm[q]->hex[8 * e + j] + d] / 8;
+        *cnt[q] += hypot(c[0] - 160, c[1] + 20) < 8;
+      }
+    CHECK(near4a > 0 && near4a == near4b, "ray resection: pad elements under the fourth metatarsal head %d -> %d", near4a,
+          near4b);
+    printf("fifth-ray resection at h = 4: metatarsal_5 %d -> %d hex8, fat pad %d -> %d\n", m5a, m5b, pa, pb);
+    ff_case_model_free(&R);
+  }
+  unload(&LR);
   if (!ei && !ef) {
     const ff_model *a = &I.fm.model, *b = &F.fm.model;
     int cart = set_size(a, 0, "CART_metatarsal_1_toe_1"), bone0 = set_size(a, 0, "BONE_metatarsal_1");

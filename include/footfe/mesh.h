@@ -183,6 +183,18 @@ typedef struct ff_mesh_input {
   const ff_fatpad_part *fat;     /* fat-pad parts (nfat = 0: no fat pad) */
 } ff_mesh_input;
 
+/* A plane cutting the body (virtual surgery), in the mesh's frame. Beyond it is n.x > d. With
+ * nremoved = 0 nothing beyond it is meshed and the pad's skin closes flat on it everywhere; else
+ * only what lies beyond it and nearer to one of the removed surfaces (the parts of the bones it
+ * cuts that lie beyond it, as they were before the cut) than to any bone meshed: a ray resection
+ * takes its ray's soft tissue and leaves the neighbours'. The bones themselves are cut by the
+ * caller (ff_surface_clip), so that their nodes are projected onto the cut surface. */
+typedef struct ff_mesh_cut {
+  double plane[4];           /* {n (unit), d} */
+  int nremoved;
+  const ff_surface *removed;
+} ff_mesh_cut;
+
 typedef struct ff_mesh_opts {
   double h;                  /* voxel edge (mm); default FF_MESH_DEFAULT_H */
   double z_ground;           /* ground plane (mm), default 0; a grid plane of voxel faces */
@@ -205,11 +217,8 @@ typedef struct ff_mesh_opts {
                                 surface but flatten more elements towards the guard and, with
                                 straight element faces between surface points, shrink bones) */
   int keep_fragments;        /* 0 (default): drop bone voxels not in the bone's largest component */
-  int ncut;                  /* planes that cut the body (virtual surgery; default 0): no voxel whose */
-  const double *cut;         /* centre lies beyond one (n.x > d) is meshed, and the pad's skin closes
-                                flat on it; 4 numbers {n (unit), d} per plane, in the mesh's frame.
-                                The bones are cut by the caller (ff_surface_clip), so that their
-                                nodes are projected onto the cut surface */
+  int ncut;                  /* planes that cut the body (virtual surgery; default 0, at most 32) */
+  const struct ff_mesh_cut *cut;
   int check_surfaces;        /* 1 (default): check each bone is closed and outward first */
   size_t parallel_min;       /* loops over fewer items (voxels, ...) than this run on one thread:
                                 a small parallel region costs more than it saves on a busy

@@ -23,6 +23,7 @@
 #define FOOTFE_SURGERY_H
 
 #include "footfe/core.h"
+#include "footfe/mesh.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -66,6 +67,11 @@ typedef struct ff_surgery_op {
                           order); 0 = the whole bundle */
   int *rods;
   double point[3], normal[3]; /* cut: removed is what lies where (x - point).normal > 0 */
+  int nbones;          /* cut: the bones it cuts (names; 0 = every bone, and all soft tissue beyond);
+                          with bones, only their parts beyond the plane go, with the soft tissue
+                          nearer to those parts than to any other bone (a ray resection) */
+  char **bones;
+  int *bone_ids;       /* their indices in the model as read (resolved) */
   double factor;       /* scale: > 0 */
   ff_surgery_where where;
   char *where_name;    /* FF_WHERE_BONE / FF_WHERE_BUNDLE */
@@ -81,12 +87,20 @@ typedef struct ff_surgery_op {
   char done[768];      /* what it did, one line (for summary.json and the report) */
 } ff_surgery_op;
 
+/* A cut as ff_foot_build needs it (model frame). */
+typedef struct ff_surgery_cut {
+  double plane[4];           /* {n (unit), d}: beyond is n.x > d */
+  unsigned char *bone;       /* per bone of the edited model: 1 if the plane cuts it; NULL: every bone */
+  int nremoved;              /* with bone: the parts of its bones beyond the plane, as they were */
+  ff_surface *removed;
+} ff_surgery_cut;
+
 typedef struct ff_surgery {
   int nop;
   ff_surgery_op *op;
-  /* Set by ff_surgery_apply for ff_foot_build: the cut planes {n (unit), d} (keep n.x <= d) */
+  /* Set by ff_surgery_apply for ff_foot_build. */
   int ncut;
-  double *cut;
+  ff_surgery_cut *cut;
 } ff_surgery;
 
 void ff_surgery_init(ff_surgery *s);
@@ -96,7 +110,7 @@ void ff_surgery_free(ff_surgery *s);
 ff_surgery_op *ff_surgery_add(ff_surgery *s, ff_surgery_kind kind, ff_ctx *ctx);
 
 /* Parse one command-line operation: --remove NAME[:R1,R2,...] (a bone or a bundle, by name; with
- * rods: those rods of the bundle), --cut PX,PY,PZ,NX,NY,NZ, --fuse A,B, --scale
+ * rods: those rods of the bundle), --cut PX,PY,PZ,NX,NY,NZ[@BONE,BONE...], --fuse A,B, --scale
  * TISSUE=FACTOR[@BONE|@BUNDLE], --reattach LOAD=REGION, --drop-load LOAD. The model decides
  * later whether a --remove names a bone or a bundle (FF_SURGERY_REMOVE_BONE is set and
  * ff_surgery_apply turns it into a bundle removal if no bone has the name). */

@@ -139,10 +139,11 @@ int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surfac
     xf_identity(xf + 12 * b);
     /* a surgery's cuts, in the model file's frame: what lies beyond goes, the section is capped */
     for (int q = 0; o->surgery && q < o->surgery->ncut; q++) {
-      const double *c = o->surgery->cut + 4 * q;
+      const ff_surgery_cut *sc = &o->surgery->cut[q];
+      if (sc->bone && !sc->bone[b]) continue;
       ff_surface cut;
       int state;
-      FF_TRY(ff_surface_clip(&surf[b], c, c[3], &cut, &state, ctx));
+      FF_TRY(ff_surface_clip(&surf[b], sc->plane, sc->plane[3], &cut, &state, ctx));
       if (state < 0) {
         ff_surface_free(&cut);
         FF_RAISE(ctx, FF_ERR_INPUT, "%s: bone '%s' lies wholly beyond a cut plane (the surgery should have removed it)",
@@ -692,7 +693,9 @@ static int stage_mesh(build *B) {
   const ff_foot *f = B->f;
   ff_foot_mesh *fm = B->fm;
   ff_fatpad_part *fat = NULL;
-  double *cut = NULL;
+  ff_mesh_cut *cut = NULL;
+  ff_surface *removed = NULL;
+  int nremoved = 0;
   const char **names = NULL;
   FF_CALLOC(B->ctx, names, f->nbone);
   for (int b = 0; b < f->nbone; b++) names[b] = f->bone[b].name;
@@ -714,18 +717,28 @@ static int stage_mesh(build *B) {
                       .nfat = f->fat.ncover, .fat = fat};
   const ff_surgery *sg = B->o->surgery;
   if (sg && sg->ncut) {
-    /* the planes are the model file's: turned with the whole foot, as the bones were (the toes'
-     * own turns do not move them) */
-    FF_CALLOC(B->ctx, cut, 4 * (size_t)sg->ncut);
+    /* the planes and the parts they take are the model file's: turned with the whole foot, as the
+     * bones were (the toes' own turns do not move them) */
+    int nrem = 0;
+    for (int q = 0; q < sg->ncut; q++) nrem += sg->cut[q].nremoved;
+    FF_CALLOC(B->ctx, cut, sg->ncut);
+    FF_CALLOC(B->ctx, removed, nrem + 1);
     double r[12];
     const ff_foot_axis *pv = ff_foot_pivot(f, B->o->pivot);
     if (B->o->incline_deg != 0.0) ff_foot_rotation(pv->point, pv->axis, B->o->incline_deg, r);
     else xf_identity(r);
     for (int q = 0; q < sg->ncut; q++) {
-      const double *c = sg->cut + 4 * q;
-      double *n = cut + 4 * q;
+      const double *c = sg->cut[q].plane;
+      double *n = cut[q].plane;
       for (int i = 0; i < 3; i++) n[i] = r[4 * i] * c[0] + r[4 * i + 1] * c[1] + r[4 * i + 2] * c[2];
       n[3] = c[3] + n[0] * r[3] + n[1] * r[7] + n[2] * r[11];
+      cut[q].removed = removed + nremoved;
+      cut[q].nremoved = sg->cut[q].nremoved;
+      for (int k = 0; k < sg->cut[q].nremoved; k++) {
+        FF_TRY(ff_surface_copy(&sg->cut[q].removed[k], &removed[nremoved], B->ctx));
+        nremoved++;
+        ff_surface_transform(&removed[nremoved - 1], 1.0, r);
+      }
     }
     mo.ncut = sg->ncut;
     mo.cut = cut;
@@ -750,6 +763,8 @@ cleanup:
   free(names);
   free(fat);
   free(cut);
+  for (int k = 0; k < nremoved; k++) ff_surface_free(&removed[k]);
+  free(removed);
   return err;
 }
 

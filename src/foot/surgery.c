@@ -29,8 +29,17 @@ void ff_surgery_free(ff_surgery *s) {
     free(o->where_name);
     free(o->origin);
     free(o->note);
+    for (int k = 0; k < o->nbones; k++) free(o->bones[k]);
+    free(o->bones);
+    free(o->bone_ids);
   }
   free(s->op);
+  for (int q = 0; q < s->ncut; q++) {
+    ff_surgery_cut *c = &s->cut[q];
+    free(c->bone);
+    for (int r = 0; r < c->nremoved; r++) ff_surface_free(&c->removed[r]);
+    free(c->removed);
+  }
   free(s->cut);
   ff_surgery_init(s);
 }
@@ -113,11 +122,27 @@ int ff_surgery_parse_option(ff_surgery *s, const char *option, const char *value
     }
   } else if (!strcmp(option, "--cut")) {
     double v[6];
-    if (parse_numbers(value, 6, v))
-      FF_TRY(opt_error(option, value, ctx, "PX,PY,PZ,NX,NY,NZ: a point of the plane and its normal towards the part removed (mm)"));
+    char nums[512];
+    const char *at = strchr(value, '@');
+    snprintf(nums, sizeof(nums), "%.*s", at ? (int)(at - value) : (int)strlen(value), value);
+    if (parse_numbers(nums, 6, v) || (at && !at[1]))
+      FF_TRY(opt_error(option, value, ctx, "PX,PY,PZ,NX,NY,NZ[@BONE,BONE...]: a point of the plane and its normal towards "
+                                           "the part removed (mm), and the bones it cuts (default: all)"));
     FF_CHECK(ctx, (op = ff_surgery_add(s, FF_SURGERY_CUT, ctx)) != NULL, FF_ERR_MEMORY, "out of memory");
     memcpy(op->point, v, sizeof(op->point));
     memcpy(op->normal, v + 3, sizeof(op->normal));
+    for (const char *p = at ? at + 1 : NULL; p && *p;) {
+      const char *e = strchr(p, ',');
+      size_t n = e ? (size_t)(e - p) : strlen(p);
+      if (n == 0) FF_TRY(opt_error(option, value, ctx, "bone names separated by single commas after '@'"));
+      char **nb = realloc(op->bones, ((size_t)op->nbones + 1) * sizeof(char *));
+      FF_CHECK(ctx, nb != NULL, FF_ERR_MEMORY, "out of memory");
+      op->bones = nb;
+      op->bones[op->nbones] = strndup(p, n);
+      FF_CHECK(ctx, op->bones[op->nbones] != NULL, FF_ERR_MEMORY, "out of memory");
+      op->nbones++;
+      p = e ? e + 1 : p + n;
+    }
   } else if (!strcmp(option, "--fuse")) {
     FF_CHECK(ctx, (op = ff_surgery_add(s, FF_SURGERY_FUSE, ctx)) != NULL, FF_ERR_MEMORY, "out of memory");
     int e = split2(value, ',', &op->name, &op->name2, ctx);
@@ -207,6 +232,22 @@ static double beyond(const ff_surgery_op *op, const double *x) {
          (x[2] - op->point[2]) * op->normal[2];
 }
 
+static double ffdot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+/* Whether cut op takes bone b (original index): every bone, or the bones it lists. */
+static int cut_takes(const ff_surgery_op *op, int b) {
+  if (!op->nbones) return 1;
+  for (int j = 0; j < op->nbones; j++)
+    if (op->bone_ids && op->bone_ids[j] == b) return 1;
+  return 0;
+}
+
+/* The parts a bone-restricted cut takes off its bones (surfaces as they were). */
+typedef struct {
+  int n;
+  ff_surface *s;
+} removed_parts;
+
 /* What the operations do to the model, decided before anything is rebuilt. */
 typedef struct {
   int *bone_gone;     /* nbone: 0 kept, else 1 + the op that removed it */
@@ -224,7 +265,7 @@ static int remove_bone(const ff_surgery *s, int k, const ff_foot *f, plan *P, in
 }
 
 /* The cut of op k: each remaining bone imported and classified against the plane. */
-static int classify_cut(const ff_surgery *s, int k, const ff_foot *f, plan *P, ff_ctx *ctx) {
+static int classify_cut(const ff_surgery *s, int k, const ff_foot *f, plan *P, removed_parts *rp, ff_ctx *ctx) {
   int err = FF_OK, nbeyond = 0, ncut = 0, nleft = 0, *gone_now = NULL;
   ff_surgery_op *op = &s->op[k];
   ff_surface surf;
@@ -233,8 +274,24 @@ static int classify_cut(const ff_surgery *s, int k, const ff_foot *f, plan *P, f
   if (!(nn > 0) || !isfinite(nn)) FF_TRY(op_error(op, ctx, "the plane's normal is zero"));
   for (int i = 0; i < 3; i++) op->normal[i] /= nn;
   FF_CALLOC(ctx, gone_now, f->nbone);
+  if (op->nbones) {
+    char list[1600];
+    FF_CALLOC(ctx, op->bone_ids, op->nbones);
+    for (int j = 0; j < op->nbones; j++) {
+      int b = ff_foot_find_bone(f, op->bones[j]);
+      if (b < 0) {
+        bone_list(f, NULL, list, sizeof(list));
+        FF_TRY(op_error(op, ctx, "no bone '%s' in %s (its bones: %s)", op->bones[j], f->path, list));
+      }
+      if (P->bone_gone[b])
+        FF_TRY(op_error(op, ctx, "bone '%s' is removed already (by %s)", op->bones[j], s->op[P->bone_gone[b] - 1].origin));
+      for (int q = 0; q < j; q++)
+        if (op->bone_ids[q] == b) FF_TRY(op_error(op, ctx, "bone '%s' is listed twice", op->bones[j]));
+      op->bone_ids[j] = b;
+    }
+  }
   for (int b = 0; b < f->nbone; b++) {
-    if (P->bone_gone[b]) continue;
+    if (P->bone_gone[b] || !cut_takes(op, b)) continue;
     const ff_foot_bone *B = &f->bone[b];
     FF_TRY(ff_surface_import(B->file, B->scale, B->has_transform ? B->transform : NULL, &surf, ctx));
     int nb = 0;
@@ -242,13 +299,22 @@ static int classify_cut(const ff_surgery *s, int k, const ff_foot *f, plan *P, f
     if (nb == surf.nvert) gone_now[b] = 1, nbeyond++;
     else if (nb > 0) P->bone_cut[b] = 1, ncut++, nleft++;
     else nleft++;
+    if (op->nbones && nb > 0) { /* the part it takes, as it was: the soft tissue nearer to it goes too */
+      ff_surface *r = realloc(rp[k].s, ((size_t)rp[k].n + 1) * sizeof(*r));
+      FF_CHECK(ctx, r != NULL, FF_ERR_MEMORY, "out of memory (surgery)");
+      rp[k].s = r;
+      const double rev[3] = {-op->normal[0], -op->normal[1], -op->normal[2]};
+      int state;
+      FF_TRY(ff_surface_clip(&surf, rev, -ffdot(op->normal, op->point), &r[rp[k].n], &state, ctx));
+      rp[k].n++;
+    }
     ff_surface_free(&surf);
   }
   if (nbeyond == 0 && ncut == 0)
     FF_TRY(op_error(op, ctx, "the plane through (%g, %g, %g) with normal (%.3f, %.3f, %.3f) removes nothing: no bone "
                              "lies beyond it (the normal points towards the part removed)",
                     op->point[0], op->point[1], op->point[2], op->normal[0], op->normal[1], op->normal[2]));
-  if (nleft == 0)
+  if (nleft == 0 && !op->nbones)
     FF_TRY(op_error(op, ctx, "the plane through (%g, %g, %g) with normal (%.3f, %.3f, %.3f) removes every bone; the "
                              "normal points towards the part removed",
                     op->point[0], op->point[1], op->point[2], op->normal[0], op->normal[1], op->normal[2]));
@@ -265,7 +331,7 @@ cleanup:
 static int part_survives(const ff_surgery *s, const plan *P, const ff_foot_part *pt) {
   if (P->bone_gone[pt->bone]) return 0;
   for (int k = 0; k < s->nop; k++)
-    if (s->op[k].kind == FF_SURGERY_CUT && beyond(&s->op[k], pt->at) > 0) return 0;
+    if (s->op[k].kind == FF_SURGERY_CUT && cut_takes(&s->op[k], pt->bone) && beyond(&s->op[k], pt->at) > 0) return 0;
   return 1;
 }
 
@@ -282,12 +348,12 @@ static int keep_parts(const ff_surgery *s, const plan *P, ff_foot_region *g) {
 static int part_killer(const ff_surgery *s, const plan *P, const ff_foot_part *pt) {
   if (P->bone_gone[pt->bone]) return P->bone_gone[pt->bone] - 1;
   for (int k = 0; k < s->nop; k++)
-    if (s->op[k].kind == FF_SURGERY_CUT && beyond(&s->op[k], pt->at) > 0) return k;
+    if (s->op[k].kind == FF_SURGERY_CUT && cut_takes(&s->op[k], pt->bone) && beyond(&s->op[k], pt->at) > 0) return k;
   return -1;
 }
 
 /* Resolve each operation against the original model into P (and the ops' indices). */
-static int resolve(ff_surgery *s, const ff_foot *f, const ff_case *c, plan *P, ff_ctx *ctx) {
+static int resolve(ff_surgery *s, const ff_foot *f, const ff_case *c, plan *P, removed_parts *rp, ff_ctx *ctx) {
   int err = FF_OK;
   char list[1600];
   for (int k = 0; k < s->nop; k++) {
@@ -338,7 +404,7 @@ static int resolve(ff_surgery *s, const ff_foot *f, const ff_case *c, plan *P, f
         op->bundle = i;
         break;
       }
-      case FF_SURGERY_CUT: FF_TRY(classify_cut(s, k, f, P, ctx)); break;
+      case FF_SURGERY_CUT: FF_TRY(classify_cut(s, k, f, P, rp, ctx)); break;
       case FF_SURGERY_FUSE: {
         const char *nm[2] = {op->name, op->name2};
         int b[2];
@@ -670,6 +736,7 @@ int ff_surgery_apply(ff_surgery *s, ff_foot *f, ff_tendons *t, ff_case *c, ff_ct
   plan P = {0};
   int *map = NULL, *lig_map = NULL, *gone_by = NULL;
   char **gone_region = NULL;
+  removed_parts *rp = NULL;
   if (s->nop == 0) return FF_OK;
   FF_CHECK(ctx, f->landmarks.talus >= 0 || f->nbone > 0, FF_ERR_INPUT, "surgery on an empty model");
   FF_CALLOC(ctx, P.bone_gone, f->nbone);
@@ -677,7 +744,8 @@ int ff_surgery_apply(ff_surgery *s, ff_foot *f, ff_tendons *t, ff_case *c, ff_ct
   FF_CALLOC(ctx, P.bundle_gone, f->nlig + 1);
   FF_CALLOC(ctx, map, f->nbone);
   FF_CALLOC(ctx, lig_map, f->nlig + 1);
-  FF_TRY(resolve(s, f, c, &P, ctx));
+  FF_CALLOC(ctx, rp, s->nop);
+  FF_TRY(resolve(s, f, c, &P, rp, ctx));
   /* the regions that will be gone, for the loads' messages */
   FF_CALLOC(ctx, gone_region, f->nregion + 1);
   FF_CALLOC(ctx, gone_by, f->nregion + 1);
@@ -717,6 +785,11 @@ int ff_surgery_apply(ff_surgery *s, ff_foot *f, ff_tendons *t, ff_case *c, ff_ct
       case FF_SURGERY_CUT: {
         snprintf(d, nd, "cut by the plane through (%.1f, %.1f, %.1f) mm, normal (%.3f, %.3f, %.3f) towards the part removed",
                  op->point[0], op->point[1], op->point[2], op->normal[0], op->normal[1], op->normal[2]);
+        if (op->nbones) {
+          cat(d, nd, ", of the bones");
+          for (int j = 0; j < op->nbones; j++) cat(d, nd, "%s %s", j ? "," : "", op->bones[j]);
+          cat(d, nd, " only (with the soft tissue nearer to their parts beyond it than to any other bone)");
+        }
         int first = 1;
         for (int b = 0; b < f->nbone; b++)
           if (P.bone_gone[b] == k + 1) cat(d, nd, "%s%s", first ? "; bones removed: " : ", ", f->bone[b].name), first = 0;
@@ -766,23 +839,40 @@ int ff_surgery_apply(ff_surgery *s, ff_foot *f, ff_tendons *t, ff_case *c, ff_ct
   if (t) rebuild_tendons(t, map);
   FF_TRY(rebuild_loads(s, f, c, gone_region, gone_by, ngone, ctx));
   FF_TRY(check_support(f, c->path, ctx));
-  /* the planes for the mesher */
+  /* the cuts for ff_foot_build: planes, the bones they cut (the edited model's), the parts taken */
+  for (int q = 0; q < s->ncut; q++) {
+    free(s->cut[q].bone);
+    for (int r = 0; r < s->cut[q].nremoved; r++) ff_surface_free(&s->cut[q].removed[r]);
+    free(s->cut[q].removed);
+  }
   free(s->cut);
   s->cut = NULL;
   s->ncut = 0;
-  for (int k = 0; k < s->nop; k++) s->ncut += s->op[k].kind == FF_SURGERY_CUT;
-  if (s->ncut) {
-    FF_CALLOC(ctx, s->cut, 4 * (size_t)s->ncut);
-    int q = 0;
+  int ncut = 0;
+  for (int k = 0; k < s->nop; k++) ncut += s->op[k].kind == FF_SURGERY_CUT;
+  if (ncut) {
+    FF_CALLOC(ctx, s->cut, ncut);
     for (int k = 0; k < s->nop; k++) {
       const ff_surgery_op *op = &s->op[k];
       if (op->kind != FF_SURGERY_CUT) continue;
-      double *c4 = s->cut + 4 * q++;
-      memcpy(c4, op->normal, 3 * sizeof(double));
-      c4[3] = op->normal[0] * op->point[0] + op->normal[1] * op->point[1] + op->normal[2] * op->point[2];
+      ff_surgery_cut *c = &s->cut[s->ncut++];
+      memcpy(c->plane, op->normal, 3 * sizeof(double));
+      c->plane[3] = ffdot(op->normal, op->point);
+      if (!op->nbones) continue;
+      FF_CALLOC(ctx, c->bone, f->nbone + 1);
+      for (int j = 0; j < op->nbones; j++)
+        if (map[op->bone_ids[j]] >= 0) c->bone[map[op->bone_ids[j]]] = 1;
+      c->nremoved = rp[k].n, c->removed = rp[k].s;
+      rp[k].n = 0, rp[k].s = NULL;
     }
   }
 cleanup:
+  if (rp)
+    for (int k = 0; k < s->nop; k++) {
+      for (int r = 0; r < rp[k].n; r++) ff_surface_free(&rp[k].s[r]);
+      free(rp[k].s);
+    }
+  free(rp);
   free(P.bone_gone);
   free(P.bone_cut);
   free(P.bundle_gone);

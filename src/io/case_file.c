@@ -280,8 +280,8 @@ static int read_surgery_op(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
       }
       break;
     case FF_SURGERY_CUT: {
-      static const char *const ck[] = {"point", "normal", NULL};
-      yaml_node_t *cv[2];
+      static const char *const ck[] = {"point", "normal", "bones", NULL};
+      yaml_node_t *cv[3];
       FF_TRY(ff_yaml_map(y, v[K_CUT], "the cut", ck, cv));
       FF_TRY(ff_yaml_required(y, v[K_CUT], cv[0], "point", "the cut"));
       FF_TRY(ff_yaml_required(y, v[K_CUT], cv[1], "normal", "the cut"));
@@ -289,6 +289,16 @@ static int read_surgery_op(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
       FF_TRY(ff_yaml_vec(y, cv[1], "the cut's normal (towards the part removed)", 3, op->normal));
       if (op->normal[0] == 0 && op->normal[1] == 0 && op->normal[2] == 0)
         FF_YAML_FAIL(y, cv[1], "the cut's normal is zero");
+      if (cv[2]) {
+        FF_TRY(ff_yaml_want(y, cv[2], YAML_SEQUENCE_NODE, "'bones' as a list of the bones the plane cuts"));
+        int m = ff_yaml_len(cv[2]);
+        if (m == 0) FF_YAML_FAIL(y, cv[2], "'bones' lists no bone (leave it out to cut every bone)");
+        FF_CALLOC(y->ctx, op->bones, m);
+        for (int i = 0; i < m; i++) {
+          FF_TRY(copy_string(y, ff_yaml_at(y, cv[2], i), "a bone", &op->bones[i]));
+          op->nbones++;
+        }
+      }
       break;
     }
     case FF_SURGERY_FUSE:

@@ -3,6 +3,8 @@
 #define FOOTFE_MESH_INTERNAL_H
 
 #include "footfe/mesh.h"
+
+#include <stdint.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -96,8 +98,8 @@ typedef struct ffm_skin {
 } ffm_skin;
 /* Build phi for the fat-pad parts of in and label every empty voxel at or above the ground whose
  * centre lies inside it as fat pad (label nbone + nart). */
-int ffm_skin_build(ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int kground, ffm_skin *sk,
-                   ff_ctx *ctx);
+int ffm_skin_build(ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int kground, const uint32_t *zone,
+                   ffm_skin *sk, ff_ctx *ctx);
 void ffm_skin_free(ffm_skin *sk);
 /* phi at p by trilinear interpolation of the centre values (linear extrapolation beyond the
  * outermost centres, so the flat sole stays exact down to the ground); grad (may be NULL) gets

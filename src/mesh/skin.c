@@ -403,8 +403,8 @@ static int blur(const ffm_grid *g, double *phi, ff_ctx *ctx) {
   return fail ? ff_error(ctx, FF_ERR_MEMORY, __FILE__, __LINE__, "out of memory (skin blur)") : FF_OK;
 }
 
-int ffm_skin_build(ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int kground, ffm_skin *sk,
-                   ff_ctx *ctx) {
+int ffm_skin_build(ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int kground, const uint32_t *zone,
+                   ffm_skin *sk, ff_ctx *ctx) {
   int err = FF_OK;
   memset(sk, 0, sizeof(*sk));
   if (in->nfat == 0) return FF_OK;
@@ -425,8 +425,10 @@ int ffm_skin_build(ffm_grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, 
       for (int i = 0; i < g->n[0]; i++) {
         size_t v = ffm_vid(g, i, j, k);
         if (sk->phi[v] < below) sk->phi[v] = below;
-        for (int q = 0; q < o->ncut; q++) { /* a cut plane's own field: the skin closes flat on it */
-          const double *c = o->cut + 4 * q;
+        for (int q = 0; q < o->ncut; q++) {
+          /* a cut plane's own field: the skin closes flat on it (everywhere, or where it cuts) */
+          const double *c = o->cut[q].plane;
+          if (o->cut[q].nremoved > 0 && !(zone[v] & (1u << q))) continue;
           double beyond = c[0] * centre(g, 0, i) + c[1] * centre(g, 1, j) + c[2] * centre(g, 2, k) - c[3];
           if (sk->phi[v] < beyond) sk->phi[v] = beyond;
         }

@@ -548,6 +548,57 @@ cleanup:
   return err;
 }
 
+/* The voxels each cut takes, as bit q of zone[v] for cut q: every voxel centre beyond a plane
+ * without removed surfaces; beyond a plane with them, the centres within reach of one (the pad's
+ * margin plus two voxels) that are nearer to it than to every bone meshed. */
+static int cut_zones(const grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, uint32_t **zone_out,
+                     ff_ctx *ctx) {
+  int err = FF_OK, ntree = 0;
+  uint32_t *zone = NULL;
+  ffm_tritree *tree = NULL;
+  FF_CHECK(ctx, o->ncut <= 32 && o->cut, FF_ERR_INPUT, "mesher: %d cut planes (at most 32)", o->ncut);
+  int maxrem = 0;
+  for (int q = 0; q < o->ncut; q++) maxrem = o->cut[q].nremoved > maxrem ? o->cut[q].nremoved : maxrem;
+  FF_CALLOC(ctx, zone, g->nvox);
+  FF_CALLOC(ctx, tree, in->nbone + maxrem + 1);
+  for (int b = 0; b < in->nbone; b++, ntree++) FF_TRY(ffm_tritree_build(&tree[b], &in->bone[b], ctx));
+  double reach = o->fatpad_margin + 2.0 * g->h;
+  for (int f = 0; f < in->nfat; f++)
+    if (in->fat[f].kind == FF_FATPAD_LAYER) reach = fmax(reach, in->fat[f].thickness + 2.0 * g->h);
+  for (int q = 0; q < o->ncut; q++) {
+    const ff_mesh_cut *c = &o->cut[q];
+    const uint32_t bit = 1u << q;
+    for (int r = 0; r < c->nremoved; r++, ntree++) FF_TRY(ffm_tritree_build(&tree[in->nbone + r], &c->removed[r], ctx));
+#pragma omp parallel for schedule(dynamic, 4) num_threads(ffm_threads(ctx)) if (g->nvox > g->par_min)
+    for (int k = 0; k < g->n[2]; k++)
+      for (int j = 0; j < g->n[1]; j++)
+        for (int i = 0; i < g->n[0]; i++) {
+          const size_t v = vid(g, i, j, k);
+          double p[3] = {g->o[0] + (i + 0.5) * g->h, g->o[1] + (j + 0.5) * g->h, g->o[2] + (k + 0.5) * g->h}, qp[3];
+          if (c->plane[0] * p[0] + c->plane[1] * p[1] + c->plane[2] * p[2] <= c->plane[3]) continue;
+          if (c->nremoved == 0) {
+            zone[v] |= bit;
+            continue;
+          }
+          double d2 = reach * reach;
+          for (int r = 0; r < c->nremoved; r++) d2 = fmin(d2, ffm_tritree_closest(&tree[in->nbone + r], p, d2, qp));
+          if (!(d2 < reach * reach)) continue;
+          int nearer_kept = 0;
+          for (int b = 0; b < in->nbone && !nearer_kept; b++) nearer_kept = ffm_tritree_closest(&tree[b], p, d2, qp) < d2;
+          if (!nearer_kept) zone[v] |= bit;
+        }
+    for (int r = 0; r < c->nremoved; r++) ffm_tritree_free(&tree[in->nbone + r]);
+    ntree = in->nbone;
+  }
+  *zone_out = zone;
+  zone = NULL;
+cleanup:
+  for (int t = 0; t < ntree && tree; t++) ffm_tritree_free(&tree[t]);
+  free(tree);
+  free(zone);
+  return err;
+}
+
 int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexmesh *out, ff_ctx *ctx) {
   int err = FF_OK;
   double t_start = ff_wtime(), t;
@@ -555,6 +606,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   grid g;
   memset(&g, 0, sizeof(g));
   int *node_of = NULL, (*blo)[3] = NULL, (*bhi)[3] = NULL;
+  uint32_t *zone = NULL;
   ffm_skin sk = {0};
   ff_hexmesh m;
   ff_hexmesh_init(&m);
@@ -665,16 +717,12 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   for (int b = 0; b < nb; b++) label_box(&g, b, blo[b], bhi[b]);
   for (int a = 0; a < na; a++) FF_TRY(cartilage(&g, in, &o, a, (const int(*)[3])blo, (const int(*)[3])bhi,
                                                 &m.stats.art_gap_vox[a], ctx));
-  /* the cut planes of a virtual surgery: nothing beyond them (the bones' surfaces are cut by the
-   * caller; this takes the cartilage, and any bone cut only here) */
-  for (int q = 0; q < o.ncut; q++) {
-    const double *c = o.cut + 4 * q;
-    for (int k = 0; k < g.n[2]; k++)
-      for (int j = 0; j < g.n[1]; j++)
-        for (int i = 0; i < g.n[0]; i++) {
-          double p[3] = {g.o[0] + (i + 0.5) * g.h, g.o[1] + (j + 0.5) * g.h, g.o[2] + (k + 0.5) * g.h};
-          if (c[0] * p[0] + c[1] * p[1] + c[2] * p[2] > c[3]) g.lab[vid(&g, i, j, k)] = FFM_EMPTY;
-        }
+  /* the cut planes of a virtual surgery: what they take (cut_zones), the cartilage now, the pad
+   * by its skin (skin.c), the bones by their cut surfaces (the caller) */
+  if (o.ncut > 0) {
+    FF_TRY(cut_zones(&g, in, &o, &zone, ctx));
+    for (size_t v = 0; v < g.nvox; v++)
+      if (zone[v] && g.lab[v] >= nb) g.lab[v] = FFM_EMPTY;
   }
   m.stats.time_cartilage = ff_wtime() - t;
 
@@ -682,7 +730,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   t = ff_wtime();
   if (in->nfat > 0) {
     int nloose = 0;
-    FF_TRY(ffm_skin_build(&g, in, &o, kground, &sk, ctx));
+    FF_TRY(ffm_skin_build(&g, in, &o, kground, zone, &sk, ctx));
     FF_TRY(drop_loose_pad(&g, nb + na, &nloose, ctx));
     if (nloose) ff_log(ctx, FF_LOG_INFO, "fat pad: %d voxels touching no bone or cartilage dropped", nloose);
   }
@@ -806,6 +854,7 @@ cleanup:
   free(node_of);
   free(blo);
   free(bhi);
+  free(zone);
   return err;
 }
 

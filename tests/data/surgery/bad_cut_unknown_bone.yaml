@@ -1,0 +1,11 @@
+# expect: 11:5: cut: no bone 'metatarsal_6' in
+format: footfe-case-1
+name: t
+model: ../../../meshes/foot.yaml
+position: {inclination_deg: 0}
+ground: {friction: 0.6}
+loads:
+  - {load: AJL, force: 600, region: AJL, direction: [0, 0, -1], split: area}
+  - {load: FHL, force: 100, region: FHL, direction: [-1, 0, 0]}
+surgery:
+  - {cut: {point: [138, -36, 20], normal: [1, -0.2, 0], bones: [metatarsal_5, metatarsal_6]}}
