@@ -70,7 +70,7 @@ typedef struct ff_result_dir {
   char *version;             /* footfe version that wrote it */
   int converged;
   double h_case;             /* the mesh size the run used (mm), 0 if not recorded */
-  char *surgery;             /* summary's "surgery" record as compact JSON, NULL if none */
+  char *surgery;             /* what summary's "surgery" operations did ("done", joined by "; "), NULL if none */
   int has_grf;
   double grf[3];             /* ground reaction (N, result frame) */
   int has_plantar;

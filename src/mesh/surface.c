@@ -785,6 +785,93 @@ cleanup:
   return err;
 }
 
+/* Triangles binned by their (y, z) box on a 2-D grid: the ray of ff_surface_winding runs along x,
+ * so it meets only triangles listed in its point's cell, and a winding number costs the cell's
+ * triangles instead of all of them (the same crossings, so the same number). */
+typedef struct {
+  double lo[2], cell;
+  int n[2];
+  int *start, *list; /* CSR: cell c holds list[start[c] .. start[c+1]) */
+} wind_grid;
+
+static void wind_grid_free(wind_grid *w) {
+  free(w->start);
+  free(w->list);
+  memset(w, 0, sizeof(*w));
+}
+
+static void wind_cells(const wind_grid *w, const ff_surface *s, int t, int c0[2], int c1[2]) {
+  for (int d = 0; d < 2; d++) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int k = 0; k < 3; k++) {
+      double x = s->x[3 * s->tri[3 * t + k] + 1 + d];
+      lo = fmin(lo, x), hi = fmax(hi, x);
+    }
+    c0[d] = (int)floor((lo - w->lo[d]) / w->cell), c1[d] = (int)floor((hi - w->lo[d]) / w->cell);
+    if (c0[d] < 0) c0[d] = 0;
+    if (c1[d] > w->n[d] - 1) c1[d] = w->n[d] - 1;
+  }
+}
+
+static int wind_grid_build(const ff_surface *s, wind_grid *w, ff_ctx *ctx) {
+  int err = FF_OK;
+  memset(w, 0, sizeof(*w));
+  double bb[6];
+  ff_surface_bbox(s, bb);
+  double dy = bb[4] - bb[1], dz = bb[5] - bb[2];
+  /* about one cell per two triangles: a column then holds a few triangles per layer of surface;
+   * at most 4096 cells a side */
+  double ext[2] = {dy + 2e-9 * (1 + fabs(bb[1])), dz + 2e-9 * (1 + fabs(bb[2]))};
+  w->cell = sqrt(fmax(ext[0] * ext[1], 1e-30) / fmax(0.5 * s->ntri, 1.0));
+  w->cell = fmax(w->cell, fmax(ext[0], ext[1]) / 4095.0);
+  if (!(w->cell > 0)) w->cell = 1.0;
+  for (int d = 0; d < 2; d++) {
+    w->lo[d] = bb[1 + d] - 1e-9 * (1 + fabs(bb[1 + d]));
+    w->n[d] = (int)floor(ext[d] / w->cell) + 1;
+  }
+  size_t nc = (size_t)w->n[0] * w->n[1];
+  FF_CALLOC(ctx, w->start, nc + 1);
+  for (int t = 0; t < s->ntri; t++) {
+    int c0[2], c1[2];
+    wind_cells(w, s, t, c0, c1);
+    for (int j = c0[1]; j <= c1[1]; j++)
+      for (int i = c0[0]; i <= c1[0]; i++) w->start[(size_t)j * w->n[0] + i + 1]++;
+  }
+  for (size_t c = 0; c < nc; c++) w->start[c + 1] += w->start[c];
+  FF_CALLOC(ctx, w->list, (size_t)w->start[nc] + 1);
+  {
+    int *fill = NULL;
+    FF_CALLOC(ctx, fill, nc);
+    for (int t = 0; t < s->ntri; t++) {
+      int c0[2], c1[2];
+      wind_cells(w, s, t, c0, c1);
+      for (int j = c0[1]; j <= c1[1]; j++)
+        for (int i = c0[0]; i <= c1[0]; i++) {
+          size_t c = (size_t)j * w->n[0] + i;
+          w->list[w->start[c] + fill[c]++] = t;
+        }
+    }
+    free(fill);
+  }
+cleanup:
+  if (err) wind_grid_free(w);
+  return err;
+}
+
+static int wind_grid_winding(const ff_surface *s, const wind_grid *w, const double p[3]) {
+  int i = (int)floor((p[1] - w->lo[0]) / w->cell), j = (int)floor((p[2] - w->lo[1]) / w->cell);
+  if (i < 0 || j < 0 || i >= w->n[0] || j >= w->n[1]) return 0;
+  size_t c = (size_t)j * w->n[0] + i;
+  int wn = 0;
+  for (int q = w->start[c]; q < w->start[c + 1]; q++) {
+    const int *tr = s->tri + 3 * w->list[q];
+    double xc;
+    int sg = ffm_ray_cross(s->x + 3 * tr[0], s->x + 3 * tr[1], s->x + 3 * tr[2], p[1], p[2], &xc);
+    if (sg && xc > p[0]) wn += sg;
+  }
+  return wn;
+}
+
 int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_report *rep, ff_ctx *ctx) {
   int err = FF_OK;
   trirec *recs = NULL;
@@ -799,11 +886,14 @@ int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_repo
   }
   for (int pass = 0; pass < 2; pass++) {
     const ff_surface *p = pass ? b : a, *q = pass ? a : b;
+    wind_grid wg;
+    FF_TRY(wind_grid_build(q, &wg, ctx));
     for (int v = 0; v < p->nvert; v++) {
       const double *x = p->x + 3 * v;
       if (x[0] < lo[0] || x[1] < lo[1] || x[2] < lo[2] || x[0] > hi[0] || x[1] > hi[1] || x[2] > hi[2]) continue;
-      if (ff_surface_winding(q, x) != 0 && rep->nverts_inside++ == 0) memcpy(rep->vert_at, x, 3 * sizeof(double));
+      if (wind_grid_winding(q, &wg, x) != 0 && rep->nverts_inside++ == 0) memcpy(rep->vert_at, x, 3 * sizeof(double));
     }
+    wind_grid_free(&wg);
   }
   FF_CALLOC(ctx, recs, (size_t)a->ntri + b->ntri);
   int n = 0;
