@@ -40,6 +40,7 @@ typedef struct ff_foot_bone {
   double scale;          /* file units to mm, default 1 */
   int has_transform;
   double transform[12];  /* {A | t} row-major 3x4 as in ff_surface_import */
+  int line;              /* 1-based line of the bone's entry in the yaml, for messages */
 } ff_foot_bone;
 
 typedef enum { FF_LAW_LIGAMENT = 0, FF_LAW_PLANTAR_FASCIA = 1 } ff_foot_law;
@@ -134,6 +135,7 @@ typedef struct ff_foot {
   ff_foot_bone *bone;
   int nart;
   int *art;                  /* 2*nart bone indices */
+  int *art_line;             /* nart: the line of each in the yaml (0 if not from a file) */
   ff_foot_fatpad fat;
   int nlig;
   ff_foot_ligament *lig;
@@ -280,6 +282,40 @@ int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surfac
 /* The whole pipeline: place, mesh, fill fm->model (materials from tissues, sets, rods, step). */
 int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opts *o, ff_foot_mesh *fm,
                   ff_ctx *ctx);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Checking a model before meshing (footfe check)                                             */
+
+typedef struct ff_foot_check_opts {
+  double h;                  /* the mesh size the joint spaces are judged for (mm; default 2) */
+  double max_gap;            /* the widest joint space cartilage may fill (mm; default 8, the mesher's) */
+  double contact_gap;        /* bones closer than this that are not an articulation are reported (mm;
+                                default 2.5: a contact that would get no cartilage) */
+  /* Each problem as one line "file:line: error|warning: ..." (error 1 or 0); the progress line
+   * of a stage that took more than a second. Either may be NULL. */
+  void (*problem)(void *data, int error, const char *line);
+  void (*progress)(void *data, const char *line);
+  void *data;
+} ff_foot_check_opts;
+
+typedef struct ff_foot_check_report {
+  int nerror, nwarning;
+  long ntriangles;           /* read */
+  int nart_checked;          /* articulations whose joint space was measured */
+  double min_gap;            /* the narrowest of those (mm; 0 if none) */
+  int nparts_checked;        /* ligament ends and region parts whose point was checked */
+  double seconds;
+} ff_foot_check_report;
+
+void ff_foot_check_opts_default(ff_foot_check_opts *o);
+/* Every check of the model's files and surfaces, all problems reported (not the first): missing
+ * files; each surface closed, manifold, oriented, not crossing itself, in mm; no bone below the
+ * ground; no two bones overlapping; every articulation's joint space measured (too wide for
+ * cartilage: an error; narrower than h/2: a warning with the h that keeps it); bones close
+ * together that are not an articulation; every ligament end's and region part's point within
+ * its radius of its bone; missing landmarks. Returns FF_OK when it ran (rep says what it found),
+ * an error code only when it could not (memory). */
+int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *o, ff_foot_check_report *rep, ff_ctx *ctx);
 
 #ifdef __cplusplus
 }

@@ -121,6 +121,20 @@ typedef struct ff_overlap_report {
   double crossing_at[3];
 } ff_overlap_report;
 int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_report *rep, ff_ctx *ctx);
+/* The smallest distance between two surfaces if below cap (*dist = cap otherwise), and where
+ * (pa on a, pb on b; may be NULL): every vertex of each against the other's triangles, on a
+ * bounding-box tree. Disjoint closed surfaces only (for overlapping ones it is not the depth). */
+int ff_surface_distance(const ff_surface *a, const ff_surface *b, double cap, double *dist, double pa[3], double pb[3],
+                        ff_ctx *ctx);
+/* Every pair (i < j) of n disjoint-or-not closed surfaces at once, each surface's indexes built
+ * once: out[i*n + j].overlap as ff_surface_overlap gives it and, when they do not overlap,
+ * .dist (and .pa, .pb) as ff_surface_distance with cap[i*n + j] (0 when they overlap). */
+typedef struct ff_pair_report {
+  ff_overlap_report overlap;
+  double dist;
+  double pa[3], pb[3];
+} ff_pair_report;
+int ff_surfaces_pairs(int n, const ff_surface *s, const double *cap, ff_pair_report *out, ff_ctx *ctx);
 /* Validate n surfaces (ff_surface_validate each) and check every pair for overlap; the first
  * problem is FF_ERR_INPUT naming both surfaces. */
 int ff_surfaces_validate(int n, ff_surface *s, ff_ctx *ctx);

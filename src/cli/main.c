@@ -45,6 +45,10 @@ static void usage(FILE *f) {
           "      Compare two run results (surgery, resolution): stresses per bone, sites that appear, vanish or\n"
           "      move, plantar pressure, bundle forces, ground reaction; difference.vtu over the matched elements;\n"
           "      compare.md with pictures (docs/sites.md).\n"
+          "  footfe check MODEL.yaml [--h H] [--quiet]\n"
+          "      Check a foot model file and its surfaces before meshing, every problem at its line: files,\n"
+          "      closed and oriented surfaces, units, the ground, overlaps, joint spaces against h, contacts\n"
+          "      that are not articulations, attachment points off their bones. Exit 1 on any error.\n"
           "  footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--quiet]\n"
           "      Run a case and its variants (e.g. cases/standing.yaml cases/surgery/*.yaml) into DIR/<name>/,\n"
           "      compare each with the base (DIR/<name>/compare/) and rank them by the largest rise of a bone's\n"
@@ -81,6 +85,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "sites")) return ff_cli_sites(argc - 1, argv + 1);
   if (!strcmp(argv[1], "compare")) return ff_cli_compare(argc - 1, argv + 1);
   if (!strcmp(argv[1], "sweep")) return ff_cli_sweep(argc - 1, argv + 1);
+  if (!strcmp(argv[1], "check")) return ff_cli_check(argc - 1, argv + 1);
   fprintf(stderr, "footfe: unknown command '%s' (try footfe --help)\n", argv[1]);
   return FF_EXIT_INPUT;
 }

@@ -34,6 +34,7 @@ void ff_foot_free(ff_foot *f) {
   }
   free(f->bone);
   free(f->art);
+  free(f->art_line);
   free(f->fat.cover);
   for (int i = 0; i < f->nlig; i++) {
     free(f->lig[i].name);
@@ -91,6 +92,7 @@ static int read_bone(ff_yaml *y, ff_foot *f, const yaml_node_t *e, ff_foot_bone 
   if (ff_foot_find_bone(f, name) >= 0) FF_YAML_FAIL(y, v[0], "duplicate bone name '%s'", name);
   FF_TRY(ff_yaml_string(y, v[1], "the bone's file name", &file));
   f->nbone++; /* counted from here on, so that ff_foot_free releases what follows on an error */
+  b->line = (int)e->start_mark.line + 1;
   FF_TRY(ff_strdup(name, &b->name, y->ctx));
   FF_TRY(ff_yaml_resolve(y, file, &b->file));
   b->scale = 1.0;
@@ -124,6 +126,7 @@ static int read_arts(ff_yaml *y, ff_foot *f, const yaml_node_t *list) {
   FF_TRY(ff_yaml_want(y, list, YAML_SEQUENCE_NODE, "'articulations' as a list of [bone, bone] pairs"));
   int n = ff_yaml_len(list);
   FF_CALLOC(y->ctx, f->art, 2 * (size_t)n + 1);
+  FF_CALLOC(y->ctx, f->art_line, (size_t)n + 1);
   for (int i = 0; i < n; i++) {
     yaml_node_t *e = ff_yaml_at(y, list, i);
     int a, b;
@@ -137,6 +140,7 @@ static int read_arts(ff_yaml *y, ff_foot *f, const yaml_node_t *list) {
         FF_YAML_FAIL(y, e, "duplicate articulation [%s, %s]", f->bone[a].name, f->bone[b].name);
     f->art[2 * i] = a;
     f->art[2 * i + 1] = b;
+    f->art_line[i] = (int)e->start_mark.line + 1;
     f->nart++;
   }
 cleanup:

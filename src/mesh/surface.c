@@ -872,7 +872,9 @@ static int wind_grid_winding(const ff_surface *s, const wind_grid *w, const doub
   return wn;
 }
 
-int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_report *rep, ff_ctx *ctx) {
+/* ff_surface_overlap with the (y, z) grids of a and b given. */
+static int overlap_with(const ff_surface *a, const ff_surface *b, const wind_grid *wa, const wind_grid *wb,
+                        ff_overlap_report *rep, ff_ctx *ctx) {
   int err = FF_OK;
   trirec *recs = NULL;
   memset(rep, 0, sizeof(*rep));
@@ -886,14 +888,12 @@ int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_repo
   }
   for (int pass = 0; pass < 2; pass++) {
     const ff_surface *p = pass ? b : a, *q = pass ? a : b;
-    wind_grid wg;
-    FF_TRY(wind_grid_build(q, &wg, ctx));
+    const wind_grid *wg = pass ? wa : wb;
     for (int v = 0; v < p->nvert; v++) {
       const double *x = p->x + 3 * v;
       if (x[0] < lo[0] || x[1] < lo[1] || x[2] < lo[2] || x[0] > hi[0] || x[1] > hi[1] || x[2] > hi[2]) continue;
-      if (wind_grid_winding(q, &wg, x) != 0 && rep->nverts_inside++ == 0) memcpy(rep->vert_at, x, 3 * sizeof(double));
+      if (wind_grid_winding(q, wg, x) != 0 && rep->nverts_inside++ == 0) memcpy(rep->vert_at, x, 3 * sizeof(double));
     }
-    wind_grid_free(&wg);
   }
   FF_CALLOC(ctx, recs, (size_t)a->ntri + b->ntri);
   int n = 0;
@@ -913,6 +913,24 @@ cleanup:
   return err;
 }
 
+int ff_surface_overlap(const ff_surface *a, const ff_surface *b, ff_overlap_report *rep, ff_ctx *ctx) {
+  int err = FF_OK;
+  wind_grid wa = {0}, wb = {0};
+  memset(rep, 0, sizeof(*rep));
+  double ba[6], bb[6];
+  ff_surface_bbox(a, ba);
+  ff_surface_bbox(b, bb);
+  for (int i = 0; i < 3; i++)
+    if (fmax(ba[i], bb[i]) > fmin(ba[3 + i], bb[3 + i])) return FF_OK; /* disjoint boxes */
+  FF_TRY(wind_grid_build(a, &wa, ctx));
+  FF_TRY(wind_grid_build(b, &wb, ctx));
+  FF_TRY(overlap_with(a, b, &wa, &wb, rep, ctx));
+cleanup:
+  wind_grid_free(&wa);
+  wind_grid_free(&wb);
+  return err;
+}
+
 int ff_surfaces_validate(int n, ff_surface *s, ff_ctx *ctx) {
   int err = FF_OK;
   for (int i = 0; i < n; i++) FF_TRY(ff_surface_validate(&s[i], NULL, ctx));
@@ -928,5 +946,85 @@ int ff_surfaces_validate(int n, ff_surface *s, ff_ctx *ctx) {
                o.crossing_at[1], o.crossing_at[2]);
     }
 cleanup:
+  return err;
+}
+
+/* ff_surface_distance with the trees of a and b given. */
+static void distance_with(const ff_surface *a, const ff_surface *b, const ffm_tritree *ta, const ffm_tritree *tb,
+                          double cap, double *dist, double pa[3], double pb[3]) {
+  *dist = cap;
+  double ba[6], bb[6], gap2 = 0;
+  ff_surface_bbox(a, ba);
+  ff_surface_bbox(b, bb);
+  for (int d = 0; d < 3; d++) {
+    double g = fmax(0.0, fmax(ba[d] - bb[3 + d], bb[d] - ba[3 + d]));
+    gap2 += g * g;
+  }
+  if (gap2 >= cap * cap) return; /* the boxes alone are that far apart */
+  /* The closest pair of points has a vertex at one end, or crosses two edges; the vertices of
+   * each against the other's triangles find the first kind exactly and the second to within the
+   * triangles' size, enough for a joint space. */
+  double best = cap * cap;
+  for (int pass = 0; pass < 2; pass++) {
+    const ff_surface *p = pass ? b : a;
+    const ffm_tritree *t = pass ? ta : tb;
+    const double *ob = pass ? ba : bb; /* the other's box: a vertex farther from it than the best cannot do better */
+    for (int v = 0; v < p->nvert; v++) {
+      const double *x = p->x + 3 * v;
+      double o2 = 0;
+      for (int d = 0; d < 3; d++) {
+        double g = fmax(0.0, fmax(ob[d] - x[d], x[d] - ob[3 + d]));
+        o2 += g * g;
+      }
+      if (o2 >= best) continue;
+      double q[3];
+      double d2 = ffm_tritree_closest(t, x, best, q);
+      if (d2 < best) {
+        best = d2;
+        if (pa && pb) {
+          memcpy(pass ? pb : pa, x, 3 * sizeof(double));
+          memcpy(pass ? pa : pb, q, 3 * sizeof(double));
+        }
+      }
+    }
+  }
+  *dist = sqrt(best);
+}
+
+int ff_surface_distance(const ff_surface *a, const ff_surface *b, double cap, double *dist, double pa[3], double pb[3],
+                        ff_ctx *ctx) {
+  int err = FF_OK;
+  ffm_tritree ta = {0}, tb = {0};
+  FF_TRY(ffm_tritree_build(&ta, a, ctx));
+  FF_TRY(ffm_tritree_build(&tb, b, ctx));
+  distance_with(a, b, &ta, &tb, cap, dist, pa, pb);
+cleanup:
+  ffm_tritree_free(&ta);
+  ffm_tritree_free(&tb);
+  return err;
+}
+
+int ff_surfaces_pairs(int n, const ff_surface *s, const double *cap, ff_pair_report *out, ff_ctx *ctx) {
+  int err = FF_OK;
+  wind_grid *wg = NULL;
+  ffm_tritree *tt = NULL;
+  FF_CALLOC(ctx, wg, n + 1);
+  FF_CALLOC(ctx, tt, n + 1);
+  for (int i = 0; i < n; i++) FF_TRY(wind_grid_build(&s[i], &wg[i], ctx));
+  for (int i = 0; i < n; i++) FF_TRY(ffm_tritree_build(&tt[i], &s[i], ctx));
+  for (int i = 0; i < n; i++)
+    for (int j = i + 1; j < n; j++) {
+      ff_pair_report *r = &out[(size_t)i * n + j];
+      memset(r, 0, sizeof(*r));
+      FF_TRY(overlap_with(&s[i], &s[j], &wg[i], &wg[j], &r->overlap, ctx));
+      r->dist = 0;
+      if (r->overlap.nverts_inside || r->overlap.ncrossing) continue;
+      distance_with(&s[i], &s[j], &tt[i], &tt[j], cap[(size_t)i * n + j], &r->dist, r->pa, r->pb);
+    }
+cleanup:
+  for (int i = 0; wg && i < n; i++) wind_grid_free(&wg[i]);
+  for (int i = 0; tt && i < n; i++) ffm_tritree_free(&tt[i]);
+  free(wg);
+  free(tt);
   return err;
 }

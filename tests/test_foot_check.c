@@ -1,0 +1,81 @@
+/* footfe check (issue 10, item 1): the default model passes with no error; a copy of it with six
+ * faults of different kinds (a missing file, a bone in metres, a bone below the ground, two bones
+ * overlapping, an articulation too wide for cartilage, a ligament point 20 mm off its bone) is
+ * reported fault by fault in one run, each at its line of the model file, with exit code 1.
+ * ctest-label: unit */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ff_test_util.h"
+
+static int fails = 0;
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
+
+/* Replace the first occurrence of from by to in text (size n). */
+static int replace(char *text, size_t n, const char *from, const char *to) {
+  char *p = strstr(text, from);
+  if (!p) return 0;
+  size_t lf = strlen(from), lt = strlen(to), rest = strlen(p + lf);
+  if (strlen(text) - lf + lt + 1 > n) return 0;
+  memmove(p + lt, p + lf, rest + 1);
+  memcpy(p, to, lt);
+  return 1;
+}
+
+int main(void) {
+  const char *exe = getenv("FF_FOOTFE");
+  if (!exe) return 1;
+  char tmp[256], cmd[4096], out[65536], path[1024];
+  if (tu_mkdtemp(tmp, sizeof(tmp), "ff_check")) return 1;
+  snprintf(cmd, sizeof(cmd), "'%s' check '%s/meshes/foot.yaml' > '%s/good.txt' 2>&1", exe, FF_SOURCE_DIR, tmp);
+  int rc = tu_run(cmd);
+  snprintf(path, sizeof(path), "%s/good.txt", tmp);
+  tu_read_text(path, out, sizeof(out));
+  CHECK(rc == 0 && strstr(out, " 0 errors"), "the default model: exit %d\n%s", rc, out);
+  CHECK(strstr(out, "22 joint spaces measured"), "the default model: its 22 joint spaces should be measured\n%s", out);
+
+  /* the faulty copy: the surfaces by absolute path, six faults */
+  static char text[1 << 16];
+  snprintf(path, sizeof(path), "%s/meshes/foot.yaml", FF_SOURCE_DIR);
+  tu_read_text(path, text, sizeof(text));
+  char dir[1100];
+  snprintf(dir, sizeof(dir), "file: %s/meshes/", FF_SOURCE_DIR);
+  for (char *p = text; (p = strstr(p, "file: ")) != NULL;) {
+    char keep[64];
+    snprintf(keep, sizeof(keep), "%.40s", p + 6);
+    replace(p, sizeof(text) - (size_t)(p - text), "file: ", dir);
+    p += strlen(dir);
+  }
+  int ok = 1;
+  ok &= replace(text, sizeof(text), "meshes/talus.obj", "meshes/no_such_talus.obj");
+  ok &= replace(text, sizeof(text), "cuboid.obj, scale: 1.0", "cuboid.obj, scale: 0.001");
+  ok &= replace(text, sizeof(text), "calcaneus.obj, scale: 1.0}",
+                "calcaneus.obj, scale: 1.0, transform: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -30]]}");
+  ok &= replace(text, sizeof(text), "toe_2.obj, scale: 1.0}", "toe_2.obj, scale: 1.0, transform: [[1, 0, 0, -6], [0, 1, 0, 15], [0, 0, 1, 0]]}");
+  ok &= replace(text, sizeof(text), "  - [metatarsal_5, toe_5]", "  - [metatarsal_5, toe_5]\n  - [calcaneus, toe_5]");
+  ok &= replace(text, sizeof(text), "from: {bone: talus, at: [79.81, 11.80, 66.14]", "from: {bone: navicular, at: [79.81, 31.80, 66.14]");
+  CHECK(ok, "could not make the faulty model");
+  snprintf(path, sizeof(path), "%s/bad.yaml", tmp);
+  tu_write_text(path, text);
+  snprintf(cmd, sizeof(cmd), "'%s' check '%s' > '%s/bad.txt' 2>&1", exe, path, tmp);
+  rc = tu_run(cmd);
+  char bpath[1100];
+  snprintf(bpath, sizeof(bpath), "%s/bad.txt", tmp);
+  tu_read_text(bpath, out, sizeof(out));
+  CHECK(rc == 1, "the faulty model: exit %d, expected 1\n%s", rc, out);
+  static const char *const want[] = {
+      "bad.yaml:12: error: bone 'talus': no file",
+      "bad.yaml:14: error: bone 'cuboid' is",
+      "not in mm?",
+      "bad.yaml:11: error: bone 'calcaneus' reaches z =",
+      "error: bones 'toe_1' and 'toe_2' overlap",
+      "error: articulation [calcaneus, toe_5]: the bones are more than 8 mm apart",
+      "error: ligament 'dorsal_talonavicular' (from): its point (79.81, 31.80, 66.14) is",
+  };
+  for (size_t k = 0; k < sizeof(want) / sizeof(want[0]); k++)
+    CHECK(strstr(out, want[k]) != NULL, "the faulty model's report lacks '%s':\n%s", want[k], out);
+  CHECK(strstr(out, "errors,") != NULL, "no summary line:\n%s", out);
+  if (!fails && !getenv("FF_TEST_KEEP")) tu_rmrf(tmp);
+  return fails ? 1 : 0;
+}
