@@ -1,7 +1,8 @@
 /* footfe check (issue 10, item 1): the default model passes with no error; a copy of it with six
  * faults of different kinds (a missing file, a bone in metres, a bone below the ground, two bones
  * overlapping, an articulation too wide for cartilage, a ligament point 20 mm off its bone) is
- * reported fault by fault in one run, each at its line of the model file, with exit code 1.
+ * reported fault by fault in one run, each at its line of the model file, with exit code 1; and
+ * footfe mesh at h = 4 warns that the voxels shrink the bones by more than 3 %, naming them.
  * ctest-label: unit */
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,6 +77,15 @@ int main(void) {
   for (size_t k = 0; k < sizeof(want) / sizeof(want[0]); k++)
     CHECK(strstr(out, want[k]) != NULL, "the faulty model's report lacks '%s':\n%s", want[k], out);
   CHECK(strstr(out, "errors,") != NULL, "no summary line:\n%s", out);
+  /* meshing warns of the bones the voxels shrink, with the h that keeps them (issue 10, item 5) */
+  snprintf(cmd, sizeof(cmd), "'%s' mesh '%s/meshes/foot.yaml' -o '%s/m4' --h 4 > /dev/null 2> '%s/m4.txt'", exe,
+           FF_SOURCE_DIR, tmp, tmp);
+  rc = tu_run(cmd);
+  snprintf(path, sizeof(path), "%s/m4.txt", tmp);
+  tu_read_text(path, out, sizeof(out));
+  CHECK(rc == 0 && strstr(out, "at h = 4 mm 17 bones lose more than 3 % of their volume") && strstr(out, "toe_5 ") &&
+            strstr(out, "keeps every bone within 3 %"),
+        "footfe mesh --h 4: exit %d, no volume warning:\n%s", rc, out);
   if (!fails && !getenv("FF_TEST_KEEP")) tu_rmrf(tmp);
   return fails ? 1 : 0;
 }

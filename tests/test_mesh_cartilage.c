@@ -184,7 +184,9 @@ int main(void) {
   in.nfat = 0;
   ff_error_clear(&ctx);
   int rc = ff_hexmesh_build(&in, &o, &m, &ctx);
-  if (rc != FF_ERR_INPUT || !strstr(ctx.err_msg, "articulation 0 (talus - navicular)"))
+  /* the articulation counted from 1, by its bones, with the surfaces' true distance */
+  if (rc != FF_ERR_INPUT || !strstr(ctx.err_msg, "articulation 1 [talus, navicular]") ||
+      !strstr(ctx.err_msg, "mm apart at their closest"))
     FAIL("far-apart articulation: rc %d, %s", rc, ctx.err_msg);
   /* the same joint listed twice */
   const int twice[4] = {0, 1, 1, 0};

@@ -193,6 +193,7 @@ typedef struct ff_mesh_input {
   const char *const *bone_name;  /* nbone names for messages, or NULL (then surface names) */
   int nart;
   const int *art;                /* 2*nart bone indices joined by cartilage */
+  const char *const *art_where;  /* nart "file:line" of each articulation for messages, or NULL */
   int nfat;
   const ff_fatpad_part *fat;     /* fat-pad parts (nfat = 0: no fat pad) */
 } ff_mesh_input;

@@ -660,6 +660,10 @@ cleanup:
   return err;
 }
 
+/* The share of a bone's volume the mesh may lose before the build warns (issue 10: bones lost
+ * 5-6 % at h = 2 and up to 32 % at h = 4 unnoticed). */
+#define VOLUME_LOSS_WARN 0.03
+
 /* Arthrodesis: the cartilage of each fused articulation becomes bone of its first bone (its
  * elements join that bone's set and take the bone material; the joint's nodes stay). */
 static int fuse_joints(build *B) {
@@ -696,6 +700,8 @@ static int stage_mesh(build *B) {
   ff_mesh_cut *cut = NULL;
   ff_surface *removed = NULL;
   int nremoved = 0;
+  const char **art_where = NULL;
+  char *where_text = NULL;
   const char **names = NULL;
   FF_CALLOC(B->ctx, names, f->nbone);
   for (int b = 0; b < f->nbone; b++) names[b] = f->bone[b].name;
@@ -713,8 +719,18 @@ static int stage_mesh(build *B) {
   mo.z_ground = f->fat.ground_z;
   mo.fatpad_margin = f->fat.side_margin;
   if (f->fat.has_x_range) mo.fatpad_xrange[0] = f->fat.x_range[0], mo.fatpad_xrange[1] = f->fat.x_range[1];
+  FF_CALLOC(B->ctx, art_where, f->nart + 1);
+  FF_CALLOC(B->ctx, where_text, 64 * ((size_t)f->nart + 1) + strlen(f->path ? f->path : "") * ((size_t)f->nart + 1));
+  {
+    char *w = where_text;
+    for (int a = 0; a < f->nart; a++) {
+      int k = sprintf(w, "%s:%d", f->path ? f->path : "the model file", f->art_line ? f->art_line[a] : 0);
+      art_where[a] = w;
+      w += k + 1;
+    }
+  }
   ff_mesh_input in = {.nbone = f->nbone, .bone = B->surf, .bone_name = names, .nart = f->nart, .art = f->art,
-                      .nfat = f->fat.ncover, .fat = fat};
+                      .art_where = f->art_line ? (const char *const *)art_where : NULL, .nfat = f->fat.ncover, .fat = fat};
   const ff_surgery *sg = B->o->surgery;
   if (sg && sg->ncut) {
     /* the planes and the parts they take are the model file's: turned with the whole foot, as the
@@ -758,11 +774,36 @@ static int stage_mesh(build *B) {
   say(B->o, "fat pad: %d hex8 (%.2f s)", q->nhex_tissue[FF_TISSUE_FAT_PAD], q->time_fatpad);
   say(B->o, "smoothing: %d moves (%d undone), %d bone nodes projected; min scaled Jacobian %.3f, %d inverted (%.2f s)",
       q->smooth_moved, q->smooth_rejected, q->project_moved, q->min_scaled_jacobian, q->nsj_negative, q->time_smooth);
+  /* Bones the voxels shrink: one warning naming them, with the h that keeps the worst within
+   * VOLUME_LOSS_WARN (on the default bones the loss grows about as h^2: 13 % at h = 4 mm, under
+   * 3 % at h = 2). */
+  {
+    char list[1024] = "";
+    double worst = 0;
+    int nlost = 0;
+    for (int b = 0; b < f->nbone; b++) {
+      double vs = q->bone_volume_surface[b], vm = q->bone_volume_mesh[b];
+      if (!(vs > 0)) continue;
+      double loss = (vs - vm) / vs;
+      if (!(loss > VOLUME_LOSS_WARN)) continue;
+      size_t len = strlen(list);
+      if (len + 64 < sizeof(list)) snprintf(list + len, sizeof(list) - len, "%s%s %.1f %%", nlost ? ", " : "", f->bone[b].name, 100 * loss);
+      nlost++;
+      worst = fmax(worst, loss);
+    }
+    if (nlost)
+      ff_log(B->ctx, FF_LOG_WARN, "%s: at h = %g mm %d bone%s lose%s more than %.0f %% of %s volume (%s); h <= %.2g keeps "
+                                  "every bone within %.0f %%",
+             f->path, fm->hm.h, nlost, nlost > 1 ? "s" : "", nlost > 1 ? "" : "s", 100 * VOLUME_LOSS_WARN,
+             nlost > 1 ? "their" : "its", list, fm->hm.h * sqrt(VOLUME_LOSS_WARN / worst), 100 * VOLUME_LOSS_WARN);
+  }
   B->t1 = ff_wtime();
 cleanup:
   free(names);
   free(fat);
   free(cut);
+  free(art_where);
+  free(where_text);
   for (int k = 0; k < nremoved; k++) ff_surface_free(&removed[k]);
   free(removed);
   return err;

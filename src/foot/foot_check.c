@@ -200,8 +200,8 @@ int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *opts, ff_foot_chec
       say(&C, 1, line, "articulation [%s, %s]: the bones are more than %g mm apart (the most cartilage may span)",
           f->bone[p].name, f->bone[q].name, near);
     else if (d < 0.5 * opts->h)
-      say(&C, 0, line, "articulation [%s, %s]: the joint space is %.2f mm, less than h/2 at h = %g mm: at that resolution "
-                       "the bones' voxels may meet and the cartilage vanish; mesh with h <= %.2g",
+      say(&C, 0, line, "articulation [%s, %s]: the joint space is %.2f mm, less than h/2 at h = %g mm: the mesher makes "
+                       "room for the cartilage by taking voxels off the bones (or fails); h <= %.2g meshes it as it is",
           f->bone[p].name, f->bone[q].name, d, opts->h, fmax(0.5 * floor(4.0 * d), 0.5));
     rep->nart_checked++;
     if (d < near && (rep->min_gap == 0 || d < rep->min_gap)) rep->min_gap = d;

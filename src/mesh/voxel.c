@@ -11,6 +11,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -368,6 +369,21 @@ static void label_box(const grid *g, int l, int lo[3], int hi[3]) {
         }
 }
 
+/* The true joint space of two bones (their surfaces' closest points) as a sentence with the h
+ * that would keep it open, for the cartilage's error messages. */
+static void true_gap(const ff_mesh_input *in, int p, int q, char *buf, size_t n, ff_ctx *ctx) {
+  double d, pa[3], pb[3];
+  ff_ctx quiet;
+  ff_ctx_init(&quiet);
+  (void)ctx;
+  if (ff_surface_distance(&in->bone[p], &in->bone[q], 1e9, &d, pa, pb, &quiet) != FF_OK) {
+    snprintf(buf, n, "their surfaces' distance could not be measured");
+    return;
+  }
+  snprintf(buf, n, "the surfaces are %.2f mm apart at their closest, near (%.1f, %.1f, %.1f)%s", d, 0.5 * (pa[0] + pb[0]),
+           0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2]), d > 0 && d < 8.0 ? "; a smaller h keeps such a joint open (about h <= the joint space)" : "");
+}
+
 static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int a, const int (*blo)[3],
                      const int (*bhi)[3], int *gap_out, ff_ctx *ctx) {
   int err = FF_OK;
@@ -424,10 +440,15 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
         db[b] = sb;
         if (sa + sb < gmin) gmin = sa + sb;
       }
-  FF_CHECK(ctx, gmin < EDT_INF, FF_ERR_INPUT,
-           "articulation %d (%s - %s): no free voxel lies within cartilage_max_gap = %g mm of both bones at h = %g mm "
-           "(are the bones that far apart?)",
-           a, bone_name(in, p), bone_name(in, q), o->cartilage_max_gap, g->h);
+  if (!(gmin < EDT_INF)) {
+    char gap[256];
+    true_gap(in, p, q, gap, sizeof(gap), ctx);
+    FF_RAISE(ctx, FF_ERR_INPUT,
+             "%s%sarticulation %d [%s, %s]: no free voxel lies within cartilage_max_gap = %g mm of both bones at h = %g "
+             "mm; %s",
+             in->art_where ? in->art_where[a] : "", in->art_where ? ": " : "", a + 1, bone_name(in, p), bone_name(in, q),
+             o->cartilage_max_gap, g->h, gap);
+  }
   *gap_out = (int)lround(gmin) - 1;
   double slack = (o->cartilage_slack >= 0.0 ? o->cartilage_slack : g->h) / g->h;
   /* The layer: candidates with d_a + d_b <= narrowest gap + slack, i.e. the lens of the joint
@@ -473,10 +494,15 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
       for (size_t b = 0; b < nb_box; b++)
         if (cand[b]) cand[b] = 1;
   }
-  FF_CHECK(ctx, best_seed >= 0, FF_ERR_INPUT,
-           "articulation %d (%s - %s): no connected cartilage layer touches both bones (narrowest joint space %.1f mm "
-           "at h = %g mm)",
-           a, bone_name(in, p), bone_name(in, q), (gmin - 1.0) * g->h, g->h);
+  if (best_seed < 0) {
+    char gap[256];
+    true_gap(in, p, q, gap, sizeof(gap), ctx);
+    FF_RAISE(ctx, FF_ERR_INPUT,
+             "%s%sarticulation %d [%s, %s]: no connected cartilage layer touches both bones at h = %g mm (the voxels of "
+             "the two bones meet, or another bone's lie between them); %s",
+             in->art_where ? in->art_where[a] : "", in->art_where ? ": " : "", a + 1, bone_name(in, p), bone_name(in, q),
+             g->h, gap);
+  }
   for (int k = 0; k < n[2]; k++)
     for (int j = 0; j < n[1]; j++)
       for (int i = 0; i < n[0]; i++)
