@@ -128,6 +128,17 @@ typedef struct ff_foot_landmarks {
   int metatarsal[5];         /* 1st to 5th: the forefoot pads and width */
 } ff_foot_landmarks;
 
+/* The bones' files as a scan gives them (the model file's `scan:`): in other units, in the
+ * scanner's frame. Each bone's file is read with its own scale and transform, then times
+ * scale, then moved by transform (or by the automatic alignment), into the model's frame, in
+ * which every coordinate of the model file is written. */
+typedef struct ff_foot_scan {
+  double scale;              /* file units to mm for every bone (default 1) */
+  int has_transform;         /* transform given ({A | t} row-major 3x4) */
+  double transform[12];
+  int automatic;             /* transform: auto (ff_foot_align) */
+} ff_foot_scan;
+
 typedef struct ff_foot {
   char *path;                /* the yaml file */
   char *format;              /* "footfe-foot-1" */
@@ -146,6 +157,7 @@ typedef struct ff_foot {
   ff_foot_positioning pos;
   ff_foot_name material[FF_FOOT_NMAT]; /* the tissue-set entry each tissue takes (names always set) */
   ff_foot_landmarks landmarks;
+  ff_foot_scan scan;
 } ff_foot;
 
 void ff_foot_init(ff_foot *f);
@@ -284,6 +296,35 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
                   ff_ctx *ctx);
 
 /* ------------------------------------------------------------------------------------------ */
+/* Bones from a scan                                                                          */
+
+/* The heel pad the automatic alignment leaves under the lowest bone point when the model file
+ * gives no fat_pad: thickness_heel (mm). */
+#define FF_ALIGN_HEEL_PAD 15.0
+
+typedef struct ff_foot_alignment {
+  int mirrored;              /* a left foot, mirrored into a right one (det -1) */
+  double pad;                /* the heel pad left under the lowest bone point (mm) */
+  double calcaneal_pitch_deg;  /* the calcaneus' long (principal) axis to the ground (not the radiographic
+                                  inclination, which takes the plantar tangent) */
+  double mt1_declination_deg;  /* the first metatarsal's long axis to the ground */
+} ff_foot_alignment;
+
+/* The automatic alignment of surf (the bones as read, in the scan's frame) into footfe's frame,
+ * as a map {A | t} (3x4 row-major; det -1 for a left foot): the ground the plane of the tripod
+ * (the calcaneus' lowest point and the lowest points of the first and fifth metatarsal heads),
+ * x from the heel to between the heads, y towards the first metatarsal, z up; the calcaneus
+ * starts at x = 0 with its tuberosity at y = 0, and the lowest bone point stands the heel pad
+ * (fat_pad: thickness_heel, else FF_ALIGN_HEEL_PAD) above the ground. Needs the landmarks heel,
+ * talus and metatarsals 1 and 5. It depends on the bones' shapes only: moved, turned or mirrored
+ * bones give the same aligned bones. */
+int ff_foot_align(const ff_foot *f, const ff_surface *surf, double T[12], ff_foot_alignment *info, ff_ctx *ctx);
+/* Read every bone (its scale and transform, then the scan's) into surf[f->nbone] (initialised
+ * here) and move them by the scan's transform or alignment, which T receives (the identity
+ * without one); info (may be NULL) gets the alignment's figures. */
+int ff_foot_import(const ff_foot *f, ff_surface *surf, double T[12], ff_foot_alignment *info, ff_ctx *ctx);
+
+/* ------------------------------------------------------------------------------------------ */
 /* Checking a model before meshing (footfe check)                                             */
 
 typedef struct ff_foot_check_opts {
@@ -304,6 +345,9 @@ typedef struct ff_foot_check_report {
   int nart_checked;          /* articulations whose joint space was measured */
   double min_gap;            /* the narrowest of those (mm; 0 if none) */
   int nparts_checked;        /* ligament ends and region parts whose point was checked */
+  int aligned;               /* the scan's transform (or alignment) was applied */
+  double transform[12];      /* that transform */
+  ff_foot_alignment alignment; /* the automatic alignment's figures */
   double seconds;
 } ff_foot_check_report;
 

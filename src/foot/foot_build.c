@@ -133,9 +133,19 @@ int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surfac
   double *xf = NULL;
   for (int b = 0; b < f->nbone; b++) ff_surface_init(&surf[b]);
   FF_CALLOC(ctx, xf, 12 * (size_t)f->nbone);
+  {
+    double T[12];
+    ff_foot_alignment al;
+    FF_TRY(ff_foot_import(f, surf, T, &al, ctx));
+    if (f->scan.automatic)
+      ff_log(ctx, FF_LOG_INFO,
+             "%s: scan aligned automatically%s: x' = [%.4f %.4f %.4f | %.2f; %.4f %.4f %.4f | %.2f; %.4f %.4f %.4f | %.2f] x; "
+             "calcaneal pitch %.1f deg, first metatarsal declination %.1f deg, heel pad %.1f mm",
+             f->path, al.mirrored ? " (a left foot, mirrored)" : "", T[0], T[1], T[2], T[3], T[4], T[5], T[6], T[7], T[8],
+             T[9], T[10], T[11], al.calcaneal_pitch_deg, al.mt1_declination_deg, al.pad);
+  }
   for (int b = 0; b < f->nbone; b++) {
     const ff_foot_bone *B = &f->bone[b];
-    FF_TRY(ff_surface_import(B->file, B->scale, B->has_transform ? B->transform : NULL, &surf[b], ctx));
     xf_identity(xf + 12 * b);
     /* a surgery's cuts, in the model file's frame: what lies beyond goes, the section is capped */
     for (int q = 0; o->surgery && q < o->surgery->ncut; q++) {

@@ -77,7 +77,7 @@ int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *opts, ff_foot_chec
   for (int b = 0; b < nb; b++) {
     if (!ok[b]) continue;
     const ff_foot_bone *B = &f->bone[b];
-    if (ff_surface_import(B->file, B->scale, B->has_transform ? B->transform : NULL, &surf[b], ctx) != FF_OK) {
+    if (ff_surface_import(B->file, B->scale * f->scan.scale, B->has_transform ? B->transform : NULL, &surf[b], ctx) != FF_OK) {
       if (ctx->err_code == FF_ERR_MEMORY) FF_RAISE(ctx, FF_ERR_MEMORY, "%s", ctx->err_msg);
       say(&C, 1, B->line, "bone '%s': %s", B->name, ctx->err_msg);
       ff_error_clear(ctx);
@@ -119,6 +119,40 @@ int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *opts, ff_foot_chec
           n, ext);
   }
   rep->ntriangles = ntri;
+  /* the scan's transform or alignment, as the mesher would apply it */
+  if (f->scan.automatic || f->scan.has_transform) {
+    int all = 1;
+    for (int b = 0; b < nb; b++) all &= ok[b];
+    double T[12];
+    ff_foot_alignment al = {0};
+    if (!all) {
+      say(&C, 0, 0, "the scan's transform is not applied: some bones could not be read; the checks below are in the "
+                    "scan's frame");
+    } else if (f->scan.automatic && ff_foot_align(f, surf, T, &al, ctx) != FF_OK) {
+      if (ctx->err_code == FF_ERR_MEMORY) FF_RAISE(ctx, FF_ERR_MEMORY, "%s", ctx->err_msg);
+      say(&C, 1, 0, "%s", ctx->err_msg);
+      ff_error_clear(ctx);
+    } else {
+      if (!f->scan.automatic) memcpy(T, f->scan.transform, sizeof(T));
+      for (int b = 0; b < nb; b++) {
+        ff_surface_transform(&surf[b], 1.0, T);
+        ff_surface_bbox(&surf[b], bbox + 6 * b);
+      }
+      rep->aligned = 1;
+      memcpy(rep->transform, T, sizeof(T));
+      rep->alignment = al;
+      if (C.o->problem && f->scan.automatic) {
+        char line[1024];
+        snprintf(line, sizeof(line),
+                 "%s: note: scan aligned automatically%s; to keep it, write in 'scan:' transform: [[%.6f, %.6f, %.6f, %.4f], "
+                 "[%.6f, %.6f, %.6f, %.4f], [%.6f, %.6f, %.6f, %.4f]]; calcaneal pitch %.1f deg, first metatarsal declination "
+                 "%.1f deg, heel pad %.1f mm",
+                 f->path, al.mirrored ? " (a left foot, mirrored into a right one)" : "", T[0], T[1], T[2], T[3], T[4], T[5],
+                 T[6], T[7], T[8], T[9], T[10], T[11], al.calcaneal_pitch_deg, al.mt1_declination_deg, al.pad);
+        C.o->problem(C.o->data, 0, line);
+      }
+    }
+  }
   stage_done(&C, "surfaces read and checked");
   /* 3. on the ground */
   for (int b = 0; b < nb; b++)

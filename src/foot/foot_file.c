@@ -14,6 +14,7 @@
 void ff_foot_init(ff_foot *f) {
   memset(f, 0, sizeof(*f));
   ff_foot_landmarks *L = &f->landmarks;
+  f->scan.scale = 1.0;
   L->heel = L->talus = L->navicular = L->hallux = -1;
   for (int i = 0; i < 5; i++) L->metatarsal[i] = -1;
 }
@@ -462,12 +463,35 @@ cleanup:
   return err;
 }
 
+/* scan: {scale: S, transform: auto | [[a, b, c, t], ...3 rows]} */
+static int read_scan(ff_yaml *y, ff_foot *f, const yaml_node_t *m) {
+  static const char *const keys[] = {"scale", "transform", NULL};
+  int err = FF_OK;
+  yaml_node_t *v[2];
+  FF_TRY(ff_yaml_map(y, m, "'scan'", keys, v));
+  if (v[0]) {
+    FF_TRY(ff_yaml_double(y, v[0], "the scan's scale", &f->scan.scale));
+    if (!(f->scan.scale > 0)) FF_YAML_FAIL(y, v[0], "expected a positive scale (file units to mm), found %g", f->scan.scale);
+  }
+  if (v[1] && ff_yaml_is(v[1], "auto")) {
+    f->scan.automatic = 1;
+  } else if (v[1]) {
+    FF_TRY(ff_yaml_want(y, v[1], YAML_SEQUENCE_NODE, "'transform' as 'auto' or 3 rows of 4 numbers"));
+    if (ff_yaml_len(v[1]) != 3)
+      FF_YAML_FAIL(y, v[1], "expected 'transform' as 'auto' or 3 rows of 4 numbers, found %d rows", ff_yaml_len(v[1]));
+    for (int k = 0; k < 3; k++) FF_TRY(ff_yaml_vec(y, ff_yaml_at(y, v[1], k), "a transform row", 4, f->scan.transform + 4 * k));
+    f->scan.has_transform = 1;
+  }
+cleanup:
+  return err;
+}
+
 static int read_foot(ff_yaml *y, ff_foot *f, const yaml_node_t *root) {
   static const char *const keys[] = {"format",  "units",           "frame",       "bones",     "articulations",
                                      "fat_pad", "ligaments",       "regions",     "plantar_regions",
-                                     "positioning", "materials",   "landmarks",   NULL};
+                                     "positioning", "materials",   "landmarks",   "scan",      NULL};
   int err = FF_OK;
-  yaml_node_t *v[12];
+  yaml_node_t *v[13];
   const char *fmt = NULL;
   FF_TRY(ff_yaml_map(y, root, "the foot model file", keys, v));
   FF_TRY(ff_yaml_required(y, root, v[0], "format", "the foot model file"));
@@ -487,6 +511,7 @@ static int read_foot(ff_yaml *y, ff_foot *f, const yaml_node_t *root) {
   if (v[9]) FF_TRY(read_positioning(y, f, v[9]));
   FF_TRY(read_materials(y, f, v[10]));
   FF_TRY(read_landmarks(y, f, v[11]));
+  if (v[12]) FF_TRY(read_scan(y, f, v[12]));
 cleanup:
   return err;
 }
