@@ -2,7 +2,9 @@
  * faults of different kinds (a missing file, a bone in metres, a bone below the ground, two bones
  * overlapping, an articulation too wide for cartilage, a ligament point 20 mm off its bone) is
  * reported fault by fault in one run, each at its line of the model file, with exit code 1; and
- * footfe mesh at h = 4 warns that the voxels shrink the bones by more than 3 %, naming them.
+ * footfe mesh at h = 4 warns that the voxels shrink the bones by more than 3 %, naming them; a
+ * joint's own cartilage options (slack, max_gap) act on that joint only, and a max_gap below its
+ * space is an error at its line from both check and mesh.
  * ctest-label: unit */
 #include <stdio.h>
 #include <stdlib.h>
@@ -86,6 +88,62 @@ int main(void) {
   CHECK(rc == 0 && strstr(out, "at h = 4 mm 17 bones lose more than 3 % of their volume") && strstr(out, "toe_5 ") &&
             strstr(out, "keeps every bone within 3 %"),
         "footfe mesh --h 4: exit %d, no volume warning:\n%s", rc, out);
+  /* a joint's own cartilage options (issue 10, item 5): a wider slack grows that joint's layer
+   * and no other; a max_gap below its space is an error at its line, from check and from the mesher */
+  {
+    static char t2[1 << 16];
+    snprintf(path, sizeof(path), "%s/meshes/foot.yaml", FF_SOURCE_DIR);
+    tu_read_text(path, t2, sizeof(t2));
+    for (char *p = t2; (p = strstr(p, "file: ")) != NULL;) {
+      replace(p, sizeof(t2) - (size_t)(p - t2), "file: ", dir);
+      p += strlen(dir);
+    }
+    static char t3[1 << 16];
+    memcpy(t3, t2, sizeof(t3));
+    CHECK(replace(t2, sizeof(t2), "  - [talus, calcaneus]", "  - [talus, calcaneus, {slack: 6}]") &&
+              replace(t3, sizeof(t3), "  - [talus, calcaneus]", "  - [talus, calcaneus, {max_gap: 1.0}]"),
+          "could not write the joint-option models");
+    char p2[600], p3[600];
+    snprintf(p2, sizeof(p2), "%s/slack.yaml", tmp);
+    snprintf(p3, sizeof(p3), "%s/gap.yaml", tmp);
+    tu_write_text(p2, t2);
+    tu_write_text(p3, t3);
+    snprintf(cmd, sizeof(cmd), "'%s' mesh '%s' -o '%s/ms' --h 4 --tissues '%s/materials/tissues.yaml' > /dev/null 2>&1", exe,
+             p2, tmp, FF_SOURCE_DIR);
+    rc = tu_run(cmd);
+    CHECK(rc == 0, "mesh with a joint's slack: exit %d", rc);
+    char r0[600], r1[600];
+    static char j0[1 << 18], j1[1 << 18];
+    snprintf(r0, sizeof(r0), "%s/m4/mesh_report.json", tmp);
+    snprintf(r1, sizeof(r1), "%s/ms/mesh_report.json", tmp);
+    tu_read_text(r0, j0, sizeof(j0));
+    tu_read_text(r1, j1, sizeof(j1));
+    /* the articulations' cartilage counts, in order */
+    int n0[32], n1[32], k0 = 0, k1 = 0;
+    for (const char *q = j0; (q = strstr(q, "\"cartilage_hex8\":")) && k0 < 32; q++) n0[k0++] = atoi(q + 17);
+    for (const char *q = j1; (q = strstr(q, "\"cartilage_hex8\":")) && k1 < 32; q++) n1[k1++] = atoi(q + 17);
+    CHECK(k0 == 22 && k1 == 22, "mesh reports list %d and %d articulations", k0, k1);
+    if (k0 == 22 && k1 == 22) {
+      int others = 0;
+      for (int a = 1; a < 22; a++) others += n0[a] != n1[a];
+      CHECK(n1[0] > n0[0] && others == 0, "slack 6 mm on [talus, calcaneus]: its layer %d -> %d hex8, %d other joints changed",
+            n0[0], n1[0], others);
+    }
+    snprintf(cmd, sizeof(cmd), "'%s' check '%s' > '%s/gap.txt' 2>&1", exe, p3, tmp);
+    rc = tu_run(cmd);
+    snprintf(path, sizeof(path), "%s/gap.txt", tmp);
+    tu_read_text(path, out, sizeof(out));
+    CHECK(rc == 1 && strstr(out, "gap.yaml:31: error: articulation [talus, calcaneus]: the bones are more than 1 mm apart"),
+          "check with a joint's max_gap of 1 mm: exit %d\n%s", rc, out);
+    snprintf(cmd, sizeof(cmd), "'%s' mesh '%s' -o '%s/mg' --h 4 --tissues '%s/materials/tissues.yaml' > /dev/null 2> '%s/mg.txt'",
+             exe, p3, tmp, FF_SOURCE_DIR, tmp);
+    rc = tu_run(cmd);
+    snprintf(path, sizeof(path), "%s/mg.txt", tmp);
+    tu_read_text(path, out, sizeof(out));
+    CHECK(rc == 1 && strstr(out, "gap.yaml:31: articulation 1 [talus, calcaneus]: no free voxel lies within max_gap = 1 mm") &&
+              strstr(out, "mm apart at their closest"),
+          "mesh with a joint's max_gap of 1 mm: exit %d\n%s", rc, out);
+  }
   if (!fails && !getenv("FF_TEST_KEEP")) tu_rmrf(tmp);
   return fails ? 1 : 0;
 }

@@ -147,6 +147,8 @@ typedef struct ff_foot {
   int nart;
   int *art;                  /* 2*nart bone indices */
   int *art_line;             /* nart: the line of each in the yaml (0 if not from a file) */
+  double *art_max_gap;       /* nart: the joint's own `max_gap` (mm), 0 if not given */
+  double *art_slack;         /* nart: the joint's own `slack` (mm), -1 if not given */
   ff_foot_fatpad fat;
   int nlig;
   ff_foot_ligament *lig;

@@ -194,6 +194,10 @@ typedef struct ff_mesh_input {
   int nart;
   const int *art;                /* 2*nart bone indices joined by cartilage */
   const char *const *art_where;  /* nart "file:line" of each articulation for messages, or NULL */
+  const double *art_max_gap;     /* nart: each joint's widest space for cartilage (mm, > 0), or NULL / 0:
+                                    ff_mesh_opts.cartilage_max_gap */
+  const double *art_slack;       /* nart: each joint's cartilage slack (mm, >= 0), or NULL / < 0: the
+                                    options' */
   int nfat;
   const ff_fatpad_part *fat;     /* fat-pad parts (nfat = 0: no fat pad) */
 } ff_mesh_input;

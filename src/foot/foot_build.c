@@ -740,7 +740,8 @@ static int stage_mesh(build *B) {
     }
   }
   ff_mesh_input in = {.nbone = f->nbone, .bone = B->surf, .bone_name = names, .nart = f->nart, .art = f->art,
-                      .art_where = f->art_line ? (const char *const *)art_where : NULL, .nfat = f->fat.ncover, .fat = fat};
+                      .art_where = f->art_line ? (const char *const *)art_where : NULL, .art_max_gap = f->art_max_gap,
+                      .art_slack = f->art_slack, .nfat = f->fat.ncover, .fat = fat};
   const ff_surgery *sg = B->o->surgery;
   if (sg && sg->ncut) {
     /* the planes and the parts they take are the model file's: turned with the whole foot, as the

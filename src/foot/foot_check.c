@@ -174,7 +174,10 @@ int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *opts, ff_foot_chec
   FF_CALLOC(ctx, cap, (size_t)nb * nb + 1);
   FF_CALLOC(ctx, pairs, (size_t)nb * nb + 1);
   for (int a = 0; a < nb; a++)
-    for (int b = 0; b < nb; b++) cap[a * nb + b] = art_of[a * nb + b] >= 0 ? near : opts->contact_gap;
+    for (int b = 0; b < nb; b++) {
+      const int j = art_of[a * nb + b];
+      cap[a * nb + b] = j < 0 ? opts->contact_gap : f->art_max_gap && f->art_max_gap[j] > near ? f->art_max_gap[j] : near;
+    }
   {
     /* the readable surfaces only, in their own numbering */
     int m = 0, *idx = NULL;
@@ -230,9 +233,10 @@ int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *opts, ff_foot_chec
     if (!ok[p] || !ok[q] || gap[p * nb + q] == 0) continue;
     int line = f->art_line ? f->art_line[a] : 0;
     double d = gap[p * nb + q];
-    if (!(d < near))
-      say(&C, 1, line, "articulation [%s, %s]: the bones are more than %g mm apart (the most cartilage may span)",
-          f->bone[p].name, f->bone[q].name, near);
+    const double mg = f->art_max_gap && f->art_max_gap[a] > 0 ? f->art_max_gap[a] : near;
+    if (!(d < mg))
+      say(&C, 1, line, "articulation [%s, %s]: the bones are more than %g mm apart (the most cartilage may span%s)",
+          f->bone[p].name, f->bone[q].name, mg, mg != near ? ", the joint's max_gap" : "");
     else if (d < 0.5 * opts->h)
       say(&C, 0, line, "articulation [%s, %s]: the joint space is %.2f mm, less than h/2 at h = %g mm: the mesher makes "
                        "room for the cartilage by taking voxels off the bones (or fails); h <= %.2g meshes it as it is",

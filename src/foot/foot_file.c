@@ -36,6 +36,8 @@ void ff_foot_free(ff_foot *f) {
   free(f->bone);
   free(f->art);
   free(f->art_line);
+  free(f->art_max_gap);
+  free(f->art_slack);
   free(f->fat.cover);
   for (int i = 0; i < f->nlig; i++) {
     free(f->lig[i].name);
@@ -128,11 +130,31 @@ static int read_arts(ff_yaml *y, ff_foot *f, const yaml_node_t *list) {
   int n = ff_yaml_len(list);
   FF_CALLOC(y->ctx, f->art, 2 * (size_t)n + 1);
   FF_CALLOC(y->ctx, f->art_line, (size_t)n + 1);
+  FF_CALLOC(y->ctx, f->art_max_gap, (size_t)n + 1);
+  FF_CALLOC(y->ctx, f->art_slack, (size_t)n + 1);
   for (int i = 0; i < n; i++) {
     yaml_node_t *e = ff_yaml_at(y, list, i);
     int a, b;
     FF_TRY(ff_yaml_want(y, e, YAML_SEQUENCE_NODE, "an articulation [bone, bone]"));
-    if (ff_yaml_len(e) != 2) FF_YAML_FAIL(y, e, "expected an articulation as a pair [bone, bone], found %d items", ff_yaml_len(e));
+    if (ff_yaml_len(e) != 2 && ff_yaml_len(e) != 3)
+      FF_YAML_FAIL(y, e, "expected an articulation as [bone, bone] or [bone, bone, {max_gap: MM, slack: MM}], found %d items",
+                   ff_yaml_len(e));
+    f->art_slack[i] = -1;
+    if (ff_yaml_len(e) == 3) {
+      static const char *const jk[] = {"max_gap", "slack", NULL};
+      yaml_node_t *jv[2];
+      FF_TRY(ff_yaml_map(y, ff_yaml_at(y, e, 2), "the joint's cartilage options", jk, jv));
+      if (jv[0]) {
+        FF_TRY(ff_yaml_double(y, jv[0], "the joint's max_gap (mm)", &f->art_max_gap[i]));
+        if (!(f->art_max_gap[i] > 0 && f->art_max_gap[i] <= 50))
+          FF_YAML_FAIL(y, jv[0], "max_gap must be in (0, 50] mm, found %g", f->art_max_gap[i]);
+      }
+      if (jv[1]) {
+        FF_TRY(ff_yaml_double(y, jv[1], "the joint's slack (mm)", &f->art_slack[i]));
+        if (!(f->art_slack[i] >= 0 && f->art_slack[i] <= 20))
+          FF_YAML_FAIL(y, jv[1], "slack must be in [0, 20] mm, found %g", f->art_slack[i]);
+      }
+    }
     FF_TRY(bone_ref(y, f, ff_yaml_at(y, e, 0), &a));
     FF_TRY(bone_ref(y, f, ff_yaml_at(y, e, 1), &b));
     if (a == b) FF_YAML_FAIL(y, e, "an articulation joins two different bones ('%s' twice)", f->bone[a].name);

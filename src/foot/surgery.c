@@ -553,6 +553,8 @@ static int rebuild(ff_surgery *s, ff_foot *f, plan *P, int *map, int *lig_map, f
         if (s->op[q].kind == FF_SURGERY_FUSE && s->op[q].art == a) s->op[q].art = n;
       f->art[2 * n] = f->art[2 * a], f->art[2 * n + 1] = f->art[2 * a + 1];
       if (f->art_line) f->art_line[n] = f->art_line[a];
+      if (f->art_max_gap) f->art_max_gap[n] = f->art_max_gap[a];
+      if (f->art_slack) f->art_slack[n] = f->art_slack[a];
       n++;
     }
   f->nart = n;

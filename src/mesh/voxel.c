@@ -390,7 +390,12 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
   double *da = NULL, *db = NULL;
   int *cand = NULL, *queue = NULL;
   int p = in->art[2 * a], q = in->art[2 * a + 1], nb = in->nbone;
-  int R = (int)ceil(o->cartilage_max_gap / g->h) + 1;
+  /* the joint's own cartilage options, where the input gives them */
+  const double max_gap = in->art_max_gap && in->art_max_gap[a] > 0 ? in->art_max_gap[a] : o->cartilage_max_gap;
+  const double slack_mm = in->art_slack && in->art_slack[a] >= 0 ? in->art_slack[a]
+                          : o->cartilage_slack >= 0.0         ? o->cartilage_slack
+                                                              : g->h;
+  int R = (int)ceil(max_gap / g->h) + 1;
   int lo[3], hi[3], n[3];
   for (int d = 0; d < 3; d++) {
     lo[d] = (blo[p][d] < blo[q][d] ? blo[p][d] : blo[q][d]) - R;
@@ -415,7 +420,7 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
   FF_TRY(ffm_edt_3d(da, n, g->par_min, ctx));
   FF_TRY(ffm_edt_3d(db, n, g->par_min, ctx));
   /* Candidates: empty voxels within max_gap of both bones and not touching a third bone. */
-  double maxg = o->cartilage_max_gap / g->h, gmin = EDT_INF;
+  double maxg = max_gap / g->h, gmin = EDT_INF;
   for (int k = 0; k < n[2]; k++)
     for (int j = 0; j < n[1]; j++)
       for (int i = 0; i < n[0]; i++) {
@@ -444,13 +449,12 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
     char gap[256];
     true_gap(in, p, q, gap, sizeof(gap), ctx);
     FF_RAISE(ctx, FF_ERR_INPUT,
-             "%s%sarticulation %d [%s, %s]: no free voxel lies within cartilage_max_gap = %g mm of both bones at h = %g "
-             "mm; %s",
+             "%s%sarticulation %d [%s, %s]: no free voxel lies within max_gap = %g mm of both bones at h = %g mm; %s",
              in->art_where ? in->art_where[a] : "", in->art_where ? ": " : "", a + 1, bone_name(in, p), bone_name(in, q),
-             o->cartilage_max_gap, g->h, gap);
+             max_gap, g->h, gap);
   }
   *gap_out = (int)lround(gmin) - 1;
-  double slack = (o->cartilage_slack >= 0.0 ? o->cartilage_slack : g->h) / g->h;
+  double slack = slack_mm / g->h;
   /* The layer: candidates with d_a + d_b <= narrowest gap + slack, i.e. the lens of the joint
    * space around its narrowest part. Keep the largest face-connected piece that touches both
    * bones by a face; widen the slack a voxel at a time if none does. */
