@@ -190,17 +190,19 @@ int ff_foot_place_bones(const ff_foot *f, const ff_foot_build_opts *o, ff_surfac
   }
   if (toe_turn != 0.0 || o->incline_deg != 0.0)
     for (int b = 0; b < f->nbone; b++) ff_surface_transform(&surf[b], 1.0, xf + 12 * b);
-  /* Every bone closed and outward, no two overlapping (after positioning: a toe turned into its
-   * metatarsal is caught here). */
-  if (!o->tolerate_self_crossing) FF_TRY(ff_surfaces_validate(f->nbone, surf, ctx));
-  else FF_TRY(validate_tolerant(f, surf, ctx));
+  /* The cheap check first: every bone above the ground (its line, and how far below). */
   for (int b = 0; b < f->nbone; b++) {
     double bb[6];
     ff_surface_bbox(&surf[b], bb);
     FF_CHECK(ctx, bb[2] > f->fat.ground_z, FF_ERR_INPUT,
-             "%s: bone '%s' reaches z = %.2f mm, below the ground z = %g (after positioning by %g deg)", f->path,
-             f->bone[b].name, bb[2], f->fat.ground_z, o->incline_deg);
+             "%s:%d: bone '%s' reaches z = %.2f mm, %.2f mm below the ground z = %g (after positioning by %g deg); "
+             "footfe check lists every such problem at once",
+             f->path, f->bone[b].line, f->bone[b].name, bb[2], f->fat.ground_z - bb[2], f->fat.ground_z, o->incline_deg);
   }
+  /* Every bone closed and outward, no two overlapping (after positioning: a toe turned into its
+   * metatarsal is caught here). */
+  if (!o->tolerate_self_crossing) FF_TRY(ff_surfaces_validate(f->nbone, surf, ctx));
+  else FF_TRY(validate_tolerant(f, surf, ctx));
   if (xform) memcpy(xform, xf, 12 * sizeof(double) * (size_t)f->nbone);
 cleanup:
   free(xf);
@@ -283,7 +285,8 @@ static int region_nodes(const ff_foot_mesh *fm, const surf_nodes *S, const ff_fo
   }
   qsort(c, (size_t)nb, sizeof(cand), cand_cmp);
   FF_CHECK(ctx, c[0].d <= pt->radius + 2.0 * fm->hm.h, FF_ERR_INPUT,
-           "%s:%d: %s: the nearest surface node of '%s' is %.2f mm from 'at' (%.2f, %.2f, %.2f), more than radius %g + 2h",
+           "%s:%d: %s: the nearest surface node of '%s' is %.2f mm from 'at' (%.2f, %.2f, %.2f), more than radius %g + 2h "
+           "(footfe check lists every attachment point off its bone at once)",
            f->path, pt->line, what, f->bone[b].name, c[0].d, p[0], p[1], p[2], pt->radius);
   int k = 0;
   while (k < nb && c[k].d <= pt->radius) k++;
