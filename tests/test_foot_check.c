@@ -144,6 +144,21 @@ int main(void) {
               strstr(out, "mm apart at their closest"),
           "mesh with a joint's max_gap of 1 mm: exit %d\n%s", rc, out);
   }
+  /* real segmented bones: the OpenSim gait2392 right foot (../shared, skipped without it): the
+   * two self-crossing surfaces at their lines, the 27 joint spaces with the narrowest 0.22 mm */
+  char shared[1024];
+  if (tu_find_shared(FF_SOURCE_DIR, "anatomy/opensim_gait2392_right/talus_rv.obj", shared, sizeof(shared))) {
+    snprintf(cmd, sizeof(cmd), "'%s' check '%s/tests/opensim/foot_opensim.yaml' > '%s/os.txt' 2>&1", exe, FF_SOURCE_DIR, tmp);
+    rc = tu_run(cmd);
+    snprintf(path, sizeof(path), "%s/os.txt", tmp);
+    tu_read_text(path, out, sizeof(out));
+    CHECK(rc == 1 && strstr(out, "foot_opensim.yaml:15: error: bone 'cuboid': crosses itself") &&
+              strstr(out, "foot_opensim.yaml:35: error: bone 'distal_phalanx_4': crosses itself") &&
+              strstr(out, "27 joint spaces measured (narrowest 0.22 mm)"),
+          "footfe check on the OpenSim bones: exit %d\n%s", rc, out);
+  } else {
+    printf("the OpenSim bones are not here (../shared/anatomy): that part skipped\n");
+  }
   if (!fails && !getenv("FF_TEST_KEEP")) tu_rmrf(tmp);
   return fails ? 1 : 0;
 }
