@@ -448,6 +448,7 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
   s->factor_reusable = 0;
   double e_first = 0;
   int naug = 0, base = 0; /* augmentation rounds so far, and the iterations they took */
+  s->round_iter_max = s->round_fresh_max = 0;
 
   for (int it = 1; it <= max_iter; it++) {
     *iters = base + it;
@@ -520,6 +521,8 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
     }
     if (!isfinite(I.rnorm)) return ATT_NAN;
     if ((force_converged(o, I.rnorm, I.fref) && erel <= o->tol_energy) || I.rnorm <= o->atol_force) {
+      if (it > s->round_iter_max) s->round_iter_max = it;
+      if (I.nfresh > s->round_fresh_max) s->round_fresh_max = I.nfresh;
       if (augmented(s, step, incr, &naug, &I)) {
         s->factor_reusable = I.bfgs && I.nfresh <= 1;
         return ATT_OK;

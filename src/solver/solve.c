@@ -300,7 +300,7 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
     int use_extrap = nlgeom && o->extrapolate && ninc > 0 && dt_prev > 0;
     if (use_extrap)
       for (int d = 0; d < s->n; d++) s->extrap[d] = (dt / dt_prev) * (s->u[d] - s->u_prev[d]);
-    int iters, aerr, nfac0 = st->nfactorisations;
+    int iters, aerr, nretry0 = st->nretries;
     *result_current = 0;
     attempt_result ar = attempt(s, step, ninc + 1, lam1, nlgeom, max_iter, use_extrap ? s->extrap : NULL, &iters, &aerr);
     if (aerr && aerr != FF_ERR_NUMERIC) return aerr;
@@ -319,10 +319,16 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
         *result_current = 1;
         FF_TRY(o->increment_done(o->increment_data, m, r, last));
       }
-      /* Easy: few iterations, or under BFGS few factorisations (its iterations are cheap). */
-      int nfac = st->nfactorisations - nfac0;
-      int easy = iters <= o->easy_iter ||
-                 (o->method == FF_METHOD_BFGS && (nlgeom || m->ncontact) && nfac <= 2 && iters <= 3 * o->easy_iter);
+      /* Easy: few iterations, or under BFGS few factorisations (its iterations are cheap), in
+       * every round of the increment. The rounds that follow an augmentation are not added up:
+       * they re-balance a changed active set or moved multipliers, which a smaller increment
+       * does not spare (on midstance at h = 4 the total of 6 to 8 rounds never fell below 15,
+       * and the increment stayed at dt0 for the whole load). An increment that BFGS could not
+       * do and full Newton redid is not easy. */
+      const int ri = s->round_iter_max, rf = s->round_fresh_max;
+      int easy = st->nretries == nretry0 &&
+                 (ri <= o->easy_iter ||
+                  (o->method == FF_METHOD_BFGS && (nlgeom || m->ncontact) && rf <= 2 && ri <= 3 * o->easy_iter));
       if (!sp->direct && easy) dt = fmin(dt * o->grow, dtmax);
       continue;
     }

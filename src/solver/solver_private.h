@@ -31,6 +31,10 @@ typedef struct solver_state {
   double *bs, *by, *brho, *Rold; /* brho also holds the recursion's alphas after max_upd */
   int nupd, max_upd;
   int factor_reusable; /* the factorisation is of a tangent within the last converged increment */
+  /* The hardest round of the last increment (newton.c): its iterations and fresh tangents. The
+   * increment control reads these, not the increment's total, which also counts the rounds that
+   * only follow a changed active set or moved multiplier (docs/contact.md). */
+  int round_iter_max, round_fresh_max;
   double fnorm_trial;     /* ||f_ext|| of the increment being tried */
   double fnorm_committed; /* ||f_ext|| of the last accepted state (0 before the first) */
   double t0;
