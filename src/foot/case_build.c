@@ -87,10 +87,50 @@ static double tendon_force(const ff_case *c, const char *name) {
   return 0;
 }
 
-/* Direction of load l in the neutral frame (unit), its note and (pulleys) the wrap resultant. */
+/* The first of the path points of tendon t that lie on the bone of its insertion (the last
+ * point): where the tendon leaves that bone, towards point [return - 1]. */
+static int leave_index(const ff_tendon *t) {
+  int j = t->npoint - 1;
+  while (j > 1 && t->point[j - 1].body == t->point[t->npoint - 1].body) j--;
+  return j;
+}
+
+/* A tendon that runs along its insertion bone before it leaves it (FHL, EHL along the hallux)
+ * presses on the bone at every path point there: at P_k, T (u_k,k-1 + u_k,k+1), and at the
+ * insertion T u_n,n-1. On the one body these forces sum to T u_j,j-1 acting at P_j, the point
+ * where the tendon leaves the bone (the pairs along the bone's own segments cancel). That is
+ * the tendon's whole action on the bone, and it is applied there (*via set, the bone in
+ * *via_bone) rather than as the last segment's pull at the insertion: the same force at the
+ * tip of a long bone is a different moment about its proximal joint, and, as a dead load, one
+ * that grows with the bone's turn (the hallux, 55 mm from its MTP joint, swung 15 degrees at 10 %
+ * of midstance's 923 N and its tangent lost definiteness). Only for an insertion on one bone,
+ * the bone of the tendon's last point; *via_bone -1 otherwise. */
+static void tendon_leaves(const ff_case_model *cm, const double *Rank, const ff_foot *f, const ff_case_load *l,
+                          const ff_tendon *t, double *d, double *via, int *via_bone, ff_case_applied *ap) {
+  const int n = t->npoint, j = leave_index(t), body = t->point[n - 1].body;
+  const ff_foot_region *g = &f->region[ff_foot_find_region(f, l->region)];
+  *via_bone = -1;
+  if (j == n - 1 || body < 0 || g->npart != 1 || g->part[0].bone != body) {
+    segment(cm, Rank, t, n - 1, n - 2, d);
+    snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): last segment, towards path point %d of %d", t->name,
+             t->muscle ? t->muscle : "?", n - 1, n);
+    return;
+  }
+  segment(cm, Rank, t, j, j - 1, d);
+  pose_point(cm, Rank, &t->point[j], via);
+  *via_bone = body;
+  snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): its net force on %s, where it leaves it at path point %d "
+           "towards %d of %d", t->name, t->muscle ? t->muscle : "?", f->bone[body].name, j + 1, j, n);
+}
+
+/* Direction of load l in the neutral frame (unit), its note and (pulleys) the wrap resultant;
+ * for a tendon that leaves its insertion bone at a path point before the insertion, that point
+ * (via) and the bone (via_bone, else -1): see tendon_leaves. */
 static int load_direction(const ff_case *c, const ff_foot *f, const ff_case_load *l, const ff_tendons *td,
-                          const ff_case_model *cm, const double *Rank, double *d, ff_case_applied *ap, ff_ctx *ctx) {
+                          const ff_case_model *cm, const double *Rank, double *d, double *via, int *via_bone,
+                          ff_case_applied *ap, ff_ctx *ctx) {
   int err = FF_OK;
+  *via_bone = -1;
   switch (l->direction) {
     case FF_DIRECTION_VECTOR: {
       /* Given in the foot frame: it moves with the region's (first) bone, e.g. a realigned toe. */
@@ -100,13 +140,9 @@ static int load_direction(const ff_case *c, const ff_foot *f, const ff_case_load
                l->vector[1], l->vector[2]);
       break;
     }
-    case FF_DIRECTION_TENDON: {
-      const ff_tendon *t = &td->tendon[ff_tendons_find(td, l->tendon)];
-      segment(cm, Rank, t, t->npoint - 1, t->npoint - 2, d);
-      snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): last segment, towards path point %d of %d", t->name,
-               t->muscle ? t->muscle : "?", t->npoint - 1, t->npoint);
+    case FF_DIRECTION_TENDON:
+      tendon_leaves(cm, Rank, f, l, &td->tendon[ff_tendons_find(td, l->tendon)], d, via, via_bone, ap);
       break;
-    }
     case FF_DIRECTION_TIBIAL_AXIS:
       turn(Rank, td->tibial_axis, d);
       for (int i = 0; i < 3; i++) d[i] = -d[i];
@@ -262,6 +298,43 @@ cleanup:
   return err;
 }
 
+/* Force F (direction d) on the surface nodes of bone within the insertion region's radius of
+ * point p (the nearest one if none lies that close): a tendon's net force where it leaves its
+ * insertion bone (tendon_leaves), split as the load asks. */
+static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, ff_case_model *cm, int bone,
+                    const double *p, const double *F, const double *d, double *w, int *nnodes, double *at,
+                    ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_model *m = &cm->fm.model;
+  const ff_hexmesh *hm = &cm->fm.hm;
+  const double r = f->region[ff_foot_find_region(f, l->region)].part[0].radius;
+  ff_set set = {0};
+  FF_CALLOC(ctx, set.item, m->nnode);
+  for (int v = 0; v < m->nnode; v++) {
+    if (hm->node_bone[v] != bone || !(hm->node_flags[v] & FF_NODE_BONE_SURFACE)) continue;
+    const double *x = m->x + 3 * v;
+    if ((x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) + (x[2] - p[2]) * (x[2] - p[2]) <= r * r)
+      set.item[set.n++] = v;
+  }
+  if (set.n == 0) {
+    double dist;
+    int v = ff_hexmesh_nearest_node(hm, bone, FF_NODE_BONE_SURFACE, p, &dist);
+    FF_CHECK(ctx, v >= 0, FF_ERR_INPUT, "%s:%d:%d: load '%s': bone '%s' has no surface node", c->path, l->line, l->col,
+             l->name, f->bone[bone].name);
+    set.item[set.n++] = v;
+  }
+  FF_TRY(load_shares(c, l, l->split == FF_SPLIT_PARTS ? l->parts : 0, m, &set, d, w, ctx));
+  FF_TRY(add_region_load(m, &m->step[0], &set, w, F, nnodes, at, ctx));
+  if (ctx->verbosity >= FF_LOG_DEBUG)
+    for (int q = 0; q < set.n; q++)
+      if (w[q] > 0)
+        ff_log(ctx, FF_LOG_DEBUG, "load %s: node %d, %.1f N (where the tendon leaves %s)", l->name,
+               m->node_id ? m->node_id[set.item[q]] : set.item[q] + 1, w[q] * norm3(F), f->bone[bone].name);
+cleanup:
+  free(set.item);
+  return err;
+}
+
 /* ---- the model ------------------------------------------------------------------------------- */
 
 static int build_loads(const ff_case *c, const ff_foot *f, const ff_tendons *td, ff_case_model *cm, const double *Rank,
@@ -278,8 +351,9 @@ static int build_loads(const ff_case *c, const ff_foot *f, const ff_tendons *td,
     const ff_set *set = region_set(m, l->region, 0);
     FF_CHECK(ctx, set && set->n > 0, FF_ERR_INPUT, "%s:%d:%d: load '%s': the region '%s' has no nodes in the mesh",
              c->path, l->region_line, l->region_col, l->name, l->region);
-    double d[3] = {0, 0, 0};
-    FF_TRY(load_direction(c, f, l, td, cm, Rank, d, ap, ctx));
+    double d[3] = {0, 0, 0}, via[3];
+    int via_bone;
+    FF_TRY(load_direction(c, f, l, td, cm, Rank, d, via, &via_bone, ap, ctx));
     if (l->direction == FF_DIRECTION_PAIR) {
       const ff_set *to = region_set(m, l->region_to, 0);
       FF_CHECK(ctx, to && to->n > 0, FF_ERR_INPUT, "%s:%d:%d: load '%s': the region '%s' has no nodes in the mesh",
@@ -299,7 +373,8 @@ static int build_loads(const ff_case *c, const ff_foot *f, const ff_tendons *td,
       memcpy(ap->F2, F2, sizeof(F2));
     }
     double F[3] = {l->force * d[0], l->force * d[1], l->force * d[2]};
-    FF_TRY(region_load(c, l, f, m, l->region, F, d, w, &ap->nnodes, ap->at, ctx));
+    if (via_bone >= 0) FF_TRY(via_load(c, l, f, cm, via_bone, via, F, d, w, &ap->nnodes, ap->at, ctx));
+    else FF_TRY(region_load(c, l, f, m, l->region, F, d, w, &ap->nnodes, ap->at, ctx));
     memcpy(ap->dir, d, sizeof(d));
     memcpy(ap->F, F, sizeof(F));
   }

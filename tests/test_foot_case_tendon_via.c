@@ -1,0 +1,159 @@
+/* ctest-label: unit */
+/* Where ff_case_build puts a tendon's force (docs/cases.md, "Directions"), on the shipped
+ * midstance case at h = 4 mm (a mesh of a second or less):
+ *  - FHL, whose last two path points lie on toe_1, acts where it leaves toe_1: on toe_1 surface
+ *    nodes within the FHL region's radius (4 mm) of path point 6 (as posed), along the segment
+ *    from point 6 to point 5, 923 N summed over its nodes; none of its nodes is in the insertion
+ *    region REG_FHL at the tip (41 mm away);
+ *  - TS, whose previous point is on the shank, and FDL, a region of four toes, keep the last
+ *    segment's pull at their insertion regions (every loaded node in REG_TS / REG_FDL).
+ * Tolerances: directions 1e-12 (unit vectors turned by the same rotation), forces 1e-9 relative
+ * (sums of a few doubles), distances 1e-9 mm beyond the radius (coordinates moved by one rigid
+ * motion). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "footfe/case.h"
+#include "ff_test_util.h"
+
+static int fails = 0;
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
+
+static const ff_case_applied *applied(const ff_case_model *cm, const char *name) {
+  for (int i = 0; i < cm->napplied; i++)
+    if (!strcmp(cm->applied[i].load->name, name)) return &cm->applied[i];
+  return NULL;
+}
+
+/* The loads of step 0 on node v (summed per dof) into F; whether there are any. */
+static int node_load(const ff_model *m, int v, double F[3]) {
+  int any = 0;
+  F[0] = F[1] = F[2] = 0;
+  for (int q = 0; q < m->step[0].nload; q++)
+    if (m->step[0].load[q].node == v) F[m->step[0].load[q].dof] += m->step[0].load[q].value, any = 1;
+  return any;
+}
+
+static int in_set(const ff_model *m, const char *name, int v) {
+  int k = ff_model_find_nset(m, name);
+  if (k < 0) return 0;
+  for (int i = 0; i < m->nset[k].n; i++)
+    if (m->nset[k].item[i] == v) return 1;
+  return 0;
+}
+
+/* Loads in direction dir only on nodes the predicate accepts, summing to force * dir. */
+static void check_load(const ff_case_model *cm, const ff_case_applied *a, int (*ok)(const ff_case_model *, int, void *),
+                       void *data, const char *what) {
+  const ff_model *m = &cm->fm.model;
+  double sum[3] = {0, 0, 0};
+  int n = 0;
+  for (int v = 0; v < m->nnode; v++) {
+    double F[3];
+    if (!node_load(m, v, F) || !ok(cm, v, data)) continue;
+    for (int i = 0; i < 3; i++) sum[i] += F[i];
+    n++;
+  }
+  CHECK(n == a->nnodes, "%s: %d nodes where expected, %d loaded", what, n, a->nnodes);
+  for (int i = 0; i < 3; i++)
+    CHECK(fabs(sum[i] - a->load->force * a->dir[i]) <= 1e-9 * a->load->force, "%s: sum[%d] %.12g, expected %.12g",
+          what, i, sum[i], a->load->force * a->dir[i]);
+}
+
+typedef struct {
+  int bone;
+  double p[3], r;
+} near_point;
+
+static int near_via(const ff_case_model *cm, int v, void *data) {
+  const near_point *q = data;
+  const double *x = cm->x_neutral + 3 * v;
+  double d = sqrt((x[0] - q->p[0]) * (x[0] - q->p[0]) + (x[1] - q->p[1]) * (x[1] - q->p[1]) +
+                  (x[2] - q->p[2]) * (x[2] - q->p[2]));
+  return cm->fm.hm.node_bone[v] == q->bone && d <= q->r + 1e-9 && !in_set(&cm->fm.model, "REG_FHL", v);
+}
+
+static int in_ts(const ff_case_model *cm, int v, void *data) {
+  (void)data;
+  return in_set(&cm->fm.model, "REG_TS", v) && !in_set(&cm->fm.model, "REG_FHL", v);
+}
+
+static int in_fdl(const ff_case_model *cm, int v, void *data) {
+  (void)data;
+  return in_set(&cm->fm.model, "REG_FDL", v) && !in_set(&cm->fm.model, "REG_TS", v);
+}
+
+/* The unit vector from a to b turned by the case's positioning R. */
+static void posed_dir(const ff_case_model *cm, const double *a, const double *b, double *u) {
+  double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  for (int i = 0; i < 3; i++) u[i] = (cm->R[3 * i] * d[0] + cm->R[3 * i + 1] * d[1] + cm->R[3 * i + 2] * d[2]) / l;
+}
+
+/* A foot-bone path point where the case's mesh has it (the bone's placement). */
+static void bone_point(const ff_case_model *cm, const ff_tendon_point *p, double *q) {
+  const double *x = cm->fm.bone_xform + 12 * p->body;
+  for (int i = 0; i < 3; i++) q[i] = x[4 * i] * p->p[0] + x[4 * i + 1] * p->p[1] + x[4 * i + 2] * p->p[2] + x[4 * i + 3];
+}
+
+int main(void) {
+  const char *src = getenv("FF_SOURCE_DIR");
+  if (!src) src = FF_SOURCE_DIR;
+  char path[1024];
+  ff_ctx ctx;
+  ff_ctx_init(&ctx);
+  ff_case c;
+  ff_foot f;
+  ff_tissues t;
+  ff_tendons td;
+  ff_case_model cm;
+  ff_case_init(&c);
+  ff_foot_init(&f);
+  ff_tissues_init(&t);
+  ff_tendons_init(&td);
+  ff_case_model_init(&cm);
+  snprintf(path, sizeof(path), "%s/cases/midstance.yaml", src);
+  int err = ff_case_read(path, &c, &ctx);
+  if (!err) err = ff_foot_read(c.model, &f, &ctx);
+  snprintf(path, sizeof(path), "%s/materials/tissues.yaml", src);
+  if (!err) err = ff_tissues_read(path, &t, &ctx);
+  if (!err) err = ff_tendons_read(c.tendons, &f, &td, &ctx);
+  if (!err) err = ff_case_check(&c, &f, &td, &ctx);
+  ff_case_build_opts o = {.h = 4.0, .nthreads = 1};
+  if (!err) err = ff_case_build(&c, &f, &t, &td, &o, &cm, &ctx);
+  if (err) {
+    fprintf(stderr, "test_foot_case_tendon_via: %s\n", ctx.err_msg);
+    return 1;
+  }
+
+  const ff_tendon *fhl = &td.tendon[ff_tendons_find(&td, "FHL")];
+  const int n = fhl->npoint, toe1 = ff_foot_find_bone(&f, "toe_1");
+  CHECK(fhl->point[n - 1].body == toe1 && fhl->point[n - 2].body == toe1 && fhl->point[n - 3].body != toe1,
+        "FHL's path no longer ends with two points on toe_1: this test needs another tendon");
+  near_point q = {.bone = toe1, .r = f.region[ff_foot_find_region(&f, "FHL")].part[0].radius};
+  double p5[3], u[3];
+  bone_point(&cm, &fhl->point[n - 2], q.p);
+  bone_point(&cm, &fhl->point[n - 3], p5);
+  posed_dir(&cm, q.p, p5, u);
+  const ff_case_applied *a = applied(&cm, "FHL");
+  CHECK(a && a->nnodes >= 1, "FHL not applied");
+  if (a) {
+    for (int i = 0; i < 3; i++) CHECK(fabs(a->dir[i] - u[i]) <= 1e-12, "FHL dir[%d] %.15g, expected %.15g", i, a->dir[i], u[i]);
+    CHECK(strstr(a->note, "leaves it at path point 6"), "FHL note '%s'", a->note);
+    check_load(&cm, a, near_via, &q, "FHL");
+  }
+  const ff_case_applied *ts = applied(&cm, "TS"), *fdl = applied(&cm, "FDL");
+  CHECK(ts && strstr(ts->note, "last segment"), "TS: '%s'", ts ? ts->note : "not applied");
+  CHECK(fdl && strstr(fdl->note, "last segment"), "FDL: '%s'", fdl ? fdl->note : "not applied");
+  if (ts) check_load(&cm, ts, in_ts, NULL, "TS");
+  if (fdl) check_load(&cm, fdl, in_fdl, NULL, "FDL");
+
+  ff_case_model_free(&cm);
+  ff_tendons_free(&td);
+  ff_tissues_free(&t);
+  ff_foot_free(&f);
+  ff_case_free(&c);
+  return fails ? 1 : 0;
+}
