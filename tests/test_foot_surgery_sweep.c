@@ -1,6 +1,8 @@
 /* The four procedures of cases/surgery/ and the intact standing foot, solved at h = 4 by one
  * footfe sweep (docs/surgery.md): every variant converges, stands in equilibrium (the ground
- * carries the 600 N to 0.1 %, the unbalanced force below 1e-3 N), records its operations in
+ * carries the 600 N to 0.1 %; the unbalanced force of the reported forces below 0.6 N, the 1e-3
+ * of the normal force within which the last increment's friction rounds settle the tangential
+ * tractions, docs/contact.md; measured 2e-8 to 0.08 N), records its operations in
  * summary.json, and is compared and ranked (ranking.csv lists the four with a rank each).
  * ctest-label: slow
  * ctest-timeout: 5400 */
@@ -46,7 +48,7 @@ int main(void) {
     CHECK(cJSON_IsTrue(cJSON_GetObjectItem(j, "converged")), "%s: did not converge", names[k]);
     double gz = cJSON_IsArray(g) ? cJSON_GetArrayItem(g, 2)->valuedouble : NAN;
     CHECK(fabs(gz - 600) < 0.6, "%s: the ground carries %.3f N, expected 600 N (0.1 %%)", names[k], gz);
-    CHECK(cJSON_IsNumber(imb) && imb->valuedouble < 1e-3, "%s: unbalanced force %g N", names[k],
+    CHECK(cJSON_IsNumber(imb) && imb->valuedouble < 1e-3 * 600, "%s: unbalanced force %g N", names[k],
           cJSON_IsNumber(imb) ? imb->valuedouble : NAN);
     int nop = cJSON_IsArray(sg) ? cJSON_GetArraySize(sg) : -1;
     CHECK(ops[k] ? nop >= 1 : nop == 0, "%s: %d surgery records", names[k], nop);

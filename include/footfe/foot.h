@@ -243,7 +243,8 @@ const ff_foot_axis *ff_foot_pivot(const ff_foot *f, ff_pivot pivot);
 /* Figures measured on the finished mesh (mm), on the bones of ff_foot.landmarks; NaN where the
  * landmark is absent. */
 typedef struct ff_foot_dims {
-  double length;             /* heel to hallux: max x of the hallux - min x of the whole mesh */
+  double length;             /* heel to hallux: max x of the hallux - min x of the whole mesh (without a
+                                hallux landmark: the whole mesh's x extent) */
   double forefoot_width;     /* y extent of the mesh across the metatarsal heads */
   double heel_width;         /* y extent of the mesh over its posterior 30 mm */
   double talar_dome;         /* max z of the talus */

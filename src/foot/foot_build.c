@@ -454,9 +454,12 @@ static int measure(const ff_foot *f, ff_foot_mesh *fm, ff_ctx *ctx) {
                    : 0,
                "metatarsals", "a metatarsal pad"}};
   for (size_t k = 0; k < sizeof(need) / sizeof(need[0]); k++)
-    if (need[k].bone < 0 || need[k].bone >= nbn)
+    if ((need[k].bone < 0 || need[k].bone >= nbn) && need[k].bone != L.hallux)
       ff_log(ctx, FF_LOG_WARN, "%s: %s is not measured: no %s bone (name it in 'landmarks: %s:')", f->path,
              need[k].what, need[k].key, need[k].key);
+  if (L.hallux < 0 || L.hallux >= nbn)
+    ff_log(ctx, FF_LOG_INFO, "%s: no hallux bone ('landmarks: hallux:'): the foot's length is the mesh's (a foot without "
+                             "its toes is shorter)", f->path);
   int *one[] = {&L.heel, &L.talus, &L.navicular, &L.hallux, &L.metatarsal[0], &L.metatarsal[1], &L.metatarsal[2],
                 &L.metatarsal[3], &L.metatarsal[4]};
   for (size_t k = 0; k < sizeof(one) / sizeof(one[0]); k++)
@@ -474,7 +477,9 @@ static int measure(const ff_foot *f, ff_foot_mesh *fm, ff_ctx *ctx) {
       if (x[3 * v + 2] > bmax_z[b]) bmax_z[b] = x[3 * v + 2];
     }
   }
-  d->length = L.hallux >= 0 ? bmax[L.hallux] - xmin : NAN;
+  double xmax = -DBL_MAX;
+  for (int v = 0; v < N; v++) xmax = fmax(xmax, x[3 * v]);
+  d->length = L.hallux >= 0 ? bmax[L.hallux] - xmin : xmax - xmin;
   d->talar_dome = L.talus >= 0 ? bmax_z[L.talus] : NAN;
   d->navicular_height = L.navicular >= 0 ? bmin_z[L.navicular] : NAN;
   d->pad_heel = L.heel >= 0 ? bmin_z[L.heel] - g : NAN;
