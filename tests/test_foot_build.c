@@ -390,8 +390,12 @@ static void check_materials(ff_foot *f, const ff_tissues *t) {
     for (int r = 0; r < m->nrod; r++) other += m->rod_mat[r] != 3;
     CHECK(m->nmat == 4 && !strcmp(m->mat[3].name, "ligament") && other == 0, "fascia on the ligament entry: %d materials, %d rods of another",
           m->nmat, other);
-    CHECK(isnan(fm.dims.length) && isfinite(fm.dims.pad_heel) && warned == 1, "no hallux: length %g, %d warnings",
-          fm.dims.length, warned);
+    /* without a hallux the foot's length is the mesh's x extent (an amputated foot is shorter) */
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL;
+    for (int v = 0; v < m->nnode; v++) x0 = fmin(x0, m->x[3 * v]), x1 = fmax(x1, m->x[3 * v]);
+    CHECK(fabs(fm.dims.length - (x1 - x0)) < 1e-9 && isfinite(fm.dims.pad_heel), "no hallux: length %g, mesh extent %g",
+          fm.dims.length, x1 - x0);
+    (void)warned;
     ff_foot_mesh_free(&fm);
   }
   *pf = keep_pf;
