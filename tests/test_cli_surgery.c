@@ -73,6 +73,24 @@ int main(void) {
   CHECK(rc == 0, "dry run with surgery: exit %d\n%s", rc, text);
   CHECK(strstr(text, "surgery: joint metatarsal_1 - toe_1 fused:") && strstr(text, "surgery: fat_pad stiffness x 1.5 on"),
         "dry run: the surgery's lines are missing:\n%s", text);
+  /* on a subphase case: the hallux removed from midstance, its flexor re-attached, the rest as it was */
+  snprintf(cmd, sizeof(cmd),
+           "cd '%s' && '%s' run cases/midstance.yaml --h 4 --dry-run --remove toe_1 --reattach FHL=medial_pulley > "
+           "'%s/ms.txt' 2>&1",
+           FF_SOURCE_DIR, exe, tmp);
+  rc = tu_run(cmd);
+  snprintf(cmd, sizeof(cmd), "%s/ms.txt", tmp);
+  tu_read_text(cmd, text, sizeof(text));
+  CHECK(rc == 0 && strstr(text, "FHL         medial_pulley      923.0") && strstr(text, "PL          PL                1164.0"),
+        "midstance without its hallux: exit %d\n%s", rc, text);
+  /* and without re-attaching, the flexor is named as left without its region */
+  snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' run cases/midstance.yaml --h 4 --dry-run --remove toe_1 > '%s/ms2.txt' 2>&1",
+           FF_SOURCE_DIR, exe, tmp);
+  rc = tu_run(cmd);
+  snprintf(cmd, sizeof(cmd), "%s/ms2.txt", tmp);
+  tu_read_text(cmd, text, sizeof(text));
+  CHECK(rc == 1 && strstr(text, "load 'FHL' acts on region 'FHL', which option --remove toe_1 removes"),
+        "midstance without its hallux, FHL not re-attached: exit %d\n%s", rc, text);
   tu_rmrf(tmp);
   return fails ? 1 : 0;
 }
