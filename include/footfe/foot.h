@@ -327,6 +327,30 @@ int ff_foot_align(const ff_foot *f, const ff_surface *surf, double T[12], ff_foo
  * without one); info (may be NULL) gets the alignment's figures. */
 int ff_foot_import(const ff_foot *f, ff_surface *surf, double T[12], ff_foot_alignment *info, ff_ctx *ctx);
 
+/* Write f as a model file (footfe-foot-1) that ff_foot_read reads back to it; comment (may be
+ * NULL) goes first, as given (lines starting with '#'). */
+int ff_foot_write(const ff_foot *f, const char *path, const char *comment, ff_ctx *ctx);
+
+/* What ff_foot_map did. */
+typedef struct ff_foot_map_report {
+  int nbone, nmissing;       /* the template's bones found in the folder, and not */
+  char missing[1024];        /* the names of those not found */
+  int npoints;               /* attachment points moved onto the user's bones */
+  double mean_move, max_move;  /* how far the last step (onto the bone's surface) moved them (mm) */
+  char worst[256];           /* the point that moved most */
+  double foot_scale;         /* the user's foot's size to the template's (cube root of the bones' volumes) */
+  ff_foot_alignment alignment; /* the user's bones' alignment */
+} ff_foot_map_report;
+
+/* A model file for a folder of a user's bone surfaces (named as the template's bones:
+ * calcaneus.stl, ...; any format assimp reads, file units times scale = mm) from the template
+ * (the bundled meshes/foot.yaml): out is the template with the user's files, the bones without a
+ * file removed as virtual surgery removes them, the scan transform the user's bones' automatic
+ * alignment, and every attachment point, axis and box moved onto the user's bones (per bone by
+ * the similarity of the two bones' centroids and volumes in their aligned frames, then onto its
+ * surface; the rest with the foot's scale). */
+int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out, ff_foot_map_report *rep, ff_ctx *ctx);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Checking a model before meshing (footfe check)                                             */
 

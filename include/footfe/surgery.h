@@ -117,8 +117,8 @@ ff_surgery_op *ff_surgery_add(ff_surgery *s, ff_surgery_kind kind, ff_ctx *ctx);
 int ff_surgery_parse_option(ff_surgery *s, const char *option, const char *value, ff_ctx *ctx);
 
 /* Apply the model-level operations in order: f (the model file, edited in place), t (its tendon
- * lines, may be NULL; path points on removed bones are dropped) and c (the case: loads
- * re-attached or dropped; every load must still have its regions). Then check that every
+ * lines, may be NULL; path points on removed bones are dropped) and c (the case, may be NULL:
+ * loads re-attached or dropped; every load must still have its regions). Then check that every
  * remaining bone is joined to the talus (by articulations and ligaments) and that some pad still
  * reaches the ground. Every problem is FF_ERR_INPUT at the operation's origin: an unknown bone or
  * bundle (the message lists the names), a cut that removes everything or nothing, bones that do

@@ -14,6 +14,7 @@ int ff_cli_sites(int argc, char **argv);
 int ff_cli_compare(int argc, char **argv);
 int ff_cli_sweep(int argc, char **argv);
 int ff_cli_check(int argc, char **argv);
+int ff_cli_model(int argc, char **argv);
 
 /* Terminal logging: errors and warnings to stderr, info to stdout unless quiet. */
 void ff_cli_log(void *data, ff_log_level level, const char *msg);

@@ -45,6 +45,10 @@ static void usage(FILE *f) {
           "      Compare two run results (surgery, resolution): stresses per bone, sites that appear, vanish or\n"
           "      move, plantar pressure, bundle forces, ground reaction; difference.vtu over the matched elements;\n"
           "      compare.md with pictures (docs/sites.md).\n"
+          "  footfe model BONES_DIR -o MODEL.yaml [--template FILE] [--scale S] [--quiet]\n"
+          "      A model file for a folder of your own bone surfaces (calcaneus.stl, talus.stl, ...): the\n"
+          "      template's bones found by name (missing ones taken out with what hangs on them), aligned,\n"
+          "      every attachment point moved onto your bones; then checked (docs/foot_model.md).\n"
           "  footfe check MODEL.yaml [--h H] [--quiet]\n"
           "      Check a foot model file and its surfaces before meshing, every problem at its line: files,\n"
           "      closed and oriented surfaces, units, the ground, overlaps, joint spaces against h, contacts\n"
@@ -86,6 +90,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "compare")) return ff_cli_compare(argc - 1, argv + 1);
   if (!strcmp(argv[1], "sweep")) return ff_cli_sweep(argc - 1, argv + 1);
   if (!strcmp(argv[1], "check")) return ff_cli_check(argc - 1, argv + 1);
+  if (!strcmp(argv[1], "model")) return ff_cli_model(argc - 1, argv + 1);
   fprintf(stderr, "footfe: unknown command '%s' (try footfe --help)\n", argv[1]);
   return FF_EXIT_INPUT;
 }

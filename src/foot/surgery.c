@@ -468,6 +468,7 @@ static int resolve(ff_surgery *s, const ff_foot *f, const ff_case *c, plan *P, r
       case FF_SURGERY_REATTACH:
       case FF_SURGERY_DROP_LOAD: {
         int found = 0;
+        if (!c) FF_TRY(op_error(op, ctx, "there is no case whose loads it could change"));
         for (int i = 0; i < c->nload && !found; i++) found = !strcmp(c->load[i].name, op->name);
         if (!found) {
           list[0] = '\0';
@@ -840,8 +841,8 @@ int ff_surgery_apply(ff_surgery *s, ff_foot *f, ff_tendons *t, ff_case *c, ff_ct
     if (op->kind == FF_SURGERY_REMOVE_LIGAMENT && op->nrods == 0) op->bundle = -1;
   }
   if (t) rebuild_tendons(t, map);
-  FF_TRY(rebuild_loads(s, f, c, gone_region, gone_by, ngone, ctx));
-  FF_TRY(check_support(f, c->path, ctx));
+  if (c) FF_TRY(rebuild_loads(s, f, c, gone_region, gone_by, ngone, ctx));
+  FF_TRY(check_support(f, c ? c->path : f->path, ctx));
   /* the cuts for ff_foot_build: planes, the bones they cut (the edited model's), the parts taken */
   for (int q = 0; q < s->ncut; q++) {
     free(s->cut[q].bone);

@@ -1,0 +1,212 @@
+/* A model for a user's own bones from the bundled template (footfe model, docs/foot_model.md,
+ * "A model for your own bones"): the template's bones found in a folder by name, the ones
+ * missing taken out as virtual surgery would (with their articulations, bundles, covers,
+ * regions), both sets aligned on their tripods (ff_foot_align), and every point of the template
+ * moved onto the user's bones: per bone by the similarity that maps the template bone's centroid
+ * and volume onto the user bone's (in the aligned frames, where both stand the same way), then
+ * onto the user bone's surface. Points not on a bone (pivots, footprint boxes, the pad's range)
+ * move with the whole foot's scale. */
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "footfe/foot.h"
+#include "footfe/surgery.h"
+
+static void apply(const double *T, const double *p, double *q) {
+  for (int i = 0; i < 3; i++) q[i] = T[4 * i] * p[0] + T[4 * i + 1] * p[1] + T[4 * i + 2] * p[2] + T[4 * i + 3];
+}
+static void turn(const double *T, const double *v, double *w) {
+  for (int i = 0; i < 3; i++) w[i] = T[4 * i] * v[0] + T[4 * i + 1] * v[1] + T[4 * i + 2] * v[2];
+}
+
+/* Volume centroid of a closed surface (divergence theorem). */
+static void vol_centroid(const ff_surface *s, double c[3], double *vol) {
+  double V = 0;
+  c[0] = c[1] = c[2] = 0;
+  for (int t = 0; t < s->ntri; t++) {
+    const double *a = s->x + 3 * s->tri[3 * t], *b = s->x + 3 * s->tri[3 * t + 1], *d = s->x + 3 * s->tri[3 * t + 2];
+    double v = (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) + a[2] * (b[0] * d[1] - b[1] * d[0])) / 6;
+    V += v;
+    for (int i = 0; i < 3; i++) c[i] += v * (a[i] + b[i] + d[i]) / 4;
+  }
+  for (int i = 0; i < 3; i++) c[i] = V != 0 ? c[i] / V : 0;
+  *vol = V;
+}
+
+/* The file of bone `name` in dir: <name>.stl, .obj, .ply or .off (any case); 0 if found. */
+static int find_file(const char *dir, const char *name, char *out, size_t n) {
+  static const char *const ext[] = {"stl", "obj", "ply", "off"};
+  DIR *d = opendir(dir);
+  if (!d) return -1;
+  struct dirent *e;
+  int found = -1;
+  size_t ln = strlen(name);
+  while ((e = readdir(d)) && found) {
+    if (strncasecmp(e->d_name, name, ln) || e->d_name[ln] != '.') continue;
+    for (int k = 0; k < 4 && found; k++)
+      if (!strcasecmp(e->d_name + ln + 1, ext[k])) {
+        snprintf(out, n, "%s/%s", dir, e->d_name);
+        found = 0;
+      }
+  }
+  closedir(d);
+  return found;
+}
+
+int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out, ff_foot_map_report *rep, ff_ctx *ctx) {
+  int err = FF_OK, nb0 = tmpl->nbone;
+  ff_surface *ts = NULL, *us = NULL;
+  double *Sc = NULL, *Ss = NULL, *Uc = NULL;
+  int *keep = NULL;
+  ff_surgery sg;
+  ff_surgery_init(&sg);
+  memset(rep, 0, sizeof(*rep));
+  ff_foot_init(out);
+  FF_CHECK(ctx, scale > 0, FF_ERR_INPUT, "footfe model: the scale must be positive (got %g)", scale);
+  /* the template, read again: a copy to edit; its bones as they are, aligned */
+  FF_TRY(ff_foot_read(tmpl->path, out, ctx));
+  FF_CALLOC(ctx, ts, nb0 + 1);
+  double At[12], Au[12], Ts[12];
+  /* the template's bones in its model frame (its own scan applied, if any), then aligned: At
+   * takes the template's coordinates into its aligned frame */
+  FF_TRY(ff_foot_import(tmpl, ts, Ts, NULL, ctx));
+  FF_TRY(ff_foot_align(tmpl, ts, At, NULL, ctx));
+  for (int b = 0; b < nb0; b++) ff_surface_transform(&ts[b], 1.0, At);
+  /* the user's bones, by name; the ones missing go as surgery takes a bone out */
+  FF_CALLOC(ctx, keep, nb0 + 1);
+  char path[4096];
+  for (int b = 0; b < nb0; b++) {
+    if (find_file(dir, tmpl->bone[b].name, path, sizeof(path)) == 0) {
+      keep[b] = 1;
+      free(out->bone[b].file);
+      FF_TRY(ff_strdup(path, &out->bone[b].file, ctx));
+      out->bone[b].scale = scale;
+      out->bone[b].has_transform = 0;
+      rep->nbone++;
+    } else {
+      size_t len = strlen(rep->missing);
+      snprintf(rep->missing + len, sizeof(rep->missing) - len, "%s%s", len ? ", " : "", tmpl->bone[b].name);
+      rep->nmissing++;
+      ff_surgery_op *op = ff_surgery_add(&sg, FF_SURGERY_REMOVE_BONE, ctx);
+      FF_CHECK(ctx, op != NULL, FF_ERR_MEMORY, "out of memory");
+      FF_TRY(ff_strdup(tmpl->bone[b].name, &op->name, ctx));
+      snprintf(path, sizeof(path), "%s (no file for it)", dir);
+      FF_TRY(ff_strdup(path, &op->origin, ctx));
+    }
+  }
+  FF_CHECK(ctx, rep->nbone > 0, FF_ERR_INPUT, "%s: no bone of the template %s found (files named <bone>.stl, .obj, .ply or "
+                                              ".off: calcaneus.stl, talus.stl, ...)", dir, tmpl->path);
+  out->scan = (ff_foot_scan){.scale = 1.0};
+  FF_TRY(ff_surgery_apply(&sg, out, NULL, NULL, ctx));
+  /* the user's bones read and aligned; their frame is the model's (its scan transform) */
+  const int nb = out->nbone;
+  FF_CALLOC(ctx, us, nb + 1);
+  FF_TRY(ff_foot_import(out, us, Au, NULL, ctx));
+  FF_TRY(ff_foot_align(out, us, Au, &rep->alignment, ctx));
+  for (int b = 0; b < nb; b++) ff_surface_transform(&us[b], 1.0, Au);
+  out->scan.has_transform = 1;
+  memcpy(out->scan.transform, Au, sizeof(Au));
+  /* per bone: centroid and volume similarity, template (aligned) -> user (aligned) */
+  FF_CALLOC(ctx, Sc, 3 * (size_t)nb);
+  FF_CALLOC(ctx, Uc, 3 * (size_t)nb);
+  FF_CALLOC(ctx, Ss, nb + 1);
+  double vt_all = 0, vu_all = 0;
+  for (int b = 0, b0 = 0; b < nb; b++, b0++) {
+    while (!keep[b0]) b0++;
+    double vt, vu;
+    vol_centroid(&ts[b0], Sc + 3 * b, &vt);
+    vol_centroid(&us[b], Uc + 3 * b, &vu);
+    /* a mirrored or inside-out file has a negative volume: the centroid is the same, the size |V| */
+    vt = fabs(vt), vu = fabs(vu);
+    FF_CHECK(ctx, vt > 0 && vu > 0, FF_ERR_INPUT, "bone '%s': a surface without volume", out->bone[b].name);
+    Ss[b] = cbrt(vu / vt);
+    vt_all += vt, vu_all += vu;
+  }
+  rep->foot_scale = cbrt(vu_all / vt_all);
+  /* every point on a bone: the template file's frame -> aligned -> the bone's similarity -> onto its surface */
+  double moved_sum = 0;
+  for (int i = 0; i < out->nlig + out->nregion; i++) {
+    ff_foot_region *ends[2];
+    int nend = 1;
+    if (i < out->nlig) ends[0] = &out->lig[i].from, ends[1] = &out->lig[i].to, nend = 2;
+    else ends[0] = &out->region[i - out->nlig];
+    for (int e = 0; e < nend; e++)
+      for (int k = 0; k < ends[e]->npart; k++) {
+        ff_foot_part *pt = &ends[e]->part[k];
+        const int b = pt->bone;
+        double a[3], m[3], q[3];
+        apply(At, pt->at, a);
+        for (int d = 0; d < 3; d++) m[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
+        double dist = ff_surface_closest(&us[b], m, q, NULL);
+        memcpy(pt->at, q, sizeof(q));
+        rep->npoints++;
+        moved_sum += dist;
+        if (dist > rep->max_move) {
+          rep->max_move = dist;
+          snprintf(rep->worst, sizeof(rep->worst), "%s '%s' on %s", i < out->nlig ? "ligament" : "region",
+                   i < out->nlig ? out->lig[i].name : out->region[i - out->nlig].name, out->bone[b].name);
+        }
+      }
+  }
+  rep->mean_move = rep->npoints ? moved_sum / rep->npoints : 0;
+  /* the axes: MTP on the toe's similarity, the ankle on the talus'; the pivots and the footprint
+   * boxes with the whole foot (x and y scaled about the heel, z above the ground kept) */
+  ff_foot_positioning *P = &out->pos;
+  for (int k = 0; k < P->nmtp; k++) {
+    const int b = P->mtp_toe[k];
+    double a[3], v[3];
+    apply(At, P->mtp[k].point, a);
+    for (int d = 0; d < 3; d++) P->mtp[k].point[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
+    turn(At, P->mtp[k].axis, v);
+    memcpy(P->mtp[k].axis, v, sizeof(v));
+  }
+  const double sf = rep->foot_scale;
+  ff_foot_axis *ax[3] = {&P->ankle, &P->heel_pivot, &P->forefoot_pivot};
+  for (int k = 0; k < 3; k++) {
+    if (!ax[k]->set) continue;
+    double a[3], v[3];
+    apply(At, ax[k]->point, a);
+    if (k == 0 && out->landmarks.talus >= 0) {
+      const int b = out->landmarks.talus;
+      for (int d = 0; d < 3; d++) ax[k]->point[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
+    } else {
+      ax[k]->point[0] = sf * a[0], ax[k]->point[1] = sf * a[1], ax[k]->point[2] = a[2];
+    }
+    turn(At, ax[k]->axis, v);
+    memcpy(ax[k]->axis, v, sizeof(v));
+  }
+  for (int p = 0; p < out->nplantar; p++) {
+    ff_foot_box *bx = &out->plantar[p];
+    double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+    for (int c = 0; c < 4; c++) {
+      double q[3] = {bx->x[c & 1], bx->y[c >> 1], out->fat.ground_z}, a[3];
+      apply(At, q, a);
+      for (int d = 0; d < 2; d++) lo[d] = fmin(lo[d], sf * a[d]), hi[d] = fmax(hi[d], sf * a[d]);
+    }
+    bx->x[0] = lo[0], bx->x[1] = hi[0], bx->y[0] = lo[1], bx->y[1] = hi[1];
+  }
+  if (out->fat.has_x_range) {
+    double q0[3] = {out->fat.x_range[0], 0, out->fat.ground_z}, q1[3] = {out->fat.x_range[1], 0, out->fat.ground_z}, a0[3], a1[3];
+    apply(At, q0, a0);
+    apply(At, q1, a1);
+    out->fat.x_range[0] = sf * a0[0], out->fat.x_range[1] = sf * a1[0];
+  }
+cleanup:
+  if (ts)
+    for (int b = 0; b < nb0; b++) ff_surface_free(&ts[b]);
+  if (us)
+    for (int b = 0; b < out->nbone; b++) ff_surface_free(&us[b]);
+  free(ts);
+  free(us);
+  free(Sc);
+  free(Ss);
+  free(Uc);
+  free(keep);
+  ff_surgery_free(&sg);
+  if (err) ff_foot_free(out);
+  return err;
+}

@@ -1,0 +1,169 @@
+/* footfe model (issue 10, item 3): a model file for a folder of bone surfaces from the template.
+ *  - the default bones themselves: every attachment point comes back where the template has it
+ *    (in the aligned frame the model is written in), within 0.02 mm (the template's points are
+ *    its surfaces' vertices rounded to 0.01 mm);
+ *  - the same bones 8 % larger, turned, moved, in metres, and mirrored into a left foot: every
+ *    point lands where the similarity puts it (x and y times 1.08, z times 1.08 about the heel
+ *    pad's 17 mm), within 0.05 mm, and the mirror is reported;
+ *  - without the toes: 12 bones, the toes' bundles, regions and axes gone;
+ * each written model read back and passing footfe check with no error, and the larger left foot's
+ * model meshed with a standing step (600 N, h = 4) and solved to convergence.
+ * ctest-label: unit
+ * ctest-timeout: 600 */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ff_test_util.h"
+#include "footfe/foot.h"
+
+static int fails = 0;
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
+
+/* Write s as an OBJ after x' = M (x / 1000 * sigma) + t (M 3x3 row-major), metres. */
+static int write_obj(const char *path, const ff_surface *s, const double *M, const double *t, double sigma) {
+  FILE *f = fopen(path, "w");
+  if (!f) return -1;
+  for (int v = 0; v < s->nvert; v++) {
+    const double *p = s->x + 3 * v;
+    double q[3];
+    for (int i = 0; i < 3; i++) q[i] = (M[3 * i] * p[0] + M[3 * i + 1] * p[1] + M[3 * i + 2] * p[2]) * sigma / 1000 + t[i];
+    fprintf(f, "v %.17g %.17g %.17g\n", q[0], q[1], q[2]);
+  }
+  for (int k = 0; k < s->ntri; k++) fprintf(f, "f %d %d %d\n", s->tri[3 * k] + 1, s->tri[3 * k + 1] + 1, s->tri[3 * k + 2] + 1);
+  return fclose(f);
+}
+
+static void apply(const double *T, const double *p, double *q) {
+  for (int i = 0; i < 3; i++) q[i] = T[4 * i] * p[0] + T[4 * i + 1] * p[1] + T[4 * i + 2] * p[2] + T[4 * i + 3];
+}
+
+/* Run footfe model on dir; read the model back into m. */
+static int model(const char *exe, const char *dir, const char *out, const char *extra, ff_foot *m, char *log, size_t n) {
+  char cmd[4096], lp[1100];
+  snprintf(lp, sizeof(lp), "%s.log", out);
+  snprintf(cmd, sizeof(cmd), "'%s' model '%s' -o '%s' %s > '%s' 2>&1", exe, dir, out, extra, lp);
+  int rc = tu_run(cmd);
+  tu_read_text(lp, log, n);
+  ff_ctx ctx;
+  ff_ctx_init(&ctx);
+  ff_foot_init(m);
+  if (rc == 0 && ff_foot_read(out, m, &ctx)) {
+    fprintf(stderr, "%s: %s\n", out, ctx.err_msg);
+    return -1;
+  }
+  return rc;
+}
+
+int main(void) {
+  const char *exe = getenv("FF_FOOTFE");
+  if (!exe) return 1;
+  char tmp[256], path[1024], d1[512], d2[512], d3[512], log[65536];
+  if (tu_mkdtemp(tmp, sizeof(tmp), "ff_model")) return 1;
+  ff_ctx ctx;
+  ff_ctx_init(&ctx);
+  ff_foot t;
+  snprintf(path, sizeof(path), "%s/meshes/foot.yaml", FF_SOURCE_DIR);
+  if (ff_foot_read(path, &t, &ctx)) return 1;
+  ff_surface *s = calloc((size_t)t.nbone, sizeof(*s));
+  double Ts[12], At[12];
+  if (ff_foot_import(&t, s, Ts, NULL, &ctx) || ff_foot_align(&t, s, At, NULL, &ctx)) {
+    fprintf(stderr, "%s\n", ctx.err_msg);
+    return 1;
+  }
+  /* the three folders */
+  snprintf(d1, sizeof(d1), "%s/self", tmp);
+  snprintf(d2, sizeof(d2), "%s/left", tmp);
+  snprintf(d3, sizeof(d3), "%s/notoes", tmp);
+  const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[3] = {0, 0, 0};
+  const double c = cos(0.7), sn = sin(0.7);
+  /* a turn by 0.7 rad about z then a mirror in y (a left foot), moved, in metres, 8 % larger */
+  const double Mleft[9] = {c, -sn, 0, -sn, -c, 0, 0, 0, 1};
+  const double tl[3] = {0.31, -0.12, 0.9};
+  const double sigma = 1.08;
+  char cmd[2048];
+  snprintf(cmd, sizeof(cmd), "mkdir -p '%s' '%s' '%s'", d1, d2, d3);
+  tu_run(cmd);
+  for (int b = 0; b < t.nbone; b++) {
+    snprintf(path, sizeof(path), "%s/%s.obj", d1, t.bone[b].name);
+    write_obj(path, &s[b], I, zero, 1000.0);
+    snprintf(path, sizeof(path), "%s/%s.obj", d2, t.bone[b].name);
+    write_obj(path, &s[b], Mleft, tl, sigma);
+    if (strncmp(t.bone[b].name, "toe_", 4)) {
+      snprintf(path, sizeof(path), "%s/%s.obj", d3, t.bone[b].name);
+      write_obj(path, &s[b], I, zero, 1000.0);
+    }
+  }
+  /* 1. the bones themselves */
+  ff_foot m;
+  snprintf(path, sizeof(path), "%s/self.yaml", tmp);
+  int rc = model(exe, d1, path, "", &m, log, sizeof(log));
+  CHECK(rc == 0 && strstr(log, "0 errors"), "footfe model on the default bones: exit %d\n%s", rc, log);
+  if (rc == 0) {
+    double worst = 0;
+    for (int i = 0; i < t.nlig; i++) {
+      const ff_foot_region *a[2] = {&t.lig[i].from, &t.lig[i].to}, *b[2] = {&m.lig[i].from, &m.lig[i].to};
+      for (int e = 0; e < 2; e++)
+        for (int k = 0; k < a[e]->npart; k++) {
+          double q[3];
+          apply(At, a[e]->part[k].at, q);
+          for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(q[d] - b[e]->part[k].at[d]));
+        }
+    }
+    CHECK(m.nlig == t.nlig && worst < 0.02, "the default bones onto themselves: %d bundles, points off by %.4f mm", m.nlig, worst);
+    printf("the default bones onto themselves: attachment points within %.4f mm\n", worst);
+    ff_foot_free(&m);
+  }
+  /* 2. larger, turned, moved, in metres, a left foot */
+  snprintf(path, sizeof(path), "%s/left.yaml", tmp);
+  rc = model(exe, d2, path, "--scale 1000", &m, log, sizeof(log));
+  CHECK(rc == 0 && strstr(log, "0 errors") && strstr(log, "a left foot mirrored") && strstr(log, "foot 1.080 x"),
+        "footfe model on the larger left foot: exit %d\n%s", rc, log);
+  if (rc == 0) {
+    const double pad = t.fat.thickness_heel;
+    double worst = 0;
+    for (int g = 0; g < t.nregion; g++)
+      for (int k = 0; k < t.region[g].npart; k++) {
+        double q[3], w[3];
+        apply(At, t.region[g].part[k].at, q);
+        w[0] = sigma * q[0], w[1] = sigma * q[1], w[2] = sigma * q[2] + pad * (1 - sigma);
+        for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(w[d] - m.region[g].part[k].at[d]));
+      }
+    CHECK(worst < 0.05, "the larger left foot: region points off their similar place by %.4f mm", worst);
+    printf("the larger, turned, mirrored foot: region points within %.4f mm of their similar place\n", worst);
+    ff_foot_free(&m);
+  }
+  /* 2b. and that model meshes and stands: footfe mesh --stand 600 and footfe solve converge */
+  snprintf(cmd, sizeof(cmd),
+           "cd '%s' && '%s' mesh left.yaml -o left_out --stand 600 --h 4 --tissues '%s/materials/tissues.yaml' > mesh.log 2>&1 "
+           "&& '%s' solve left_out/mesh.inp -o left_out/solve > solve.log 2>&1",
+           tmp, exe, FF_SOURCE_DIR, exe);
+  rc = tu_run(cmd);
+  snprintf(path, sizeof(path), "%s/solve.log", tmp);
+  tu_read_text(path, log, sizeof(log));
+  CHECK(rc == 0 && strstr(log, "converged:"), "the larger left foot's model, meshed and stood on 600 N at h = 4: exit %d\n%s",
+        rc, log);
+  /* 3. no toes */
+  snprintf(path, sizeof(path), "%s/notoes.yaml", tmp);
+  rc = model(exe, d3, path, "", &m, log, sizeof(log));
+  CHECK(rc == 0 && strstr(log, "0 errors") && strstr(log, "no file for toe_1, toe_2, toe_3, toe_4, toe_5"),
+        "footfe model without the toes: exit %d\n%s", rc, log);
+  if (rc == 0) {
+    int toe = 0;
+    for (int i = 0; i < m.nlig; i++)
+      for (int e = 0; e < 2; e++) {
+        const ff_foot_region *r = e ? &m.lig[i].to : &m.lig[i].from;
+        for (int k = 0; k < r->npart; k++) toe += !strncmp(m.bone[r->part[k].bone].name, "toe_", 4);
+      }
+    CHECK(m.nbone == 12 && toe == 0 && m.pos.nmtp == 0 && ff_foot_find_region(&m, "EHL") < 0,
+          "without the toes: %d bones, %d ends on toes, %d MTP axes", m.nbone, toe, m.pos.nmtp);
+    ff_foot_free(&m);
+  }
+  for (int b = 0; b < t.nbone; b++) ff_surface_free(&s[b]);
+  free(s);
+  ff_foot_free(&t);
+  if (!fails && !getenv("FF_TEST_KEEP")) tu_rmrf(tmp);
+  else printf("kept %s\n", tmp);
+  return fails ? 1 : 0;
+}
