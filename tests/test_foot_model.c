@@ -85,6 +85,9 @@ int main(void) {
   char cmd[2048];
   snprintf(cmd, sizeof(cmd), "mkdir -p '%s' '%s' '%s'", d1, d2, d3);
   tu_run(cmd);
+  /* an extra surface the template has no bone for: named as not used */
+  snprintf(path, sizeof(path), "%s/tibia.stl", d3);
+  tu_write_text(path, "solid tibia\nendsolid tibia\n");
   for (int b = 0; b < t.nbone; b++) {
     snprintf(path, sizeof(path), "%s/%s.obj", d1, t.bone[b].name);
     write_obj(path, &s[b], I, zero, 1000.0);
@@ -147,7 +150,8 @@ int main(void) {
   /* 3. no toes */
   snprintf(path, sizeof(path), "%s/notoes.yaml", tmp);
   rc = model(exe, d3, path, "", &m, log, sizeof(log));
-  CHECK(rc == 0 && strstr(log, "0 errors") && strstr(log, "no file for toe_1, toe_2, toe_3, toe_4, toe_5"),
+  CHECK(rc == 0 && strstr(log, "0 errors") && strstr(log, "no file for toe_1, toe_2, toe_3, toe_4, toe_5") &&
+            strstr(log, "not used (no bone of the template has their names): tibia.stl"),
         "footfe model without the toes: exit %d\n%s", rc, log);
   if (rc == 0) {
     int toe = 0;

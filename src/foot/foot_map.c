@@ -98,6 +98,25 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
       FF_TRY(ff_strdup(path, &op->origin, ctx));
     }
   }
+  /* the folder's other surfaces (tibia, fibula, sesamoids, ...): not used, named */
+  {
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    while (d && (e = readdir(d))) {
+      const char *dot = strrchr(e->d_name, '.');
+      if (!dot || (strcasecmp(dot, ".stl") && strcasecmp(dot, ".obj") && strcasecmp(dot, ".ply") && strcasecmp(dot, ".off")))
+        continue;
+      int used = 0;
+      for (int b = 0; b < nb0 && !used; b++)
+        used = (size_t)(dot - e->d_name) == strlen(tmpl->bone[b].name) &&
+               !strncasecmp(e->d_name, tmpl->bone[b].name, (size_t)(dot - e->d_name));
+      if (used) continue;
+      size_t len = strlen(rep->ignored);
+      snprintf(rep->ignored + len, sizeof(rep->ignored) - len, "%s%s", len ? ", " : "", e->d_name);
+      rep->nignored++;
+    }
+    if (d) closedir(d);
+  }
   FF_CHECK(ctx, rep->nbone > 0, FF_ERR_INPUT, "%s: no bone of the template %s found (files named <bone>.stl, .obj, .ply or "
                                               ".off: calcaneus.stl, talus.stl, ...)", dir, tmpl->path);
   out->scan = (ff_foot_scan){.scale = 1.0};
