@@ -114,6 +114,9 @@ int main(void) {
           for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(q[d] - b[e]->part[k].at[d]));
         }
     }
+    char png[1100];
+    snprintf(png, sizeof(png), "%s/self_medial.png", tmp);
+    CHECK(tu_file_size(png) > 10000, "%s: no picture of the attachments", png);
     CHECK(m.nlig == t.nlig && worst < 0.02, "the default bones onto themselves: %d bundles, points off by %.4f mm", m.nlig, worst);
     printf("the default bones onto themselves: attachment points within %.4f mm\n", worst);
     ff_foot_free(&m);

@@ -5,13 +5,99 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <math.h>
+#include <stdlib.h>
+
 #include "cli/cli.h"
 #include "footfe/foot.h"
+#include "footfe/plot.h"
 
 static void on_problem(void *data, int error, const char *line) {
   (void)data;
   (void)error;
   printf("%s\n", line);
+}
+
+/* The model's bones (in its frame) coloured by bone, with an arrow out of every attachment point
+ * (ligament ends short, load regions long and named), from above and from the medial side, into
+ * <model>_dorsal.png and <model>_medial.png. */
+static int picture(const ff_foot *m, const char *model_path, ff_ctx *ctx) {
+  int err = FF_OK, nv = 0, nt = 0, na = 0;
+  ff_surface *s = NULL;
+  double *xyz = NULL, *val = NULL, *cen = NULL, T[12];
+  int *face = NULL;
+  ff_view_arrow *arrows = NULL;
+  FF_CALLOC(ctx, s, m->nbone + 1);
+  FF_TRY(ff_foot_import(m, s, T, NULL, ctx));
+  FF_CALLOC(ctx, cen, 3 * (size_t)m->nbone + 1);
+  for (int b = 0; b < m->nbone; b++) {
+    nv += s[b].nvert, nt += s[b].ntri;
+    for (int v = 0; v < s[b].nvert; v++)
+      for (int i = 0; i < 3; i++) cen[3 * b + i] += s[b].x[3 * v + i] / s[b].nvert;
+  }
+  FF_CALLOC(ctx, xyz, 3 * (size_t)nv);
+  FF_CALLOC(ctx, face, 4 * (size_t)nt);
+  FF_CALLOC(ctx, val, nt);
+  for (int b = 0, ov = 0, of = 0; b < m->nbone; b++) {
+    memcpy(xyz + 3 * ov, s[b].x, 3 * sizeof(double) * (size_t)s[b].nvert);
+    for (int t = 0; t < s[b].ntri; t++, of++) {
+      for (int k = 0; k < 3; k++) face[4 * of + k] = ov + s[b].tri[3 * t + k];
+      face[4 * of + 3] = -1;
+      val[of] = b;
+    }
+    ov += s[b].nvert;
+  }
+  int npart = 0;
+  for (int i = 0; i < m->nlig; i++) npart += m->lig[i].from.npart + m->lig[i].to.npart;
+  for (int g = 0; g < m->nregion; g++) npart += m->region[g].npart;
+  FF_CALLOC(ctx, arrows, npart + 1);
+  for (int i = 0; i < m->nlig + m->nregion; i++) {
+    const ff_foot_region *ends[2];
+    int nend = 1;
+    if (i < m->nlig) ends[0] = &m->lig[i].from, ends[1] = &m->lig[i].to, nend = 2;
+    else ends[0] = &m->region[i - m->nlig];
+    for (int e = 0; e < nend; e++)
+      for (int k = 0; k < ends[e]->npart; k++) {
+        const ff_foot_part *pt = &ends[e]->part[k];
+        ff_view_arrow *A = &arrows[na++];
+        double d[3], len = 0, want = i < m->nlig ? 5.0 : 14.0;
+        for (int j = 0; j < 3; j++) d[j] = pt->at[j] - cen[3 * pt->bone + j], len += d[j] * d[j];
+        len = sqrt(len) + 1e-12;
+        for (int j = 0; j < 3; j++) A->origin[j] = pt->at[j], A->vector[j] = want * d[j] / len;
+        A->label = i >= m->nlig && k == 0 ? m->region[i - m->nlig].name : NULL;
+      }
+  }
+  ff_view_surface vs = {.nnode = nv, .xyz = xyz, .nface = nt, .face = face, .value = val};
+  const ff_view views[2] = {FF_VIEW_DORSAL, FF_VIEW_MEDIAL};
+  const char *vname[2] = {"dorsal", "medial"};
+  size_t n = strlen(model_path);
+  const char *dot = strrchr(model_path, '.');
+  if (dot && strchr(dot, '/')) dot = NULL;
+  for (int v = 0; v < 2; v++) {
+    char png[4200], title[512];
+    snprintf(png, sizeof(png), "%.*s_%s.png", (int)(dot ? (size_t)(dot - model_path) : n), model_path, vname[v]);
+    snprintf(title, sizeof(title), "%s: %d bones, %d attachment points (short: ligament ends; long: load regions)",
+             model_path, m->nbone, na);
+    ff_view_opts o;
+    ff_view_opts_default(&o);
+    o.view = views[v];
+    o.title = title;
+    o.value_label = "bone (model order)";
+    o.arrows = arrows;
+    o.narrow = na;
+    o.arrow_scale = 1.0;
+    FF_TRY(ff_view_write_png(png, &vs, &o, NULL, ctx));
+  }
+cleanup:
+  if (s)
+    for (int b = 0; b < m->nbone; b++) ff_surface_free(&s[b]);
+  free(s);
+  free(xyz);
+  free(face);
+  free(val);
+  free(cen);
+  free(arrows);
+  return err;
 }
 
 int ff_cli_model(int argc, char **argv) {
@@ -84,6 +170,7 @@ int ff_cli_model(int argc, char **argv) {
       if (cr.nerror) code = FF_EXIT_INPUT;
     }
   }
+  if (!err) err = picture(&back, out, &ctx);
   if (err) code = ff_cli_report(&ctx, err);
   ff_foot_free(&t);
   ff_foot_free(&m);
