@@ -5,7 +5,8 @@
  *  - the same bones 8 % larger, turned, moved, in metres, and mirrored into a left foot: every
  *    point lands where the similarity puts it (x and y times 1.08, z times 1.08 about the heel
  *    pad's 17 mm), within 0.05 mm, and the mirror is reported;
- *  - without the toes: 12 bones, the toes' bundles, regions and axes gone;
+ *  - without the toes: 12 bones, the MTP bundles and axes gone, the fascia's five bands and the toe
+ *    muscles' regions moved to the metatarsal heads (flexors plantar, extensors dorsal);
  * each written model read back and passing footfe check with no error, and the larger left foot's
  * model meshed with a standing step (600 N, h = 4) and solved to convergence.
  * ctest-label: unit
@@ -163,8 +164,17 @@ int main(void) {
         const ff_foot_region *r = e ? &m.lig[i].to : &m.lig[i].from;
         for (int k = 0; k < r->npart; k++) toe += !strncmp(m.bone[r->part[k].bone].name, "toe_", 4);
       }
-    CHECK(m.nbone == 12 && toe == 0 && m.pos.nmtp == 0 && ff_foot_find_region(&m, "EHL") < 0,
-          "without the toes: %d bones, %d ends on toes, %d MTP axes", m.nbone, toe, m.pos.nmtp);
+    CHECK(m.nbone == 12 && toe == 0 && m.pos.nmtp == 0, "without the toes: %d bones, %d ends on toes, %d MTP axes",
+          m.nbone, toe, m.pos.nmtp);
+    /* the fascia's five bands and the toe muscles moved to the metatarsal heads: the flexor's
+     * below the extensor's */
+    int bands = 0;
+    for (int i = 0; i < m.nlig; i++)
+      bands += m.lig[i].fascia && !strncmp(m.bone[m.lig[i].to.part[0].bone].name, "metatarsal_", 11);
+    int ehl = ff_foot_find_region(&m, "EHL"), fhl = ff_foot_find_region(&m, "FHL");
+    CHECK(bands == 5 && ehl >= 0 && fhl >= 0 && !strcmp(m.bone[m.region[ehl].part[0].bone].name, "metatarsal_1") &&
+              m.region[fhl].part[0].at[2] < m.region[ehl].part[0].at[2] - 5,
+          "without the toes: %d fascia bands on metatarsals, EHL %d, FHL %d", bands, ehl, fhl);
     ff_foot_free(&m);
   }
   for (int b = 0; b < t.nbone; b++) ff_surface_free(&s[b]);

@@ -335,6 +335,8 @@ int ff_foot_write(const ff_foot *f, const char *path, const char *comment, ff_ct
 typedef struct ff_foot_map_report {
   int nbone, nmissing;       /* the template's bones found in the folder, and not */
   char missing[1024];        /* the names of those not found */
+  int nrerouted;             /* fascia ends and load-region parts moved from missing toes to their
+                                metatarsal heads */
   int nignored;              /* surfaces in the folder that are no template bone (tibia, fibula, ...) */
   char ignored[1024];        /* their file names: not used */
   int npoints;               /* attachment points moved onto the user's bones */

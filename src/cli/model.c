@@ -154,6 +154,9 @@ int ff_cli_model(int argc, char **argv) {
            rep.npoints, rep.mean_move, rep.max_move, rep.worst[0] ? rep.worst : "-", rep.foot_scale,
            rep.alignment.mirrored ? ", a left foot mirrored" : "", rep.alignment.calcaneal_pitch_deg,
            rep.alignment.mt1_declination_deg);
+  if (!err && rep.nrerouted && !quiet)
+    printf("model: %d fascia ends and load-region parts moved from the missing toes to their metatarsal heads\n",
+           rep.nrerouted);
   if (!err && rep.nignored && !quiet)
     printf("model: not used (no bone of the template has their names): %s\n", rep.ignored);
   /* the model as written, read back and checked */

@@ -57,6 +57,84 @@ static int find_file(const char *dir, const char *name, char *out, size_t n) {
   return found;
 }
 
+/* A toe without a file: what inserts on it moves to its metatarsal's head before the toe goes,
+ * so that the plantar fascia and the toe muscles keep an insertion (issue 10): the fascia's bands
+ * and the parts of load regions below the toe's centroid to the plantar end of the joint's plantar
+ * ligament on the metatarsal, those above it to the dorsal ligament's (below or above the toe's
+ * long axis; the toe's metatarsal: its partner in the articulations; the ligaments: the bundles
+ * joining the two, plantar or dorsal by their metatarsal end's height). Coordinates are the
+ * template's (the mapping moves them on). */
+static void apply(const double *T, const double *p, double *q);
+static void reroute_toes(const ff_foot *tmpl, const ff_surface *ts, const double *At, const int *keep, ff_foot *out,
+                         ff_foot_map_report *rep) {
+  for (int toe = 0; toe < tmpl->nbone; toe++) {
+    if (keep[toe] || strncmp(tmpl->bone[toe].name, "toe_", 4)) continue;
+    int mt = -1;
+    for (int a = 0; a < tmpl->nart && mt < 0; a++)
+      if (tmpl->art[2 * a] == toe) mt = tmpl->art[2 * a + 1];
+      else if (tmpl->art[2 * a + 1] == toe) mt = tmpl->art[2 * a];
+    if (mt < 0 || !keep[mt]) continue;
+    /* the metatarsal ends of the bundles joining it to the toe: the lowest is plantar, the highest dorsal */
+    double plantar[3], dorsal[3], zlo = HUGE_VAL, zhi = -HUGE_VAL, toe_z = 0;
+    int nz = 0;
+    for (int i = 0; i < tmpl->nlig; i++) {
+      const ff_foot_ligament *L = &tmpl->lig[i];
+      const ff_foot_region *ends[2] = {&L->from, &L->to};
+      for (int e = 0; e < 2; e++) {
+        const ff_foot_region *me = ends[e], *te = ends[1 - e];
+        if (me->npart != 1 || te->npart != 1 || me->part[0].bone != mt || te->part[0].bone != toe) continue;
+        const double *p = me->part[0].at;
+        if (p[2] < zlo) zlo = p[2], memcpy(plantar, p, sizeof(plantar));
+        if (p[2] > zhi) zhi = p[2], memcpy(dorsal, p, sizeof(dorsal));
+        toe_z += te->part[0].at[2], nz++;
+      }
+    }
+    if (!nz) continue;
+    (void)toe_z;
+    /* the toe's axis (aligned frame): a part above it is an extensor's, below it a flexor's */
+    double c[3] = {0, 0, 0}, C[9] = {0}, e[3] = {1, 0, 0.1};
+    const ff_surface *T = &ts[toe];
+    for (int v = 0; v < T->nvert; v++)
+      for (int i = 0; i < 3; i++) c[i] += T->x[3 * v + i] / T->nvert;
+    for (int v = 0; v < T->nvert; v++)
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) C[3 * i + j] += (T->x[3 * v + i] - c[i]) * (T->x[3 * v + j] - c[j]);
+    for (int it = 0; it < 100; it++) { /* power iteration: the long axis */
+      double f[3], n = 0;
+      for (int i = 0; i < 3; i++) f[i] = C[3 * i] * e[0] + C[3 * i + 1] * e[1] + C[3 * i + 2] * e[2], n += f[i] * f[i];
+      n = sqrt(n);
+      if (!(n > 0)) break;
+      for (int i = 0; i < 3; i++) e[i] = f[i] / n;
+    }
+    int moved = 0;
+    for (int i = 0; i < out->nlig; i++) {
+      ff_foot_ligament *L = &out->lig[i];
+      if (L->law != FF_LAW_PLANTAR_FASCIA) continue;
+      ff_foot_region *ends[2] = {&L->from, &L->to};
+      for (int e = 0; e < 2; e++)
+        for (int k = 0; k < ends[e]->npart; k++)
+          if (ends[e]->part[k].bone == toe) {
+            ends[e]->part[k].bone = mt;
+            memcpy(ends[e]->part[k].at, plantar, sizeof(plantar));
+            moved++;
+          }
+    }
+    for (int g = 0; g < out->nregion; g++)
+      for (int k = 0; k < out->region[g].npart; k++) {
+        ff_foot_part *pt = &out->region[g].part[k];
+        if (pt->bone != toe) continue;
+        double a[3], t = 0;
+        apply(At, pt->at, a);
+        for (int i = 0; i < 3; i++) t += (a[i] - c[i]) * e[i];
+        const int below = a[2] < c[2] + t * e[2];
+        pt->bone = mt;
+        memcpy(pt->at, below ? plantar : dorsal, sizeof(plantar));
+        moved++;
+      }
+    rep->nrerouted += moved;
+  }
+}
+
 int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out, ff_foot_map_report *rep, ff_ctx *ctx) {
   int err = FF_OK, nb0 = tmpl->nbone;
   ff_surface *ts = NULL, *us = NULL;
@@ -120,6 +198,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
   FF_CHECK(ctx, rep->nbone > 0, FF_ERR_INPUT, "%s: no bone of the template %s found (files named <bone>.stl, .obj, .ply or "
                                               ".off: calcaneus.stl, talus.stl, ...)", dir, tmpl->path);
   out->scan = (ff_foot_scan){.scale = 1.0};
+  reroute_toes(tmpl, ts, At, keep, out, rep);
   FF_TRY(ff_surgery_apply(&sg, out, NULL, NULL, ctx));
   /* the user's bones read and aligned; their frame is the model's (its scan transform) */
   const int nb = out->nbone;
