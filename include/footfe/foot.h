@@ -237,6 +237,10 @@ void ff_foot_spread_nodes(const double *x, const int *node, int n, int m, int *o
 /* Rotation by deg about the unit axis through point (right-hand rule) as {A | t}, row-major 3x4
  * (x' = A x + t), Rodrigues' formula. */
 void ff_foot_rotation(const double *point, const double *axis, double deg, double m[12]);
+/* A map {A | t} (row-major 3x4) applied to a point (A p + t) and to a vector (A v); q and w may be
+ * p and v. */
+void ff_foot_xform_point(const double m[12], const double p[3], double q[3]);
+void ff_foot_xform_vector(const double m[12], const double v[3], double w[3]);
 /* The positioning axis of a pivot (FF_PIVOT_*): heel_pivot, ankle or forefoot_pivot. */
 const ff_foot_axis *ff_foot_pivot(const ff_foot *f, ff_pivot pivot);
 

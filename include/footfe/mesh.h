@@ -61,6 +61,9 @@ void ff_surface_flip(ff_surface *s);
  * x0 . (x1 x x2) / 6): positive for an outward surface. */
 double ff_surface_volume(const ff_surface *s);
 double ff_surface_area(const ff_surface *s);
+/* The principal (longest) axis of the surface's vertices (unit; its sign is arbitrary), by power
+ * iteration on their covariance. */
+void ff_surface_long_axis(const ff_surface *s, double e[3]);
 /* bbox = {xmin, ymin, zmin, xmax, ymax, zmax}; zeros for an empty surface. */
 void ff_surface_bbox(const ff_surface *s, double bbox[6]);
 /* Winding number of the closed surface about p, counted exactly along the ray from p in +x with

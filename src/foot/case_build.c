@@ -26,17 +26,6 @@ void ff_case_model_free(ff_case_model *cm) {
   memset(cm, 0, sizeof(*cm));
 }
 
-static void apply(const double *m, const double *p, double *q) {
-  double r[3];
-  for (int i = 0; i < 3; i++) r[i] = m[4 * i] * p[0] + m[4 * i + 1] * p[1] + m[4 * i + 2] * p[2] + m[4 * i + 3];
-  memcpy(q, r, sizeof(r));
-}
-
-static void turn(const double *m, const double *v, double *w) { /* the rotation part only */
-  double r[3];
-  for (int i = 0; i < 3; i++) r[i] = m[4 * i] * v[0] + m[4 * i + 1] * v[1] + m[4 * i + 2] * v[2];
-  memcpy(w, r, sizeof(r));
-}
 
 static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
@@ -68,8 +57,8 @@ cleanup:
 /* A tendon path point where the subphase puts it (neutral frame): shank points turned about the
  * ankle axis by the ankle angle, foot points moved with their bone (the toes' realignment). */
 static void pose_point(const ff_case_model *cm, const double *Rank, const ff_tendon_point *p, double *q) {
-  if (p->body == FF_BODY_SHANK) apply(Rank, p->p, q);
-  else apply(cm->fm.bone_xform + 12 * p->body, p->p, q);
+  if (p->body == FF_BODY_SHANK) ff_foot_xform_point(Rank, p->p, q);
+  else ff_foot_xform_point(cm->fm.bone_xform + 12 * p->body, p->p, q);
 }
 
 static void segment(const ff_case_model *cm, const double *Rank, const ff_tendon *t, int from, int to, double *u) {
@@ -135,7 +124,7 @@ static int load_direction(const ff_case *c, const ff_foot *f, const ff_case_load
     case FF_DIRECTION_VECTOR: {
       /* Given in the foot frame: it moves with the region's (first) bone, e.g. a realigned toe. */
       const ff_foot_region *g = &f->region[ff_foot_find_region(f, l->region)];
-      turn(cm->fm.bone_xform + 12 * g->part[0].bone, l->vector, d);
+      ff_foot_xform_vector(cm->fm.bone_xform + 12 * g->part[0].bone, l->vector, d);
       snprintf(ap->note, sizeof(ap->note), "given vector (%.3f, %.3f, %.3f) in the foot frame", l->vector[0],
                l->vector[1], l->vector[2]);
       break;
@@ -144,7 +133,7 @@ static int load_direction(const ff_case *c, const ff_foot *f, const ff_case_load
       tendon_leaves(cm, Rank, f, l, &td->tendon[ff_tendons_find(td, l->tendon)], d, via, via_bone, ap);
       break;
     case FF_DIRECTION_TIBIAL_AXIS:
-      turn(Rank, td->tibial_axis, d);
+      ff_foot_xform_vector(Rank, td->tibial_axis, d);
       for (int i = 0; i < 3; i++) d[i] = -d[i];
       snprintf(ap->note, sizeof(ap->note), "down the tibial axis, ankle at %+.2f deg", c->ankle_deg);
       break;
@@ -446,32 +435,32 @@ static int position(const ff_case *c, const ff_foot *f, ff_case_model *cm, ff_ct
   double zmin = DBL_MAX;
   for (int k = 0; k < skin->n; k++) {
     double q[3];
-    apply(r, m->x + 3 * skin->item[k], q);
+    ff_foot_xform_point(r, m->x + 3 * skin->item[k], q);
     if (q[2] < zmin) zmin = q[2];
   }
   r[11] -= zmin;
-  for (int v = 0; v < m->nnode; v++) apply(r, cm->x_neutral + 3 * v, m->x + 3 * v);
+  for (int v = 0; v < m->nnode; v++) ff_foot_xform_point(r, cm->x_neutral + 3 * v, m->x + 3 * v);
   for (int i = 0; i < 3; i++) {
     for (int j = 0; j < 3; j++) cm->R[3 * i + j] = r[4 * i + j];
     cm->t[i] = r[4 * i + 3];
   }
-  if (m->ncoupling) apply(r, m->coupling[0].ref, m->coupling[0].ref);
+  if (m->ncoupling) ff_foot_xform_point(r, m->coupling[0].ref, m->coupling[0].ref);
   memcpy(cm->ankle_ref, m->ncoupling ? m->coupling[0].ref : cm->t, sizeof(cm->ankle_ref));
   ff_step *st = &m->step[0];
   for (int q = 0; q + 2 < st->nload; q += 3) { /* loads were added as (x, y, z) triples per node */
     double v[3] = {st->load[q].value, st->load[q + 1].value, st->load[q + 2].value};
-    turn(r, v, v);
+    ff_foot_xform_vector(r, v, v);
     for (int i = 0; i < 3; i++) st->load[q + i].value = v[i];
   }
   for (int i = 0; i < cm->napplied; i++) {
     ff_case_applied *ap = &cm->applied[i];
-    turn(r, ap->dir, ap->dir);
-    turn(r, ap->F, ap->F);
-    turn(r, ap->F2, ap->F2);
-    apply(r, ap->at, ap->at);
-    if (ap->nnodes2) apply(r, ap->at2, ap->at2);
+    ff_foot_xform_vector(r, ap->dir, ap->dir);
+    ff_foot_xform_vector(r, ap->F, ap->F);
+    ff_foot_xform_vector(r, ap->F2, ap->F2);
+    ff_foot_xform_point(r, ap->at, ap->at);
+    if (ap->nnodes2) ff_foot_xform_point(r, ap->at2, ap->at2);
   }
-  turn(r, cm->tibial_axis, cm->tibial_axis);
+  ff_foot_xform_vector(r, cm->tibial_axis, cm->tibial_axis);
 cleanup:
   return err;
 }
@@ -542,7 +531,7 @@ int ff_case_build(const ff_case *c, const ff_foot *f, const ff_tissues *tis, con
   else ff_foot_rotation((double[3]){0, 0, 0}, (double[3]){0, 1, 0}, 0.0, Rank);
   double down[3] = {0, 0, -1};
   if (td) {
-    turn(Rank, td->tibial_axis, cm->tibial_axis);
+    ff_foot_xform_vector(Rank, td->tibial_axis, cm->tibial_axis);
     for (int i = 0; i < 3; i++) down[i] = -cm->tibial_axis[i];
   }
   FF_TRY(build_loads(c, f, td, cm, Rank, ctx));

@@ -58,23 +58,6 @@ static void farthest(const ff_surface *s, const double q[3], double p[3]) {
   }
 }
 
-/* The principal (longest) axis of a surface's vertices. */
-static void long_axis(const ff_surface *s, double e[3]) {
-  double c[3] = {0, 0, 0}, C[9] = {0};
-  for (int v = 0; v < s->nvert; v++)
-    for (int i = 0; i < 3; i++) c[i] += s->x[3 * v + i] / s->nvert;
-  for (int v = 0; v < s->nvert; v++)
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) C[3 * i + j] += (s->x[3 * v + i] - c[i]) * (s->x[3 * v + j] - c[j]);
-  e[0] = 1, e[1] = 0.3, e[2] = 0.1; /* power iteration: the largest eigenvalue's vector */
-  for (int it = 0; it < 200; it++) {
-    double f[3];
-    for (int i = 0; i < 3; i++) f[i] = C[3 * i] * e[0] + C[3 * i + 1] * e[1] + C[3 * i + 2] * e[2];
-    if (!unit(f)) break;
-    memcpy(e, f, sizeof(f));
-  }
-}
-
 int ff_foot_align(const ff_foot *f, const ff_surface *surf, double T[12], ff_foot_alignment *info, ff_ctx *ctx) {
   int err = FF_OK;
   const ff_foot_landmarks *L = &f->landmarks;
@@ -167,8 +150,8 @@ int ff_foot_align(const ff_foot *f, const ff_surface *surf, double T[12], ff_foo
     info->pad = pad;
     /* angles to the ground of the calcaneus' and the first metatarsal's long axes */
     double ec[3], em[3];
-    long_axis(&surf[cal], ec);
-    long_axis(&surf[m1], em);
+    ff_surface_long_axis(&surf[cal], ec);
+    ff_surface_long_axis(&surf[m1], em);
     double sc = fabs(dot(ec, z)), sm = fabs(dot(em, z));
     info->calcaneal_pitch_deg = asin(fmin(1.0, sc)) * 180 / M_PI;
     info->mt1_declination_deg = asin(fmin(1.0, sm)) * 180 / M_PI;

@@ -90,10 +90,16 @@ static void xf_compose(const double *b, const double *a, double *m) {
   memcpy(m, r, sizeof(r));
 }
 
-static void xf_apply(const double *m, const double *p, double *q) {
+void ff_foot_xform_point(const double m[12], const double p[3], double q[3]) {
   double r[3];
   for (int i = 0; i < 3; i++) r[i] = m[4 * i] * p[0] + m[4 * i + 1] * p[1] + m[4 * i + 2] * p[2] + m[4 * i + 3];
   memcpy(q, r, sizeof(r));
+}
+
+void ff_foot_xform_vector(const double m[12], const double v[3], double w[3]) {
+  double r[3];
+  for (int i = 0; i < 3; i++) r[i] = m[4 * i] * v[0] + m[4 * i + 1] * v[1] + m[4 * i + 2] * v[2];
+  memcpy(w, r, sizeof(r));
 }
 
 /* ff_surfaces_validate's checks, except that a surface crossing itself is only a warning: the
@@ -354,7 +360,7 @@ static int ligament_end(ff_foot_mesh *fm, const surf_nodes *S, const ff_foot *f,
   for (int k = 0; k < g->npart; k++) {
     const ff_foot_part *pt = &g->part[k];
     double p[3];
-    xf_apply(xform + 12 * pt->bone, pt->at, p);
+    ff_foot_xform_point(xform + 12 * pt->bone, pt->at, p);
     int nc, fb;
     FF_TRY(region_nodes(fm, S, f, pt, p, cnt[k], c, &nc, &fb, what, ctx));
     fm->nrod_fallback += fb;
@@ -1106,7 +1112,7 @@ static int stage_load_regions(build *B) {
     for (int k = 0; k < R->npart; k++) {
       const ff_foot_part *pt = &R->part[k];
       double p[3];
-      xf_apply(fm->bone_xform + 12 * pt->bone, pt->at, p);
+      ff_foot_xform_point(fm->bone_xform + 12 * pt->bone, pt->at, p);
       int nc, fb;
       char what[200];
       snprintf(what, sizeof(what), "region '%s'", R->name);

@@ -16,13 +16,6 @@
 #include "footfe/foot.h"
 #include "footfe/surgery.h"
 
-static void apply(const double *T, const double *p, double *q) {
-  for (int i = 0; i < 3; i++) q[i] = T[4 * i] * p[0] + T[4 * i + 1] * p[1] + T[4 * i + 2] * p[2] + T[4 * i + 3];
-}
-static void turn(const double *T, const double *v, double *w) {
-  for (int i = 0; i < 3; i++) w[i] = T[4 * i] * v[0] + T[4 * i + 1] * v[1] + T[4 * i + 2] * v[2];
-}
-
 /* Volume centroid of a closed surface (divergence theorem). */
 static void vol_centroid(const ff_surface *s, double c[3], double *vol) {
   double V = 0;
@@ -64,7 +57,6 @@ static int find_file(const char *dir, const char *name, char *out, size_t n) {
  * long axis; the toe's metatarsal: its partner in the articulations; the ligaments: the bundles
  * joining the two, plantar or dorsal by their metatarsal end's height). Coordinates are the
  * template's (the mapping moves them on). */
-static void apply(const double *T, const double *p, double *q);
 static void reroute_toes(const ff_foot *tmpl, const ff_surface *ts, const double *At, const int *keep, ff_foot *out,
                          ff_foot_map_report *rep) {
   for (int toe = 0; toe < tmpl->nbone; toe++) {
@@ -75,7 +67,7 @@ static void reroute_toes(const ff_foot *tmpl, const ff_surface *ts, const double
       else if (tmpl->art[2 * a + 1] == toe) mt = tmpl->art[2 * a];
     if (mt < 0 || !keep[mt]) continue;
     /* the metatarsal ends of the bundles joining it to the toe: the lowest is plantar, the highest dorsal */
-    double plantar[3], dorsal[3], zlo = HUGE_VAL, zhi = -HUGE_VAL, toe_z = 0;
+    double plantar[3], dorsal[3], zlo = HUGE_VAL, zhi = -HUGE_VAL;
     int nz = 0;
     for (int i = 0; i < tmpl->nlig; i++) {
       const ff_foot_ligament *L = &tmpl->lig[i];
@@ -86,26 +78,16 @@ static void reroute_toes(const ff_foot *tmpl, const ff_surface *ts, const double
         const double *p = me->part[0].at;
         if (p[2] < zlo) zlo = p[2], memcpy(plantar, p, sizeof(plantar));
         if (p[2] > zhi) zhi = p[2], memcpy(dorsal, p, sizeof(dorsal));
-        toe_z += te->part[0].at[2], nz++;
+        nz++;
       }
     }
     if (!nz) continue;
-    (void)toe_z;
     /* the toe's axis (aligned frame): a part above it is an extensor's, below it a flexor's */
-    double c[3] = {0, 0, 0}, C[9] = {0}, e[3] = {1, 0, 0.1};
+    double c[3] = {0, 0, 0}, e[3];
     const ff_surface *T = &ts[toe];
     for (int v = 0; v < T->nvert; v++)
       for (int i = 0; i < 3; i++) c[i] += T->x[3 * v + i] / T->nvert;
-    for (int v = 0; v < T->nvert; v++)
-      for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) C[3 * i + j] += (T->x[3 * v + i] - c[i]) * (T->x[3 * v + j] - c[j]);
-    for (int it = 0; it < 100; it++) { /* power iteration: the long axis */
-      double f[3], n = 0;
-      for (int i = 0; i < 3; i++) f[i] = C[3 * i] * e[0] + C[3 * i + 1] * e[1] + C[3 * i + 2] * e[2], n += f[i] * f[i];
-      n = sqrt(n);
-      if (!(n > 0)) break;
-      for (int i = 0; i < 3; i++) e[i] = f[i] / n;
-    }
+    ff_surface_long_axis(T, e);
     int moved = 0;
     for (int i = 0; i < out->nlig; i++) {
       ff_foot_ligament *L = &out->lig[i];
@@ -124,7 +106,7 @@ static void reroute_toes(const ff_foot *tmpl, const ff_surface *ts, const double
         ff_foot_part *pt = &out->region[g].part[k];
         if (pt->bone != toe) continue;
         double a[3], t = 0;
-        apply(At, pt->at, a);
+        ff_foot_xform_point(At, pt->at, a);
         for (int i = 0; i < 3; i++) t += (a[i] - c[i]) * e[i];
         const int below = a[2] < c[2] + t * e[2];
         pt->bone = mt;
@@ -237,7 +219,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
         ff_foot_part *pt = &ends[e]->part[k];
         const int b = pt->bone;
         double a[3], m[3], q[3];
-        apply(At, pt->at, a);
+        ff_foot_xform_point(At, pt->at, a);
         for (int d = 0; d < 3; d++) m[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
         double dist = ff_surface_closest(&us[b], m, q, NULL);
         memcpy(pt->at, q, sizeof(q));
@@ -257,9 +239,9 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
   for (int k = 0; k < P->nmtp; k++) {
     const int b = P->mtp_toe[k];
     double a[3], v[3];
-    apply(At, P->mtp[k].point, a);
+    ff_foot_xform_point(At, P->mtp[k].point, a);
     for (int d = 0; d < 3; d++) P->mtp[k].point[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
-    turn(At, P->mtp[k].axis, v);
+    ff_foot_xform_vector(At, P->mtp[k].axis, v);
     memcpy(P->mtp[k].axis, v, sizeof(v));
   }
   const double sf = rep->foot_scale;
@@ -267,14 +249,14 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
   for (int k = 0; k < 3; k++) {
     if (!ax[k]->set) continue;
     double a[3], v[3];
-    apply(At, ax[k]->point, a);
+    ff_foot_xform_point(At, ax[k]->point, a);
     if (k == 0 && out->landmarks.talus >= 0) {
       const int b = out->landmarks.talus;
       for (int d = 0; d < 3; d++) ax[k]->point[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
     } else {
       ax[k]->point[0] = sf * a[0], ax[k]->point[1] = sf * a[1], ax[k]->point[2] = a[2];
     }
-    turn(At, ax[k]->axis, v);
+    ff_foot_xform_vector(At, ax[k]->axis, v);
     memcpy(ax[k]->axis, v, sizeof(v));
   }
   for (int p = 0; p < out->nplantar; p++) {
@@ -282,15 +264,15 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
     double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
     for (int c = 0; c < 4; c++) {
       double q[3] = {bx->x[c & 1], bx->y[c >> 1], out->fat.ground_z}, a[3];
-      apply(At, q, a);
+      ff_foot_xform_point(At, q, a);
       for (int d = 0; d < 2; d++) lo[d] = fmin(lo[d], sf * a[d]), hi[d] = fmax(hi[d], sf * a[d]);
     }
     bx->x[0] = lo[0], bx->x[1] = hi[0], bx->y[0] = lo[1], bx->y[1] = hi[1];
   }
   if (out->fat.has_x_range) {
     double q0[3] = {out->fat.x_range[0], 0, out->fat.ground_z}, q1[3] = {out->fat.x_range[1], 0, out->fat.ground_z}, a0[3], a1[3];
-    apply(At, q0, a0);
-    apply(At, q1, a1);
+    ff_foot_xform_point(At, q0, a0);
+    ff_foot_xform_point(At, q1, a1);
     out->fat.x_range[0] = sf * a0[0], out->fat.x_range[1] = sf * a1[0];
   }
 cleanup:

@@ -1028,3 +1028,20 @@ cleanup:
   free(tt);
   return err;
 }
+
+void ff_surface_long_axis(const ff_surface *s, double e[3]) {
+  double c[3] = {0, 0, 0}, C[9] = {0};
+  for (int v = 0; v < s->nvert; v++)
+    for (int i = 0; i < 3; i++) c[i] += s->x[3 * v + i] / s->nvert;
+  for (int v = 0; v < s->nvert; v++)
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) C[3 * i + j] += (s->x[3 * v + i] - c[i]) * (s->x[3 * v + j] - c[j]);
+  e[0] = 1, e[1] = 0.3, e[2] = 0.1; /* power iteration: the largest eigenvalue's vector */
+  for (int it = 0; it < 200; it++) {
+    double f[3];
+    for (int i = 0; i < 3; i++) f[i] = C[3 * i] * e[0] + C[3 * i + 1] * e[1] + C[3 * i + 2] * e[2];
+    double n = sqrt(ffm_dot(f, f));
+    if (!(n > 0) || !isfinite(n)) break;
+    for (int i = 0; i < 3; i++) e[i] = f[i] / n;
+  }
+}
