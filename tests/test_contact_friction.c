@@ -57,7 +57,11 @@ int main(void) {
     build(&m, 0, T, &sole);
     ff_result r;
     ff_solve_stats ss;
-    tc_solve(&m, &r, &ss, NULL);
+    /* Equilibrium to well below the 1e-6 checked (the default force tolerance is 1e-4). */
+    ff_solver_options o;
+    ff_solver_options_default(&o);
+    o.tol_force = 1e-9;
+    tc_solve(&m, &r, &ss, &o);
     CHECK(ss.converged, "stick: not converged: %s", ss.message);
     double f[3];
     int nslip, nopen;

@@ -40,7 +40,7 @@ static void shipped(void) {
     int toes_flat, nload;
   } want[] = {{"initial_contact", 15, 1.72, 675, 0, 7}, {"heel_strike", 9.5, -1.01, 1350, 0, 7},
               {"midstance", 0, 9.16, 2100, 0, 9},      {"forefoot_contact", -5.5, 14.51, 2550, 1, 10},
-              {"push_off", -9.5, 14.24, 3000, 1, 8},    {"toe_off", -18, -1.92, 375, 1, 8}};
+              {"push_off", -9.5, 14.24, 3000, 1, 8},    {"toe_off", -18, -1.92, 300, 1, 8}};
   for (size_t k = 0; k < sizeof(want) / sizeof(want[0]); k++) {
     char path[1024];
     snprintf(path, sizeof(path), "%s/cases/%s.yaml", FF_SOURCE_DIR, want[k].name);
@@ -59,8 +59,9 @@ static void shipped(void) {
     const ff_case_load *ajl = find_load(&c, "AJL");
     CHECK(ajl && ajl->force == want[k].ajl && ajl->direction == FF_DIRECTION_TIBIAL_AXIS && ajl->split == FF_SPLIT_AREA,
           "%s: AJL", path);
-    CHECK(c.mu == 0.6 && c.hold_ankle == (FF_HOLD_ROTATION | FF_HOLD_HORIZONTAL) && c.body_weight == 600,
-          "%s: ground, ankle hold, body weight", path);
+    /* At toe-off the shank carries the foot (docs/cases.md, "Toe-off"). */
+    const unsigned hold = FF_HOLD_ROTATION | FF_HOLD_HORIZONTAL | (!strcmp(want[k].name, "toe_off") ? FF_HOLD_VERTICAL : 0u);
+    CHECK(c.mu == 0.6 && c.hold_ankle == hold && c.body_weight == 600, "%s: ground, ankle hold, body weight", path);
     for (int i = 0; i < c.nload; i++)
       CHECK(c.load[i].source != NULL, "%s: load %s has no source", path, c.load[i].name);
     ff_case_free(&c);

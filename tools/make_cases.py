@@ -21,14 +21,15 @@ LOADS = {
     'MED_PULLEY': ('medial_pulley', 'pulley'), 'LAT_PULLEY': ('lateral_pulley', 'pulley'),
 }
 
-# Calibrations within the seed's population ranges (muscles +-30 %, ankle load +-25 %, seed 001
-# "Loads and Constraints"), where Table 2's values as they stand cannot be balanced by a ground that
-# only pushes (docs/cases.md, "Toe-off"). factor per load name; '*' for every muscle.
-CALIBRATION = {
-    'toe_off': {'muscles': 0.70, 'AJL': 1.25,
-                'why': "Table 2's toe-off loads pull the foot off the ground (their sum points up by ~440 N, "
-                       "docs/loads.md): muscles at the seed's lower bound (x 0.70) and the ankle load at its upper "
-                       "bound (x 1.25), the only corner of the seed's ranges where the ground can carry them"},
+# Where Table 2's loads cannot be balanced by a ground that only pushes, the shank carries the
+# foot: at toe-off (100 % of stance, where the measured ground reaction has fallen to zero) they pull
+# the foot up by 0.7 body weights as they stand, and still by 0.3 at the corner of the seed's
+# population ranges that pulls least (muscles x 0.70, ankle load x 1.25; docs/cases.md, "Toe-off").
+HOLD = {
+    'toe_off': ('[rotation, horizontal, vertical]',
+                "Table 2's toe-off loads pull the foot up (by 0.7 body weights; still by 0.3 with the muscles at "
+                "the seed's lower bound and the ankle load at its upper): the shank holds the talus in every "
+                "direction, and the ground carries what the foot, set down on it, presses into it"),
 }
 
 
@@ -64,7 +65,7 @@ def case_text(sub, kin, loads, ank):
     incl = 0.5 * (i0 + i1)
     toes = 'flat_on_ground' if kin['toes'] == 'flat_on_ground' else 'aligned_with_metatarsals'
     pivot = 'heel' if incl >= 0 else 'forefoot'
-    cal = CALIBRATION.get(sub)
+    hold = HOLD.get(sub)
     out = []
     w = out.append
     w('# footfe case: the %s subphase of stance (seed 001, Gefen et al. 2000).' % name.replace('_', ' '))
@@ -91,7 +92,7 @@ def case_text(sub, kin, loads, ank):
     w('  source: "OpenSim gait2392 subject01 walk1 inverse kinematics at %s %% of stance (meshes/tendons.yaml)"' % (
         fmt(ank['stance_pct'])))
     w('ground: {friction: 0.6, source: "barefoot skin on a floor: static friction about 0.4-0.7 (docs/cases.md)"}')
-    w('ankle: {hold: [rotation, horizontal]}   # the shank holds the talus: docs/cases.md')
+    w('ankle: {hold: %s}   # the shank holds the talus: docs/cases.md' % (hold[0] if hold else '[rotation, horizontal]'))
     w('loads:                     # seed 001 Table 2 [N]; directions and splits: docs/cases.md')
     for row in loads:
         ab = row['abbrev']
@@ -101,11 +102,6 @@ def case_text(sub, kin, loads, ank):
         force = float(v)
         region, direction = LOADS[ab]
         note = 'seed 001 Table 2'
-        if cal:
-            factor = cal['AJL'] if ab == 'AJL' else (1.0 if ab in ('MED_PULLEY', 'LAT_PULLEY') else cal['muscles'])
-            if factor != 1.0:
-                note = 'seed 001 Table 2 %s N x %s (calibration, see the file header)' % (fmt(force), fmt(factor))
-                force *= factor
         items = ['load: %s' % ab, 'force: %s' % fmt(force), 'region: %s' % region]
         if direction == 'pair':
             items.append('to: AH_insertion')
@@ -119,8 +115,8 @@ def case_text(sub, kin, loads, ank):
         items.append('source: "%s"' % note)
         w('  - {%s}' % ', '.join(items))
     w('solver: {method: bfgs, tol_force: 1.0e-6, dt0: 0.01, dtmax: 0.1, max_increments: 400}')
-    if cal:
-        out.insert(3, '# Calibration: ' + cal['why'] + '.')
+    if hold:
+        out.insert(3, '# Ankle: ' + hold[1] + '.')
     return '\n'.join(out) + '\n'
 
 

@@ -71,7 +71,7 @@ typedef enum {
 } ff_split_kind;
 
 /* What the shank holds at the ankle reference point (the coupling of the trochlea). */
-enum { FF_HOLD_ROTATION = 1u, FF_HOLD_HORIZONTAL = 2u };
+enum { FF_HOLD_ROTATION = 1u, FF_HOLD_HORIZONTAL = 2u, FF_HOLD_VERTICAL = 4u };
 
 typedef struct ff_case_load {
   char *name;          /* e.g. TA, AJL, MED_PULLEY (Table 2 abbreviations) */

@@ -358,9 +358,9 @@ int ff_system_assemble(ff_system *S, const ff_model *m, const ff_assembly_args *
   return FF_OK;
 }
 
-void ff_system_begin_increment(ff_system *S, double load_ratio, int final) {
+void ff_system_begin_increment(ff_system *S, double load_ratio, double release) {
   for (int q = 0; q < S->nterm; q++)
-    if (S->term[q].t.ops->begin_increment) S->term[q].t.ops->begin_increment(S->term[q].t.data, load_ratio, final);
+    if (S->term[q].t.ops->begin_increment) S->term[q].t.ops->begin_increment(S->term[q].t.data, load_ratio, release);
 }
 
 int ff_system_augment(ff_system *S, const ff_model *m, const double *u, int nlgeom, double *measure) {

@@ -71,7 +71,7 @@ int ff_system_assemble(ff_system *S, const ff_model *m, const ff_assembly_args *
 /* History of the boundary terms (see term.h): an increment starts; a converged state u asks
  * the terms whether they are satisfied (returns how many are not; *measure the largest
  * violation); the converged state is accepted. */
-void ff_system_begin_increment(ff_system *S, double load_ratio, int final);
+void ff_system_begin_increment(ff_system *S, double load_ratio, double release);
 int ff_system_augment(ff_system *S, const ff_model *m, const double *u, int nlgeom, double *measure);
 void ff_system_commit(ff_system *S, const ff_model *m, const double *u, int nlgeom);
 /* Sum of the terms' counters (contact active-set changes). */

@@ -112,9 +112,9 @@ static double rod_strain(const ff_model *m, const double *u, int q) {
   return sqrt(l2 / L2) - 1.0;
 }
 
-static void rod2_begin_increment(void *data, double load_ratio, int final) {
+static void rod2_begin_increment(void *data, double load_ratio, double release) {
   (void)load_ratio;
-  (void)final;
+  (void)release;
   rod_term *t = data;
   memcpy(t->hold, t->committed, (size_t)t->m->nrod);
   memset(t->flips, 0, (size_t)t->m->nrod);

@@ -44,9 +44,13 @@ typedef struct ff_term_ops {
   int (*eval)(void *data, int b, const ff_term_state *s, double *fe, double *Ke, double *energy, ff_result *r);
   /* Optional hooks for terms with history. */
   /* A new increment starts from the last commit; the applied loads are load_ratio times those of
-   * the last accepted state (multipliers may be scaled by it as a prediction); final: the increment
-   * ends its step. */
-  void (*begin_increment)(void *data, double load_ratio, int final);
+   * the last accepted state (multipliers may be scaled by it as a prediction). release: 0 while
+   * the loads are ramped (a contact's friction holds: every node in contact sticks); in (0, 1]
+   * in the increments that follow at the full load, where the friction law is enforced with its
+   * slip bounds brought down from a multiple of Coulomb's at small release to Coulomb's at 1
+   * (solve.c, "Friction release"; plane.c). */
+  void (*begin_increment)(void *data, double load_ratio, double release);
+#define FF_RELEASE_MAX 16.0 /* the slip bounds at release r in (0, 1): FF_RELEASE_MAX^(1 - r) times Coulomb's */
   /* At a converged state u: update multipliers or active sets; returns 0 if the term is
    * satisfied, FF_AUGMENT_FORCES if another round of iterations is needed and only the forces
    * have moved (the tangent holds), FF_AUGMENT_TANGENT if the tangent has changed too (a rod let

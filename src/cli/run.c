@@ -119,8 +119,16 @@ static void print_loads(const ff_run_job *job) {
     if (a->wrap > 0) printf("; Table 2's reaction %.0f N", a->load->force);
     printf("\n");
   }
-  printf("sum of the loads: (%.1f, %.1f, %.1f) N = (%.3f, %.3f, %.3f) body weights; the ground must carry %.1f N up\n",
-         cm->F[0], cm->F[1], cm->F[2], cm->F[0] / W, cm->F[1] / W, cm->F[2] / W, -cm->F[2]);
+  printf("sum of the loads: (%.1f, %.1f, %.1f) N = (%.3f, %.3f, %.3f) body weights; ", cm->F[0], cm->F[1], cm->F[2],
+         cm->F[0] / W, cm->F[1] / W, cm->F[2] / W);
+  if (job->c.hold_ankle & FF_HOLD_VERTICAL)
+    printf(cm->F[2] <= 0 ? "the ground and the ankle (held vertically) carry %.1f N up between them\n"
+                          : "they pull the foot up by %.1f N, which the ankle (held vertically) must hold down\n",
+           fabs(cm->F[2]));
+  else if (cm->F[2] <= 0)
+    printf("the ground must carry %.1f N up\n", -cm->F[2]);
+  else
+    printf("they pull the foot up by %.1f N, and the ground can only push\n", cm->F[2]);
   printf("their moment about the ankle centre (%.1f, %.1f, %.1f) mm: (%.2f, %.2f, %.2f) N m\n", cm->ankle_ref[0],
          cm->ankle_ref[1], cm->ankle_ref[2], cm->M[0] / 1000, cm->M[1] / 1000, cm->M[2] / 1000);
   fflush(stdout);

@@ -47,7 +47,8 @@ typedef struct plane {
   double *k;          /* n: penalty stiffness (N/mm) */
   double *slip;       /* n: elastic slip allowed before a node slides (mm): SLIP_FRACTION of its size */
   double *kt;         /* n: stick stiffness of the friction rounds (N/mm), 0: the normal penalty */
-  int friction_rounds;/* this increment ends the step: Coulomb's law is enforced (else the skin sticks) */
+  int friction_rounds;/* the friction law is enforced in this increment (else the skin sticks) */
+  double cap_factor;  /* the slip bounds' multiple of Coulomb's in this increment (1 at full release) */
   int coulomb;        /* the rounds of this increment have begun: slip bounds from the multipliers */
   double *lam_bar;    /* n: multiplier of the current increment (N) */
   double *lam_c;      /* n: multiplier at the last accepted state */
@@ -114,7 +115,7 @@ static void eval_node(const plane *P, int j, const double *u, node_eval *e, doub
    * the normal penalty). */
   const double kt = P->kt[j] > 0 ? P->kt[j] : k;
   for (int i = 0; i < 3; i++) tr[i] = P->tt[3 * j + i] - kt * (s[i] - sn * n[i]);
-  double trn = sqrt(dot3(tr, tr)), cap = P->coulomb && lb > 0 ? P->mu * lb : INFINITY;
+  double trn = sqrt(dot3(tr, tr)), cap = P->coulomb && lb > 0 ? P->cap_factor * P->mu * lb : INFINITY;
   e->tr_norm = trn;
   if (trn <= cap) {
     memcpy(e->t, tr, sizeof(tr));
@@ -183,7 +184,7 @@ static int plane_eval(void *data, int b, const ff_term_state *s, double *fe, dou
  * the augmentation will take them under proportional loading), and so are the stick stiffnesses
  * k_t = mu lam_bar / s_el, which are then kept through the increment's rounds so that a round
  * moves only the slip bounds. */
-static void plane_begin_increment(void *data, double load_ratio, int final) {
+static void plane_begin_increment(void *data, double load_ratio, double release) {
   plane *P = data;
   const double r = isfinite(load_ratio) && load_ratio > 0 ? load_ratio : 1.0;
   for (int j = 0; j < P->n; j++) {
@@ -196,7 +197,8 @@ static void plane_begin_increment(void *data, double load_ratio, int final) {
     P->mode[j] = P->state_c[j] != FF_CONTACT_OPEN || g <= 0.0 ? NODE_CLOSED : NODE_OPEN;
     P->flips[j] = 0;
   }
-  P->friction_rounds = final;
+  P->friction_rounds = release > 0;
+  P->cap_factor = release > 0 && release < 1 ? pow(FF_RELEASE_MAX, 1.0 - release) : 1.0;
   P->coulomb = 0;
   P->penalty_pending = 1;
 }
@@ -250,7 +252,8 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
     /* The first friction round: bounds mu lam_bar, stick stiffness mu lam_bar / s_el, from the
      * sticking state just converged; kept through the rounds. */
     P->coulomb = 1;
-    for (int j = 0; j < P->n; j++) P->kt[j] = P->lam_bar[j] > 0 ? P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
+    for (int j = 0; j < P->n; j++)
+      P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
     return FF_AUGMENT_TANGENT;
   }
   return FF_AUGMENT_FORCES;

@@ -403,7 +403,8 @@ static int ankle_coupling(const ff_case *c, const ff_foot *f, const ff_tendons *
   FF_TRY(ff_strdup("ankle", &cp->name, ctx));
   cp->nset = cm->ankle_set;
   cp->hold = ((c->hold_ankle & FF_HOLD_ROTATION) ? FF_HOLD_ROT : 0u) |
-             ((c->hold_ankle & FF_HOLD_HORIZONTAL) ? (FF_HOLD_X | FF_HOLD_Y) : 0u);
+             ((c->hold_ankle & FF_HOLD_HORIZONTAL) ? (FF_HOLD_X | FF_HOLD_Y) : 0u) |
+             ((c->hold_ankle & FF_HOLD_VERTICAL) ? FF_HOLD_Z : 0u);
   cp->stiffness = c->ankle_stiffness;
   /* The reference point: the ankle centre of the tendon file (the shank's), else the model file's. */
   const double *p = td ? td->ankle_point : f->pos.ankle.point;
@@ -555,7 +556,10 @@ cleanup:
 
 int ff_case_check_balance(const ff_case *c, const ff_case_model *cm, ff_ctx *ctx) {
   const double *F = cm->F, W = c->body_weight;
-  if (!(F[2] < 0))
+  /* An ankle held in every direction (the shank carries the foot, as at toe-off) balances
+   * whatever the ground does not. */
+  if ((c->hold_ankle & FF_HOLD_HORIZONTAL) && (c->hold_ankle & FF_HOLD_VERTICAL)) return FF_OK;
+  if (!(F[2] < 0) && !(c->hold_ankle & FF_HOLD_VERTICAL))
     return ff_error(ctx, FF_ERR_INPUT, __FILE__, __LINE__,
                     "%s: the loads cannot be balanced by the ground: their sum (%.1f, %.1f, %.1f) N pulls the foot up by "
                     "%.1f N (%.2f body weights), and the ground can only push. Check the loads' sizes and lines of "

@@ -129,10 +129,11 @@ static int read_ankle(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
         yaml_node_t *e = v[0]->type == YAML_SEQUENCE_NODE ? ff_yaml_at(y, v[0], i) : v[0];
         if (ff_yaml_is(e, "rotation")) c->hold_ankle |= FF_HOLD_ROTATION;
         else if (ff_yaml_is(e, "horizontal")) c->hold_ankle |= FF_HOLD_HORIZONTAL;
-        else return ff_yaml_error(y, e, "expected what the ankle holds: rotation, horizontal, a list of them or none");
+        else if (ff_yaml_is(e, "vertical")) c->hold_ankle |= FF_HOLD_VERTICAL;
+        else return ff_yaml_error(y, e, "expected what the ankle holds: rotation, horizontal, vertical, a list of them or none");
       }
     } else {
-      return ff_yaml_error(y, v[0], "expected what the ankle holds: rotation, horizontal, a list of them or none");
+      return ff_yaml_error(y, v[0], "expected what the ankle holds: rotation, horizontal, vertical, a list of them or none");
     }
   }
   if (v[1] && (err = number_in(y, v[1], "the ankle's rotational stiffness (N mm/rad)", 0, INFINITY, 1, &c->ankle_stiffness)))

@@ -435,7 +435,7 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
     }
     s->fnorm_trial = sqrt(fn);
     ff_system_begin_increment(&s->S, s->fnorm_committed > 0 ? s->fnorm_trial / s->fnorm_committed : 1.0,
-                              lam1 >= 1.0 - 1e-12);
+                              s->release);
   }
   iterate I = {.nlgeom = nlgeom, .k_varies = nlgeom || s->m->ncontact > 0};
   I.bfgs = I.k_varies && method == FF_METHOD_BFGS;

@@ -268,6 +268,90 @@ static attempt_result attempt(solver_state *s, int step, int incr, double lam1, 
   return ar;
 }
 
+/* ---- Friction release ----------------------------------------------------------------------
+ * The loads of a step are ramped with every node in contact sticking to its plane; then, at the
+ * full load, the friction law is brought in by increments of a release r: from r = 0 (the
+ * sticking state) to r = 1 (Coulomb's law), the slip bounds at r in (0, 1) a multiple of
+ * Coulomb's (FF_RELEASE_MAX^(1 - r), term.h), the friction coefficient brought down from 16 mu.
+ * The first increment tries the whole release at once (it is all most states need); one that
+ * does not converge is cut back like a load increment, and an easy one lets the next grow. A
+ * release that cannot be cut back further ends the step unconverged with the last released
+ * state kept, and the message says how far it got. */
+#define RELEASE_MIN 1.0 / 64
+static int release_friction(solver_state *s, int step, int ninc, ff_result *r, int *cap_inc, int *result_current) {
+  int err = FF_OK;
+  const ff_model *m = s->m;
+  const ff_solver_options *o = s->opt;
+  ff_solve_stats *st = s->st;
+  ff_ctx *ctx = s->ctx;
+  const ff_step *sp = &m->step[step];
+  const int max_iter = sp->max_iter > 0 ? sp->max_iter : 25, max_inc = sp->max_inc > 0 ? sp->max_inc : 100;
+  const double period = sp->period > 0 ? sp->period : 1.0;
+  double rcur = 0, dr = 1.0;
+  int cut_here = 0;
+  while (rcur < 1.0) {
+    if (ninc >= max_inc) {
+      st->reason = FF_REASON_INCREMENT_LIMIT;
+      snprintf(st->message, sizeof(st->message), "step %d needed more than %d increments (INC=) to release friction",
+               step + 1, max_inc);
+      break;
+    }
+    const double r1 = fmin(1.0, rcur + dr);
+    memcpy(s->u_n, s->u, sizeof(double) * (size_t)s->n);
+    s->release = r1;
+    int iters, aerr, nretry0 = st->nretries;
+    *result_current = 0;
+    attempt_result ar = attempt(s, step, ninc + 1, 1.0, 1, max_iter, NULL, &iters, &aerr);
+    if (aerr && aerr != FF_ERR_NUMERIC) return aerr;
+    if (ar == ATT_OK) {
+      ff_system_commit(&s->S, m, s->u, 1);
+      s->fnorm_committed = s->fnorm_trial;
+      s->release_committed = rcur = r1;
+      ninc++;
+      FF_TRY(log_increment(st, cap_inc, step, period, iters, cut_here, ctx));
+      ff_log(ctx, FF_LOG_INFO, "step %d increment %d: friction released to %.4g (slip bounds %.3g times Coulomb's)",
+             step + 1, ninc, rcur, rcur < 1 ? pow(FF_RELEASE_MAX, 1.0 - rcur) : 1.0);
+      cut_here = 0;
+      if (o->increment_done) {
+        FF_TRY(fill_result(s, r, 1, step, ninc, period));
+        *result_current = 1;
+        FF_TRY(o->increment_done(o->increment_data, m, r, rcur >= 1.0));
+      }
+      const int easy = st->nretries == nretry0 && s->round_iter_max <= 3 * o->easy_iter;
+      if (easy) dr = fmin(2 * dr, 1.0);
+      continue;
+    }
+    if (m->ncontact) {
+      char note[512];
+      ff_system_diagnose(&s->S, note, sizeof(note));
+      if (note[0]) {
+        size_t len = strlen(s->detail);
+        snprintf(s->detail + len, sizeof(s->detail) - len, "%s%s", len ? "; " : "", note);
+      }
+    }
+    memcpy(s->u, s->u_n, sizeof(double) * (size_t)s->n);
+    st->ncutbacks++;
+    cut_here++;
+    const char *why = attempt_name(ar);
+    ff_log(ctx, FF_LOG_WARN, "step %d increment %d (friction release %.4g): %s%s%s; cutting back", step + 1, ninc + 1, r1,
+           why, s->detail[0] ? ": " : "", s->detail);
+    ff_error_clear(ctx);
+    dr *= o->cutback > 0 && o->cutback < 1 ? fmax(o->cutback, 0.5) : 0.5;
+    if (dr < RELEASE_MIN) {
+      st->reason = final_reason(ar, 1);
+      snprintf(st->message, sizeof(st->message),
+               "step %d at full load: friction released only to %.4g (slip bounds %.3g times Coulomb's): %s%s%s%s; "
+               "the next release increment %.3g would be below the minimum %.3g",
+               step + 1, rcur, rcur < 1 ? pow(FF_RELEASE_MAX, 1.0 - rcur) : 1.0, why, s->detail[0] ? " (" : "", s->detail,
+               s->detail[0] ? ")" : "", dr, RELEASE_MIN);
+      break;
+    }
+  }
+  s->release = s->release_committed;
+cleanup:
+  return err;
+}
+
 /* The increments of one step: grow after easy ones, cut back on failure. *result_current tells
  * whether r holds the current state (the callback filled it). */
 static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int *result_current) {
@@ -287,6 +371,12 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
   int max_inc = sp->max_inc > 0 ? sp->max_inc : 100;
   double tcur = 0, dt_prev = 0;
   int ninc = 0, cut_here = 0;
+  /* Friction is released after the ramp (below): the loads are ramped with the skin sticking. */
+  int release = 0;
+  for (int k = 0; k < m->ncontact; k++) release |= m->contact[k].mu > 0;
+  /* (A linear step has one increment: it enforces the friction law at once.) */
+  s->release = s->release_committed = release && !nlgeom ? 1.0 : 0.0;
+  release = release && nlgeom;
   while (tcur < period * (1 - 1e-12)) {
     if (ninc >= max_inc) {
       st->reason = FF_REASON_INCREMENT_LIMIT;
@@ -313,7 +403,7 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
       ninc++;
       FF_TRY(log_increment(st, cap_inc, step, tcur, iters, cut_here, ctx));
       cut_here = 0;
-      int last = tcur >= period * (1 - 1e-12);
+      int last = tcur >= period * (1 - 1e-12) && !release;
       if (o->increment_done) {
         FF_TRY(fill_result(s, r, nlgeom, step, ninc, tcur));
         *result_current = 1;
@@ -363,6 +453,8 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
     }
     dt = ndt;
   }
+  if (release && tcur >= period * (1 - 1e-12) && st->reason == FF_REASON_CONVERGED)
+    FF_TRY(release_friction(s, step, ninc, r, cap_inc, result_current));
 cleanup:
   return err;
 }
@@ -426,7 +518,7 @@ int ff_solve(const ff_model *m, const ff_solver_options *opt_in, ff_result *r, f
   /* The result holds the last converged state (already, if the callback's result is of the
    * state the solve ended in). */
   if (!result_current) {
-    ff_system_begin_increment(&s.S, 1.0, 1); /* boundary terms back to the last accepted state */
+    ff_system_begin_increment(&s.S, 1.0, s.release_committed); /* boundary terms back to the last accepted state */
     int last_step = st->nincrements ? st->inc[st->nincrements - 1].step : 0, inc_in_step = 0;
     for (int q = 0; q < st->nincrements; q++) inc_in_step += st->inc[q].step == last_step;
     FF_TRY(fill_result(&s, r, m->step[last_step].nlgeom, last_step, inc_in_step,

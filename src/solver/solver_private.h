@@ -35,6 +35,8 @@ typedef struct solver_state {
    * increment control reads these, not the increment's total, which also counts the rounds that
    * only follow a changed active set or moved multiplier (docs/contact.md). */
   int round_iter_max, round_fresh_max;
+  double release;         /* friction release of the increment being tried (0 while the loads ramp; solve.c) */
+  double release_committed; /* ... of the last accepted state */
   double fnorm_trial;     /* ||f_ext|| of the increment being tried */
   double fnorm_committed; /* ||f_ext|| of the last accepted state (0 before the first) */
   double t0;
