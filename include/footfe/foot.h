@@ -367,6 +367,8 @@ typedef struct ff_foot_check_opts {
   double max_gap;            /* the widest joint space cartilage may fill (mm; default 8, the mesher's) */
   double contact_gap;        /* bones closer than this that are not an articulation are reported (mm;
                                 default 2.5: a contact that would get no cartilage) */
+  int tolerate_self_crossing; /* 1: a surface crossing itself is a warning (as footfe mesh
+                                 --tolerate-self-crossing meshes it), not an error */
   /* Each problem as one line "file:line: error|warning: ..." (error 1 or 0); the progress line
    * of a stage that took more than a second. Either may be NULL. */
   void (*problem)(void *data, int error, const char *line);

@@ -23,6 +23,7 @@ int ff_cli_check(int argc, char **argv) {
   const char *model = NULL;
   ff_cli_common cc = {0};
   double h = FF_MESH_DEFAULT_H;
+  int tolerate = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v;
     int k = ff_cli_common_option(argc, argv, &i, &cc);
@@ -30,12 +31,14 @@ int ff_cli_check(int argc, char **argv) {
     if (k > 0) continue;
     if (!strcmp(a, "--h")) {
       if (!(v = ff_cli_value(argc, argv, &i)) || ff_cli_parse_double(a, v, 0.05, 50, 0, &h)) return FF_EXIT_INPUT;
+    } else if (!strcmp(a, "--tolerate-self-crossing")) {
+      tolerate = 1;
     } else if (ff_cli_positional("check", "model file", a, &model)) {
       return FF_EXIT_INPUT;
     }
   }
   if (!model || cc.outdir) {
-    fprintf(stderr, "footfe: error: usage: footfe check MODEL.yaml [--h H] [--quiet]\n");
+    fprintf(stderr, "footfe: error: usage: footfe check MODEL.yaml [--h H] [--tolerate-self-crossing] [--quiet]\n");
     return FF_EXIT_INPUT;
   }
   int quiet = cc.quiet;
@@ -52,6 +55,7 @@ int ff_cli_check(int argc, char **argv) {
   ff_foot_check_opts o;
   ff_foot_check_opts_default(&o);
   o.h = h;
+  o.tolerate_self_crossing = tolerate;
   o.problem = on_problem;
   o.progress = on_progress;
   o.data = &quiet;

@@ -31,6 +31,12 @@ int ff_cli_write_json(const char *path, const void *json, ff_ctx *ctx);
 /* mkdir -p. */
 int ff_cli_mkdirs(const char *path, ff_ctx *ctx);
 
+/* The default tissue set of a model file: materials/tissues.yaml beside the model's directory
+ * (meshes/../materials, as in the repository), else footfe's own (FF_SOURCE_DIR/materials), so
+ * that a model written anywhere (footfe model) meshes with seed 001's tissues. Writes the path to
+ * buf; 0 if neither exists (buf then names the first tried, tried2 (if not NULL) the second). */
+int ff_cli_default_tissues(const char *model, char *buf, size_t n, char *tried2, size_t n2);
+
 /* Option parsing shared by the subcommands. Each parser prints "footfe: error: ..." naming the
  * option and the value it got, and returns nonzero on a bad value, so that a subcommand returns
  * FF_EXIT_INPUT at once. */

@@ -39,6 +39,20 @@ int ff_cli_report(const ff_ctx *ctx, int err) {
   return ff_cli_exit_code(err);
 }
 
+int ff_cli_default_tissues(const char *model, char *buf, size_t n, char *tried2, size_t n2) {
+  const char *slash = strrchr(model, '/');
+  int nd = slash ? (int)(slash - model) : 0;
+  struct stat sb;
+  snprintf(buf, n, "%.*s%smaterials/tissues.yaml", nd, model, nd ? "/../" : "../");
+  if (stat(buf, &sb) == 0) return 1;
+  char own[4096];
+  snprintf(own, sizeof(own), "%s/materials/tissues.yaml", FF_SOURCE_DIR);
+  if (tried2) snprintf(tried2, n2, "%s", own);
+  if (stat(own, &sb) != 0) return 0;
+  snprintf(buf, n, "%s", own);
+  return 1;
+}
+
 int ff_cli_mkdirs(const char *path, ff_ctx *ctx) {
   char buf[4096];
   size_t n = strlen(path);

@@ -250,12 +250,9 @@ int ff_cli_mesh(int argc, char **argv) {
   char path[4096], tpath[4096];
   FF_TRY(ff_foot_read(model, &f, &ctx));
   if (!tissues) {
-    /* Default: the tissue set beside the model's directory (meshes/../materials/tissues.yaml). */
-    const char *slash = strrchr(model, '/');
-    int nd = slash ? (int)(slash - model) : 0;
-    snprintf(tpath, sizeof(tpath), "%.*s%smaterials/tissues.yaml", nd, model, nd ? "/../" : "../");
-    struct stat sb;
-    FF_CHECK(&ctx, stat(tpath, &sb) == 0, FF_ERR_INPUT, "no tissue set at '%s'; give one with --tissues FILE", tpath);
+    char other[4096] = "";
+    FF_CHECK(&ctx, ff_cli_default_tissues(model, tpath, sizeof(tpath), other, sizeof(other)), FF_ERR_INPUT,
+             "no tissue set at '%s' or '%s'; give one with --tissues FILE", tpath, other);
     tissues = tpath;
   }
   FF_TRY(ff_tissues_read(tissues, &t, &ctx));

@@ -103,7 +103,7 @@ cleanup:
 int ff_cli_model(int argc, char **argv) {
   const char *dir = NULL, *out = NULL, *tmpl = NULL;
   double scale = 1.0;
-  int quiet = 0;
+  int quiet = 0, tolerate = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v;
     if (!strcmp(a, "-o") || !strcmp(a, "--template") || !strcmp(a, "--scale")) {
@@ -113,13 +113,15 @@ int ff_cli_model(int argc, char **argv) {
       else if (ff_cli_parse_double(a, v, 1e-9, 1e9, 1, &scale)) return FF_EXIT_INPUT;
     } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
       quiet = 1;
+    } else if (!strcmp(a, "--tolerate-self-crossing")) {
+      tolerate = 1;
     } else if (ff_cli_positional("model", "bone folder", a, &dir)) {
       return FF_EXIT_INPUT;
     }
   }
   if (!dir || !out) {
     fprintf(stderr, "footfe: error: usage: footfe model BONES_DIR -o MODEL.yaml [--template meshes/foot.yaml] [--scale S] "
-                    "[--quiet]\n");
+                    "[--tolerate-self-crossing] [--quiet]\n");
     return FF_EXIT_INPUT;
   }
   char tpath[4096];
@@ -145,7 +147,14 @@ int ff_cli_model(int argc, char **argv) {
              dir, tmpl, rep.nbone, rep.nmissing ? " (missing, with what hung on them: " : "", rep.nmissing ? rep.missing : "",
              rep.nmissing ? ")" : "", rep.npoints, rep.mean_move, rep.max_move, rep.foot_scale,
              rep.alignment.mirrored ? "; a left foot, mirrored into a right one" : "");
-    err = ff_foot_write(&m, out, comment, &ctx);
+    /* The model file's directory is made if it does not exist (as -o DIR is for the other commands). */
+    const char *slash = strrchr(out, '/');
+    if (slash && slash != out) {
+      char dirbuf[4096];
+      snprintf(dirbuf, sizeof(dirbuf), "%.*s", (int)(slash - out), out);
+      err = ff_cli_mkdirs(dirbuf, &ctx);
+    }
+    if (!err) err = ff_foot_write(&m, out, comment, &ctx);
   }
   if (!err && !quiet)
     printf("model: %s: %d bones%s%s%s, %d attachment points moved onto them (mean %.2f mm, at most %.2f mm: %s), foot %.3f x "
@@ -164,6 +173,7 @@ int ff_cli_model(int argc, char **argv) {
   if (!err) {
     ff_foot_check_opts o;
     ff_foot_check_opts_default(&o);
+    o.tolerate_self_crossing = tolerate;
     o.problem = on_problem;
     ff_foot_check_report cr;
     err = ff_foot_check(&back, &o, &cr, &ctx);

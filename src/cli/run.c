@@ -38,13 +38,10 @@ static int tissue_path(const ff_case *c, char *buf, size_t n, ff_ctx *ctx) {
     snprintf(buf, n, "%s", c->tissues);
     return FF_OK;
   }
-  const char *slash = strrchr(c->model, '/');
-  int nd = slash ? (int)(slash - c->model) : 0;
-  snprintf(buf, n, "%.*s%smaterials/tissues.yaml", nd, c->model, nd ? "/../" : "../");
-  struct stat sb;
-  if (stat(buf, &sb) != 0)
-    return ff_error(ctx, FF_ERR_INPUT, __FILE__, __LINE__, "%s: no tissue set at '%s'; name one with 'tissues:'",
-                    c->path, buf);
+  char other[4096] = "";
+  if (!ff_cli_default_tissues(c->model, buf, n, other, sizeof(other)))
+    return ff_error(ctx, FF_ERR_INPUT, __FILE__, __LINE__, "%s: no tissue set at '%s' or '%s'; name one with 'tissues:'",
+                    c->path, buf, other);
   return FF_OK;
 }
 

@@ -102,9 +102,15 @@ int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *opts, ff_foot_chec
     if (r.ninconsistent_edges)
       say(&C, 1, B->line, "bone '%s': inconsistently oriented: %d edges, the first at (%.2f, %.2f, %.2f)", n,
           r.ninconsistent_edges, r.inconsistent_at[0], r.inconsistent_at[1], r.inconsistent_at[2]);
-    if (r.nself_intersections)
-      say(&C, 1, B->line, "bone '%s': crosses itself: %d triangle pairs, the first at (%.2f, %.2f, %.2f) (footfe mesh "
-                          "--tolerate-self-crossing accepts it)",
+    if (r.nself_intersections && opts->tolerate_self_crossing)
+      say(&C, 0, B->line,
+          "bone '%s': crosses itself: %d triangle pairs, the first at (%.2f, %.2f, %.2f); tolerated "
+          "(--tolerate-self-crossing; footfe mesh meshes it as it is with the same option)",
+          n, r.nself_intersections, r.self_intersection_at[0], r.self_intersection_at[1], r.self_intersection_at[2]);
+    else if (r.nself_intersections)
+      say(&C, 1, B->line,
+          "bone '%s': crosses itself: %d triangle pairs, the first at (%.2f, %.2f, %.2f) (--tolerate-self-crossing "
+          "accepts it, here and in footfe mesh)",
           n, r.nself_intersections, r.self_intersection_at[0], r.self_intersection_at[1], r.self_intersection_at[2]);
     if (r.reversed) say(&C, 0, B->line, "bone '%s': inside out (its normals point inwards); footfe turns it", n);
     if (r.ncomponents > 1)

@@ -30,24 +30,99 @@ static void vol_centroid(const ff_surface *s, double c[3], double *vol) {
   *vol = V;
 }
 
-/* The file of bone `name` in dir: <name>.stl, .obj, .ply or .off (any case); 0 if found. */
+/* Bone files by name. A file names a bone by its stem (the name before the extension: .stl,
+ * .obj, .ply, .off, any case) in any case, with or without '_', '-', '.' or spaces, and with or
+ * without a side suffix (_r, _l, _right, _left, and OpenSim's _rv, _rvs): the template's own name
+ * (cuneiform_medial.stl, Metatarsal_1_R.stl) or one of the names segmentations and models commonly
+ * use (medial_cuneiform, first_cuneiform, calcaneous_rv, metatarsal1, mt1, ...; ALIASES). */
+static const char *const ALIASES[][7] = {
+    {"calcaneus", "calcaneous", "calcaneum", "calc", NULL},
+    {"talus", "astragalus", NULL},
+    {"navicular", "naviculare", "scaphoid", NULL},
+    {"cuboid", NULL},
+    {"cuneiform_medial", "medial_cuneiform", "first_cuneiform", "cuneiform_1", "cuneiform1", "cuneiform_i", NULL},
+    {"cuneiform_intermediate", "intermediate_cuneiform", "middle_cuneiform", "second_cuneiform", "cuneiform_2",
+     "cuneiform_ii", NULL},
+    {"cuneiform_lateral", "lateral_cuneiform", "third_cuneiform", "cuneiform_3", "cuneiform_iii", NULL},
+    {"metatarsal_1", "metatarsal1", "mt1", "first_metatarsal", NULL},
+    {"metatarsal_2", "metatarsal2", "mt2", "second_metatarsal", NULL},
+    {"metatarsal_3", "metatarsal3", "mt3", "third_metatarsal", NULL},
+    {"metatarsal_4", "metatarsal4", "mt4", "fourth_metatarsal", NULL},
+    {"metatarsal_5", "metatarsal5", "mt5", "fifth_metatarsal", NULL},
+    {"toe_1", "hallux", "toe1", NULL},
+    {"toe_2", "toe2", NULL},
+    {"toe_3", "toe3", NULL},
+    {"toe_4", "toe4", NULL},
+    {"toe_5", "toe5", NULL},
+};
+
+static int is_surface_file(const char *name) {
+  const char *dot = strrchr(name, '.');
+  return dot && (!strcasecmp(dot, ".stl") || !strcasecmp(dot, ".obj") || !strcasecmp(dot, ".ply") || !strcasecmp(dot, ".off"));
+}
+
+/* A name reduced for matching: lower case, letters and digits only; with strip_side, a side
+ * suffix taken off first (the stem of a file). */
+static void name_key(const char *name, size_t len, int strip_side, char *key, size_t n) {
+  static const char *const side[] = {"_rvs", "_rv", "_right", "_left", "_r", "_l"};
+  char buf[256];
+  if (len >= sizeof(buf)) len = sizeof(buf) - 1;
+  for (size_t i = 0; i < len; i++) {
+    char c = name[i];
+    buf[i] = (char)((c >= 'A' && c <= 'Z') ? c - 'A' + 'a' : (c == '-' || c == '.' || c == ' ') ? '_' : c);
+  }
+  buf[len] = '\0';
+  for (size_t k = 0; strip_side && k < sizeof(side) / sizeof(side[0]); k++) {
+    size_t ls = strlen(side[k]);
+    if (len > ls && !strcmp(buf + len - ls, side[k])) {
+      buf[len - ls] = '\0';
+      break;
+    }
+  }
+  size_t m = 0;
+  for (size_t i = 0; buf[i] && m + 1 < n; i++)
+    if ((buf[i] >= 'a' && buf[i] <= 'z') || (buf[i] >= '0' && buf[i] <= '9')) key[m++] = buf[i];
+  key[m] = '\0';
+}
+
+/* Whether a file's name names bone `bone`. */
+static int names_bone(const char *fname, const char *bone) {
+  if (!is_surface_file(fname)) return 0;
+  char fk[256], bk[256];
+  name_key(fname, (size_t)(strrchr(fname, '.') - fname), 1, fk, sizeof(fk));
+  name_key(bone, strlen(bone), 0, bk, sizeof(bk));
+  if (!strcmp(fk, bk)) return 1;
+  for (size_t a = 0; a < sizeof(ALIASES) / sizeof(ALIASES[0]); a++) {
+    char ck[256];
+    name_key(ALIASES[a][0], strlen(ALIASES[a][0]), 0, ck, sizeof(ck));
+    if (strcmp(ck, bk)) continue;
+    for (int k = 1; ALIASES[a][k]; k++) {
+      name_key(ALIASES[a][k], strlen(ALIASES[a][k]), 0, ck, sizeof(ck));
+      if (!strcmp(fk, ck)) return 1;
+    }
+  }
+  return 0;
+}
+
+/* The file of bone `name` in dir: 0 if found (out), -1 if none, -2 if several (out: the first
+ * two, for the message). */
 static int find_file(const char *dir, const char *name, char *out, size_t n) {
-  static const char *const ext[] = {"stl", "obj", "ply", "off"};
   DIR *d = opendir(dir);
   if (!d) return -1;
   struct dirent *e;
-  int found = -1;
-  size_t ln = strlen(name);
-  while ((e = readdir(d)) && found) {
-    if (strncasecmp(e->d_name, name, ln) || e->d_name[ln] != '.') continue;
-    for (int k = 0; k < 4 && found; k++)
-      if (!strcasecmp(e->d_name + ln + 1, ext[k])) {
-        snprintf(out, n, "%s/%s", dir, e->d_name);
-        found = 0;
-      }
+  int found = 0;
+  char first[1024] = "";
+  while ((e = readdir(d))) {
+    if (!names_bone(e->d_name, name)) continue;
+    if (found++ == 0) {
+      snprintf(first, sizeof(first), "%s", e->d_name);
+      snprintf(out, n, "%s/%s", dir, e->d_name);
+    } else if (found == 2) {
+      snprintf(out, n, "%s and %s", first, e->d_name);
+    }
   }
   closedir(d);
-  return found;
+  return found == 1 ? 0 : found ? -2 : -1;
 }
 
 /* A toe without a file: what inserts on it moves to its metatarsal's head before the toe goes,
@@ -140,7 +215,9 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
   FF_CALLOC(ctx, keep, nb0 + 1);
   char path[4096];
   for (int b = 0; b < nb0; b++) {
-    if (find_file(dir, tmpl->bone[b].name, path, sizeof(path)) == 0) {
+    const int ff = find_file(dir, tmpl->bone[b].name, path, sizeof(path));
+    FF_CHECK(ctx, ff != -2, FF_ERR_INPUT, "%s: two files name bone '%s': %s (keep one)", dir, tmpl->bone[b].name, path);
+    if (ff == 0) {
       keep[b] = 1;
       free(out->bone[b].file);
       FF_TRY(ff_strdup(path, &out->bone[b].file, ctx));
@@ -163,13 +240,9 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
     DIR *d = opendir(dir);
     struct dirent *e;
     while (d && (e = readdir(d))) {
-      const char *dot = strrchr(e->d_name, '.');
-      if (!dot || (strcasecmp(dot, ".stl") && strcasecmp(dot, ".obj") && strcasecmp(dot, ".ply") && strcasecmp(dot, ".off")))
-        continue;
+      if (!is_surface_file(e->d_name)) continue;
       int used = 0;
-      for (int b = 0; b < nb0 && !used; b++)
-        used = (size_t)(dot - e->d_name) == strlen(tmpl->bone[b].name) &&
-               !strncasecmp(e->d_name, tmpl->bone[b].name, (size_t)(dot - e->d_name));
+      for (int b = 0; b < nb0 && !used; b++) used = names_bone(e->d_name, tmpl->bone[b].name);
       if (used) continue;
       size_t len = strlen(rep->ignored);
       snprintf(rep->ignored + len, sizeof(rep->ignored) - len, "%s%s", len ? ", " : "", e->d_name);
@@ -178,7 +251,8 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
     if (d) closedir(d);
   }
   FF_CHECK(ctx, rep->nbone > 0, FF_ERR_INPUT, "%s: no bone of the template %s found (files named <bone>.stl, .obj, .ply or "
-                                              ".off: calcaneus.stl, talus.stl, ...)", dir, tmpl->path);
+                                              ".off: calcaneus.stl, talus.stl, medial_cuneiform.stl, mt1.stl, ...; "
+                                              "docs/foot_model.md)", dir, tmpl->path);
   out->scan = (ff_foot_scan){.scale = 1.0};
   reroute_toes(tmpl, ts, At, keep, out, rep);
   FF_TRY(ff_surgery_apply(&sg, out, NULL, NULL, ctx));

@@ -29,7 +29,7 @@ int ff_outfile_open(ff_outfile *f, const char *path, ff_ctx *ctx) {
   snprintf(f->tmp_path, n, "%s.tmp-%ld", path, (long)getpid());
   errno = 0;
   f->fp = fopen(f->tmp_path, "wb");
-  FF_CHECK(ctx, f->fp != NULL, FF_ERR_IO, "%s: cannot open for writing (%s)", f->tmp_path,
+  FF_CHECK(ctx, f->fp != NULL, FF_ERR_IO, "%s: cannot open for writing (%s)", f->path,
            errno ? strerror(errno) : "unknown error");
 cleanup:
   if (err) outfile_release(f);

@@ -1,0 +1,114 @@
+/* footfe model on a real foot's bones (issue 10): the OpenSim gait2392 right foot in
+ * ../shared/anatomy (26 coarse surfaces under their own names, in OpenSim's frame: y up, z
+ * lateral; the toes as separate phalanges). footfe model, pointed at the folder as it is:
+ *  - finds the 12 tarsals and metatarsals by their names (calcaneous_rv, first_cuneiform_rv,
+ *    metatarsal1_rv, ...), lists the 14 phalanges as not used, takes the toes out with their
+ *    insertions moved to the metatarsal heads (16 points);
+ *  - aligns the foot (a calcaneal pitch and first metatarsal declination between 0 and 30 deg,
+ *    the foot within 20 % of the template's size) and moves every attachment point onto the bones
+ *    (the largest move under 15 mm);
+ *  - stops with exit code 1 on the real defect of the set, the cuboid crossing itself, at the
+ *    cuboid's line; with --tolerate-self-crossing the model is written and footfe check passes.
+ * The slow variant (test_foot_model_opensim_stand.c) adds: meshed at h = 3 with a standing step
+ * and solved, the supports carrying the 600 N to 1e-6 of it. Skips (77) without ../shared.
+ * ctest-label: unit
+ * ctest-timeout: 900 */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ff_test_util.h"
+
+static int fails = 0;
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
+
+static double number_after(const char *text, const char *key) {
+  const char *p = text ? strstr(text, key) : NULL;
+  return p ? atof(p + strlen(key)) : NAN;
+}
+
+#ifndef FF_OSIM_STAND
+#define FF_OSIM_STAND 0
+#endif
+
+int main(void) {
+  const char *exe = getenv("FF_FOOTFE");
+  const char *src = getenv("FF_SOURCE_DIR");
+  if (!src) src = FF_SOURCE_DIR;
+  if (!exe) {
+    fprintf(stderr, "FF_FOOTFE not set\n");
+    return 1;
+  }
+  char shared[4200], bones[4400];
+  if (!tu_find_shared(src, "anatomy/opensim_gait2392_right/calcaneous_rv.obj", shared, sizeof(shared))) {
+    printf("skipped: no ../shared/anatomy beside %s (the OpenSim gait2392 bones)\n", src);
+    return 77;
+  }
+  snprintf(bones, sizeof(bones), "%s/anatomy/opensim_gait2392_right", shared);
+  const int stand = FF_OSIM_STAND;
+  char tmp[256], cmd[12000], log[65536], path[512];
+  if (tu_mkdtemp(tmp, sizeof(tmp), "ff_model_osim")) return 1;
+  snprintf(path, sizeof(path), "%s/model.log", tmp);
+
+  /* as the folder is: the cuboid's self-crossing is an error at its line */
+  snprintf(cmd, sizeof(cmd), "'%s' model '%s' -o '%s/a/foot.yaml' > '%s' 2>&1", exe, bones, tmp, path);
+  int rc = tu_run(cmd);
+  tu_read_text(path, log, sizeof(log));
+  CHECK(rc == 1 && strstr(log, "foot.yaml:14: error: bone 'cuboid': crosses itself") && strstr(log, "1 error"),
+        "the OpenSim bones as they are: exit %d, expected 1 with the cuboid's self-crossing at its line\n%s", rc, log);
+
+  /* with the self-crossing tolerated */
+  snprintf(cmd, sizeof(cmd), "'%s' model '%s' -o '%s/b/foot.yaml' --tolerate-self-crossing > '%s' 2>&1", exe, bones, tmp,
+           path);
+  rc = tu_run(cmd);
+  tu_read_text(path, log, sizeof(log));
+  printf("%s", log);
+  CHECK(rc == 0 && strstr(log, "0 errors"), "the OpenSim bones, self-crossing tolerated: exit %d\n%s", rc, log);
+  CHECK(strstr(log, ": 12 bones (no file for toe_1, toe_2, toe_3, toe_4, toe_5)") != NULL, "not the 12 tarsals and metatarsals:\n%s", log);
+  CHECK(strstr(log, "model: 16 fascia ends and load-region parts moved from the missing toes") != NULL, "toe insertions not moved:\n%s",
+        log);
+  int nphal = 0;
+  for (const char *p = strstr(log, "not used"); p && (p = strstr(p, "phalanx")); p++) nphal++;
+  CHECK(nphal == 14, "%d phalanges listed as not used, expected 14", nphal);
+  const double pitch = number_after(log, "calcaneus "), decl = number_after(log, "first metatarsal declination "),
+               size = number_after(log, "foot "), most = number_after(log, "at most ");
+  CHECK(pitch > 0 && pitch < 30 && decl > 0 && decl < 30, "calcaneal pitch %.1f, MT1 declination %.1f deg", pitch, decl);
+  CHECK(size > 0.8 && size < 1.2, "the foot %.3f times the template", size);
+  CHECK(most < 15, "an attachment point moved %.2f mm onto its bone", most);
+  snprintf(cmd, sizeof(cmd), "'%s' check '%s/b/foot.yaml' --h 3 --tolerate-self-crossing > '%s' 2>&1", exe, tmp, path);
+  rc = tu_run(cmd);
+  tu_read_text(path, log, sizeof(log));
+  CHECK(rc == 0 && strstr(log, "0 errors"), "footfe check at h = 3: exit %d\n%s", rc, log);
+
+  if (stand) {
+    /* meshed at h = 3 with a standing step, solved: the ground carries the 600 N */
+    snprintf(cmd, sizeof(cmd),
+             "cd '%s' && '%s' mesh b/foot.yaml -o b/mesh --h 3 --stand 600 --tolerate-self-crossing > mesh.log 2>&1 && "
+             "'%s' solve b/mesh/mesh.inp -o b/solve > solve.log 2>&1",
+             tmp, exe, exe);
+    rc = tu_run(cmd);
+    snprintf(path, sizeof(path), "%s/solve.log", tmp);
+    tu_read_text(path, log, sizeof(log));
+    CHECK(rc == 0 && strstr(log, "converged:"), "the OpenSim model meshed at h = 3 and stood on 600 N: exit %d\n%s", rc, log);
+    snprintf(path, sizeof(path), "%s/b/solve/nodes.csv", tmp);
+    FILE *f = fopen(path, "r");
+    double rz = 0, rx = 0, ry = 0;
+    char line[1024];
+    int n = 0;
+    while (f && fgets(line, sizeof(line), f)) {
+      if (line[0] == '#' || !strncmp(line, "id,", 3)) continue;
+      double v[10];
+      if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7],
+                 &v[8], &v[9]) == 10)
+        rx += v[7], ry += v[8], rz += v[9], n++;
+    }
+    if (f) fclose(f);
+    CHECK(n > 0 && fabs(rz - 600) < 6e-4 && fabs(rx) < 6e-4 && fabs(ry) < 6e-4,
+          "the supports carry (%.6g, %.6g, %.6g) N over %d nodes, expected (0, 0, 600)", rx, ry, rz, n);
+    printf("stood on 600 N: supports (%.3g, %.3g, %.9g) N\n", rx, ry, rz);
+  }
+  snprintf(cmd, sizeof(cmd), "rm -rf '%s'", tmp);
+  tu_run(cmd);
+  return fails ? 1 : 0;
+}
