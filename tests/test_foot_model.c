@@ -7,6 +7,10 @@
  *    pad's 17 mm), within 0.05 mm, and the mirror is reported;
  *  - without the toes: 12 bones, the MTP bundles and axes gone, the fascia's five bands and the toe
  *    muscles' regions moved to the metatarsal heads (flexors plantar, extensors dorsal);
+ *  - every bone 15 % longer along its long axis and 5 % thinner across (about its centroid): every
+ *    point lands where that stretch takes it, within 0.5 mm (the map stretches along the template
+ *    bone's principal axes to the user bone's extent), and the check names the overlaps that
+ *    stretching in place makes;
  * each written model read back and passing footfe check with no error, and the larger left foot's
  * model meshed with a standing step (600 N, h = 4) and solved to convergence.
  * ctest-label: unit
@@ -18,6 +22,8 @@
 
 #include "ff_test_util.h"
 #include "footfe/foot.h"
+#include "footfe/mesh.h"
+#include "footfe/tensor.h"
 
 static int fails = 0;
 #define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
@@ -176,6 +182,78 @@ int main(void) {
               m.region[fhl].part[0].at[2] < m.region[ehl].part[0].at[2] - 5,
           "without the toes: %d fascia bands on metatarsals, EHL %d, FHL %d", bands, ehl, fhl);
     ff_foot_free(&m);
+  }
+  /* 4. every bone 15 % longer along its long axis and 5 % thinner across, about its centroid (a
+   * shape the similarity cannot follow): every point lands where that stretch takes it */
+  {
+    char d4[512];
+    snprintf(d4, sizeof(d4), "%s/stretched", tmp);
+    snprintf(cmd, sizeof(cmd), "mkdir -p '%s'", d4);
+    tu_run(cmd);
+    double *Mb = calloc(9 * (size_t)t.nbone, sizeof(double)), *cb = calloc(3 * (size_t)t.nbone, sizeof(double));
+    for (int b = 0; b < t.nbone; b++) {
+      double V, C[9], w[3], E[9];
+      ff_surface_volume_moments(&s[b], cb + 3 * b, &V, C);
+      ff_sym3_eigen(C, w, E);
+      int k1 = 0;
+      for (int k = 1; k < 3; k++)
+        if (w[k] > w[k1]) k1 = k;
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) Mb[9 * b + 3 * i + j] = 0.95 * (i == j) + 0.20 * E[3 * i + k1] * E[3 * j + k1];
+      /* x' = M (x - c) + c, written in mm: M x / 1000 * 1000 + (c - M c) */
+      double tb[3];
+      for (int i = 0; i < 3; i++) {
+        tb[i] = cb[3 * b + i];
+        for (int j = 0; j < 3; j++) tb[i] -= Mb[9 * b + 3 * i + j] * cb[3 * b + j];
+      }
+      snprintf(path, sizeof(path), "%s/%s.obj", d4, t.bone[b].name);
+      write_obj(path, &s[b], Mb + 9 * b, tb, 1000.0);
+    }
+    snprintf(path, sizeof(path), "%s/stretched.yaml", tmp);
+    /* stretched in place the bones overlap their neighbours: the model is written, and its check
+     * says so (exit 1) */
+    rc = model(exe, d4, path, "", &m, log, sizeof(log));
+    CHECK(rc == 1 && strstr(log, "error: bones 'talus' and 'navicular' overlap"),
+          "footfe model on the stretched bones: exit %d, expected 1 with the overlaps named\n%s", rc, log);
+    ff_ctx_init(&ctx);
+    ff_foot_init(&m);
+    rc = ff_foot_read(path, &m, &ctx);
+    CHECK(rc == 0, "%s: %s", path, ctx.err_msg);
+    if (rc == 0) {
+      double worst = 0, sim = 0;
+      for (int i = 0; i < t.nlig + t.nregion; i++) {
+        const ff_foot_region *a[2], *o[2];
+        int ne = 1;
+        if (i < t.nlig) a[0] = &t.lig[i].from, a[1] = &t.lig[i].to, o[0] = &m.lig[i].from, o[1] = &m.lig[i].to, ne = 2;
+        else a[0] = &t.region[i - t.nlig], o[0] = &m.region[i - t.nlig];
+        for (int e = 0; e < ne; e++)
+          for (int k = 0; k < a[e]->npart; k++) {
+            const int b = a[e]->part[k].bone;
+            const double *p = a[e]->part[k].at, *c = cb + 3 * b, *M = Mb + 9 * b;
+            double x[3], q[3], xs[3], qs[3];
+            /* the stretch, and the similarity of the same volume, both in the files' frame */
+            const double sv = cbrt(1.15 * 0.95 * 0.95);
+            for (int r = 0; r < 3; r++) {
+              x[r] = c[r] + M[3 * r] * (p[0] - c[0]) + M[3 * r + 1] * (p[1] - c[1]) + M[3 * r + 2] * (p[2] - c[2]);
+              xs[r] = c[r] + sv * (p[r] - c[r]);
+            }
+            apply(m.scan.transform, x, q);
+            apply(m.scan.transform, xs, qs);
+            for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(q[d] - o[e]->part[k].at[d]));
+            sim = fmax(sim, sqrt((q[0] - qs[0]) * (q[0] - qs[0]) + (q[1] - qs[1]) * (q[1] - qs[1]) +
+                                 (q[2] - qs[2]) * (q[2] - qs[2])));
+          }
+      }
+      /* 0.5 mm: the longer calcaneus tilts the aligned frame by 0.2 deg (pitch 12.4 against 12.2 deg), which
+       * the map, built in the two aligned frames, does not undo (0.2 deg x 70 mm = 0.25 mm) */
+      CHECK(worst < 0.5, "the stretched bones: points off where the stretch takes them by %.4f mm", worst);
+      printf("the stretched bones: attachment points within %.4f mm of where the stretch takes them (a similarity "
+             "would be up to %.2f mm off before the step onto the bone)\n",
+             worst, sim);
+      ff_foot_free(&m);
+    }
+    free(Mb);
+    free(cb);
   }
   for (int b = 0; b < t.nbone; b++) ff_surface_free(&s[b]);
   free(s);

@@ -1,7 +1,8 @@
 /* Surface checks: a sound sphere passes; an open surface, an inconsistently oriented one, a
  * degenerate face, a pinched vertex, a self-intersecting surface and two overlapping bones each
  * give FF_ERR_INPUT with a message naming what is wrong (asserted on substrings); a reversed
- * surface is flipped; the winding number is exact, also for rays through vertices and edges.
+ * surface is flipped; the winding number is exact, also for rays through vertices and edges; a
+ * box's volume moments match the closed form.
  * ctest-label: unit */
 #include "footfe/mesh.h"
 
@@ -193,6 +194,28 @@ int main(void) {
     if (ff_surfaces_validate(2, two, &ctx)) FAIL("separate spheres rejected: %s", ctx.err_msg);
     ff_surface_free(&two[0]);
     ff_surface_free(&two[1]);
+  }
+  /* volume moments of a box against the closed form: V = abc, the centre, C = diag(a^2, b^2, c^2) / 12
+   * (a box turned inside out: V negative, the same centre and C), to 1e-12 relative */
+  for (int flip = 0; flip < 2; flip++) {
+    ff_surface box;
+    const double lo[3] = {3, -2, 10}, hi[3] = {23, 4, 12.5}, a = 20, b = 6, c = 2.5;
+    if (ff_surface_make_box(&box, lo, hi, &ctx)) FAIL("box: %s", ctx.err_msg);
+    if (flip)
+      for (int k = 0; k < box.ntri; k++) {
+        int t = box.tri[3 * k + 1];
+        box.tri[3 * k + 1] = box.tri[3 * k + 2], box.tri[3 * k + 2] = t;
+      }
+    double cen[3], V, C[9];
+    ff_surface_volume_moments(&box, cen, &V, C);
+    const double want[9] = {a * a / 12, 0, 0, 0, b * b / 12, 0, 0, 0, c * c / 12}, wc[3] = {13, 1, 11.25};
+    double err = fabs(fabs(V) - a * b * c) / (a * b * c);
+    for (int i = 0; i < 3; i++) err = fmax(err, fabs(cen[i] - wc[i]) / 25);
+    for (int i = 0; i < 9; i++) err = fmax(err, fabs(C[i] - want[i]) / (a * a / 12));
+    if (!(err < 1e-12) || (flip ? V > 0 : V < 0))
+      FAIL("box volume moments%s: V %.17g, centre (%g, %g, %g), C diag (%g, %g, %g): error %.3g", flip ? " (inside out)" : "", V,
+           cen[0], cen[1], cen[2], C[0], C[4], C[8], err);
+    ff_surface_free(&box);
   }
   ff_surface_free(&sph);
   return 0;

@@ -345,6 +345,8 @@ typedef struct ff_foot_map_report {
   char ignored[1024];        /* their file names: not used */
   int npoints;               /* attachment points moved onto the user's bones */
   double mean_move, max_move;  /* how far the last step (onto the bone's surface) moved them (mm) */
+  double stretch_min, stretch_max; /* the per-bone stretches along the template bones' principal axes
+                                      (to the bone's similarity scale: 1 where the shapes agree) */
   char worst[256];           /* the point that moved most */
   double foot_scale;         /* the user's foot's size to the template's (cube root of the bones' volumes) */
   ff_foot_alignment alignment; /* the user's bones' alignment */
@@ -355,8 +357,9 @@ typedef struct ff_foot_map_report {
  * (the bundled meshes/foot.yaml): out is the template with the user's files, the bones without a
  * file removed as virtual surgery removes them, the scan transform the user's bones' automatic
  * alignment, and every attachment point, axis and box moved onto the user's bones (per bone by
- * the similarity of the two bones' centroids and volumes in their aligned frames, then onto its
- * surface; the rest with the foot's scale). */
+ * the affine map that takes the template bone's volume centroid onto the user bone's and stretches
+ * it along its principal axes to the user bone's extent along them, in their aligned frames, then
+ * onto its surface; the rest with the foot's scale). */
 int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out, ff_foot_map_report *rep, ff_ctx *ctx);
 
 /* ------------------------------------------------------------------------------------------ */

@@ -64,6 +64,9 @@ double ff_surface_area(const ff_surface *s);
 /* The principal (longest) axis of the surface's vertices (unit; its sign is arbitrary), by power
  * iteration on their covariance. */
 void ff_surface_long_axis(const ff_surface *s, double e[3]);
+/* Volume (signed: negative for an inside-out surface), volume centroid c and volume covariance
+ * C = (1/V) int (x - c)(x - c)^T dV (row-major 3x3, mm^2) of a closed surface. */
+void ff_surface_volume_moments(const ff_surface *s, double c[3], double *vol, double C[9]);
 /* bbox = {xmin, ymin, zmin, xmax, ymax, zmax}; zeros for an empty surface. */
 void ff_surface_bbox(const ff_surface *s, double bbox[6]);
 /* Winding number of the closed surface about p, counted exactly along the ray from p in +x with

@@ -11,6 +11,10 @@ extern "C" {
  * (either output may be NULL). */
 void ff_stress_invariants(const double s[6], double *von_mises, double principal[3]);
 
+/* Eigenvalues w and eigenvectors (the columns of V, row-major 3x3: V[3 i + k] is component i of
+ * vector k) of a symmetric 3x3 matrix A (row-major), by cyclic Jacobi rotations; in no order. */
+void ff_sym3_eigen(const double A[9], double w[3], double V[9]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -74,3 +74,34 @@ void ff_stress_invariants(const double s[6], double *vm, double principal[3]) {
   principal[1] = l[1];
   principal[2] = l[2];
 }
+
+void ff_sym3_eigen(const double A[9], double w[3], double V[9]) {
+  double a[3][3], v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) a[i][j] = A[3 * i + j];
+  for (int sweep = 0; sweep < 50; sweep++) {
+    double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
+    if (off <= 1e-14 * (fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]) + DBL_MIN)) break;
+    for (int p = 0; p < 2; p++)
+      for (int q = p + 1; q < 3; q++) {
+        if (a[p][q] == 0) continue;
+        double th = 0.5 * atan2(2 * a[p][q], a[q][q] - a[p][p]), c = cos(th), s = sin(th);
+        for (int k = 0; k < 3; k++) { /* a <- a J (columns p, q) */
+          double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq, a[k][q] = s * akp + c * akq;
+        }
+        for (int k = 0; k < 3; k++) { /* a <- J^T a (rows p, q) */
+          double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk, a[q][k] = s * apk + c * aqk;
+        }
+        for (int k = 0; k < 3; k++) {
+          double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq, v[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+  for (int k = 0; k < 3; k++) {
+    w[k] = a[k][k];
+    for (int i = 0; i < 3; i++) V[3 * i + k] = v[i][k];
+  }
+}

@@ -2,9 +2,10 @@
  * "A model for your own bones"): the template's bones found in a folder by name, the ones
  * missing taken out as virtual surgery would (with their articulations, bundles, covers,
  * regions), both sets aligned on their tripods (ff_foot_align), and every point of the template
- * moved onto the user's bones: per bone by the similarity that maps the template bone's centroid
- * and volume onto the user bone's (in the aligned frames, where both stand the same way), then
- * onto the user bone's surface. Points not on a bone (pivots, footprint boxes, the pad's range)
+ * moved onto the user's bones: per bone by the affine map that takes the template bone's volume
+ * centroid onto the user bone's and stretches it along the template bone's principal axes to the
+ * user bone's extent along them (in the aligned frames, where both stand the same way), then onto
+ * the user bone's surface. Points not on a bone (pivots, footprint boxes, the pad's range)
  * move with the whole foot's scale. */
 #include <dirent.h>
 #include <math.h>
@@ -15,19 +16,12 @@
 
 #include "footfe/foot.h"
 #include "footfe/surgery.h"
+#include "footfe/tensor.h"
 
-/* Volume centroid of a closed surface (divergence theorem). */
-static void vol_centroid(const ff_surface *s, double c[3], double *vol) {
-  double V = 0;
-  c[0] = c[1] = c[2] = 0;
-  for (int t = 0; t < s->ntri; t++) {
-    const double *a = s->x + 3 * s->tri[3 * t], *b = s->x + 3 * s->tri[3 * t + 1], *d = s->x + 3 * s->tri[3 * t + 2];
-    double v = (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) + a[2] * (b[0] * d[1] - b[1] * d[0])) / 6;
-    V += v;
-    for (int i = 0; i < 3; i++) c[i] += v * (a[i] + b[i] + d[i]) / 4;
-  }
-  for (int i = 0; i < 3; i++) c[i] = V != 0 ? c[i] / V : 0;
-  *vol = V;
+/* q = Uc_b + M_b (a - Sc_b): a template point on bone b, in the aligned frames, onto the user's bone. */
+static void map_point(const double *Uc, const double *Ms, const double *Sc, int b, const double a[3], double q[3]) {
+  const double *M = Ms + 9 * b, d[3] = {a[0] - Sc[3 * b], a[1] - Sc[3 * b + 1], a[2] - Sc[3 * b + 2]};
+  for (int i = 0; i < 3; i++) q[i] = Uc[3 * b + i] + M[3 * i] * d[0] + M[3 * i + 1] * d[1] + M[3 * i + 2] * d[2];
 }
 
 /* Bone files by name. A file names a bone by its stem (the name before the extension: .stl,
@@ -195,7 +189,7 @@ static void reroute_toes(const ff_foot *tmpl, const ff_surface *ts, const double
 int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out, ff_foot_map_report *rep, ff_ctx *ctx) {
   int err = FF_OK, nb0 = tmpl->nbone;
   ff_surface *ts = NULL, *us = NULL;
-  double *Sc = NULL, *Ss = NULL, *Uc = NULL;
+  double *Sc = NULL, *Ss = NULL, *Uc = NULL, *Ms = NULL;
   int *keep = NULL;
   ff_surgery sg;
   ff_surgery_init(&sg);
@@ -264,24 +258,44 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
   for (int b = 0; b < nb; b++) ff_surface_transform(&us[b], 1.0, Au);
   out->scan.has_transform = 1;
   memcpy(out->scan.transform, Au, sizeof(Au));
-  /* per bone: centroid and volume similarity, template (aligned) -> user (aligned) */
+  /* per bone: centroid, volume scale and stretch, template (aligned) -> user (aligned) */
   FF_CALLOC(ctx, Sc, 3 * (size_t)nb);
   FF_CALLOC(ctx, Uc, 3 * (size_t)nb);
   FF_CALLOC(ctx, Ss, nb + 1);
+  FF_CALLOC(ctx, Ms, 9 * (size_t)nb);
   double vt_all = 0, vu_all = 0;
+  rep->stretch_min = HUGE_VAL, rep->stretch_max = 0;
   for (int b = 0, b0 = 0; b < nb; b++, b0++) {
     while (!keep[b0]) b0++;
-    double vt, vu;
-    vol_centroid(&ts[b0], Sc + 3 * b, &vt);
-    vol_centroid(&us[b], Uc + 3 * b, &vu);
-    /* a mirrored or inside-out file has a negative volume: the centroid is the same, the size |V| */
+    double vt, vu, Ct[9], Cu[9];
+    ff_surface_volume_moments(&ts[b0], Sc + 3 * b, &vt, Ct);
+    ff_surface_volume_moments(&us[b], Uc + 3 * b, &vu, Cu);
+    /* a mirrored or inside-out file has a negative volume: the centroid and the covariance are
+     * the same, the size |V| */
     vt = fabs(vt), vu = fabs(vu);
     FF_CHECK(ctx, vt > 0 && vu > 0, FF_ERR_INPUT, "bone '%s': a surface without volume", out->bone[b].name);
     Ss[b] = cbrt(vu / vt);
     vt_all += vt, vu_all += vu;
+    /* the stretch along the template bone's principal axes e_k: the user bone's standard deviation
+     * along e_k over the template's, within 1.5 times the similarity's scale either way (a bone
+     * whose shape differs from the template's so much is stretched no further) */
+    double w[3], E[9];
+    ff_sym3_eigen(Ct, w, E);
+    memset(Ms + 9 * b, 0, 9 * sizeof(double));
+    for (int k = 0; k < 3; k++) {
+      double e[3] = {E[k], E[3 + k], E[6 + k]}, cu = 0;
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) cu += e[i] * Cu[3 * i + j] * e[j];
+      double sk = w[k] > 0 && cu > 0 ? sqrt(cu / w[k]) : Ss[b];
+      sk = fmin(fmax(sk, Ss[b] / 1.5), Ss[b] * 1.5);
+      rep->stretch_min = fmin(rep->stretch_min, sk / Ss[b]);
+      rep->stretch_max = fmax(rep->stretch_max, sk / Ss[b]);
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) Ms[9 * b + 3 * i + j] += sk * e[i] * e[j];
+    }
   }
   rep->foot_scale = cbrt(vu_all / vt_all);
-  /* every point on a bone: the template file's frame -> aligned -> the bone's similarity -> onto its surface */
+  /* every point on a bone: the template file's frame -> aligned -> the bone's map -> onto its surface */
   double moved_sum = 0;
   for (int i = 0; i < out->nlig + out->nregion; i++) {
     ff_foot_region *ends[2];
@@ -294,7 +308,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
         const int b = pt->bone;
         double a[3], m[3], q[3];
         ff_foot_xform_point(At, pt->at, a);
-        for (int d = 0; d < 3; d++) m[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
+        map_point(Uc, Ms, Sc, b, a, m);
         double dist = ff_surface_closest(&us[b], m, q, NULL);
         memcpy(pt->at, q, sizeof(q));
         rep->npoints++;
@@ -307,14 +321,14 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
       }
   }
   rep->mean_move = rep->npoints ? moved_sum / rep->npoints : 0;
-  /* the axes: MTP on the toe's similarity, the ankle on the talus'; the pivots and the footprint
+  /* the axes: MTP on the toe's map, the ankle on the talus'; the pivots and the footprint
    * boxes with the whole foot (x and y scaled about the heel, z above the ground kept) */
   ff_foot_positioning *P = &out->pos;
   for (int k = 0; k < P->nmtp; k++) {
     const int b = P->mtp_toe[k];
     double a[3], v[3];
     ff_foot_xform_point(At, P->mtp[k].point, a);
-    for (int d = 0; d < 3; d++) P->mtp[k].point[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
+    map_point(Uc, Ms, Sc, b, a, P->mtp[k].point);
     ff_foot_xform_vector(At, P->mtp[k].axis, v);
     memcpy(P->mtp[k].axis, v, sizeof(v));
   }
@@ -326,7 +340,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
     ff_foot_xform_point(At, ax[k]->point, a);
     if (k == 0 && out->landmarks.talus >= 0) {
       const int b = out->landmarks.talus;
-      for (int d = 0; d < 3; d++) ax[k]->point[d] = Uc[3 * b + d] + Ss[b] * (a[d] - Sc[3 * b + d]);
+      map_point(Uc, Ms, Sc, b, a, ax[k]->point);
     } else {
       ax[k]->point[0] = sf * a[0], ax[k]->point[1] = sf * a[1], ax[k]->point[2] = a[2];
     }
@@ -358,6 +372,7 @@ cleanup:
   free(us);
   free(Sc);
   free(Ss);
+  free(Ms);
   free(Uc);
   free(keep);
   ff_surgery_free(&sg);

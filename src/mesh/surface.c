@@ -1045,3 +1045,30 @@ void ff_surface_long_axis(const ff_surface *s, double e[3]) {
     for (int i = 0; i < 3; i++) e[i] = f[i] / n;
   }
 }
+
+/* Volume, volume centroid and volume covariance C = (1/V) int (x - c)(x - c)^T dV of a closed
+ * surface (divergence theorem over the tetrahedra from a reference point, the vertex mean). */
+void ff_surface_volume_moments(const ff_surface *s, double c[3], double *vol, double C[9]) {
+  double r[3] = {0, 0, 0}, V = 0, m1[3] = {0, 0, 0}, m2[9] = {0};
+  for (int v = 0; v < s->nvert; v++)
+    for (int i = 0; i < 3; i++) r[i] += s->x[3 * v + i] / (s->nvert ? s->nvert : 1);
+  for (int k = 0; k < s->ntri; k++) {
+    double p[3][3];
+    for (int j = 0; j < 3; j++)
+      for (int i = 0; i < 3; i++) p[j][i] = s->x[3 * s->tri[3 * k + j] + i] - r[i];
+    const double *a = p[0], *b = p[1], *d = p[2];
+    double v = (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) + a[2] * (b[0] * d[1] - b[1] * d[0])) / 6;
+    V += v;
+    double sum[3];
+    for (int i = 0; i < 3; i++) sum[i] = a[i] + b[i] + d[i], m1[i] += v * sum[i] / 4;
+    /* int x x^T over the tetrahedron (0, a, b, d) = v / 20 (a a^T + b b^T + d d^T + s s^T) */
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) m2[3 * i + j] += v / 20 * (a[i] * a[j] + b[i] * b[j] + d[i] * d[j] + sum[i] * sum[j]);
+  }
+  for (int i = 0; i < 3; i++) c[i] = V != 0 ? m1[i] / V : 0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) C[3 * i + j] = V != 0 ? m2[3 * i + j] / V - c[i] * c[j] : 0;
+  for (int i = 0; i < 3; i++) c[i] += r[i];
+  *vol = V;
+}
+

@@ -12,6 +12,7 @@
 #include "footfe/foot.h"
 #include "footfe/mesh.h"
 #include "footfe/sites.h"
+#include "footfe/tensor.h"
 #include "post/sites_private.h"
 
 void ff_sites_opts_default(ff_sites_opts *o) {
@@ -47,36 +48,14 @@ static int cmp_double(const void *a, const void *b) {
 
 /* ---- bone frames -------------------------------------------------------------------------- */
 
-/* Eigenvector of the largest eigenvalue of a symmetric 3x3 matrix (cyclic Jacobi rotations). */
+/* Eigenvector of the largest eigenvalue of a symmetric 3x3 matrix. */
 static void principal_axis(const double C[9], double e[3]) {
-  double a[3][3], v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) a[i][j] = C[3 * i + j];
-  for (int sweep = 0; sweep < 50; sweep++) {
-    double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
-    if (off <= 1e-14 * (fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]) + DBL_MIN)) break;
-    for (int p = 0; p < 2; p++)
-      for (int q = p + 1; q < 3; q++) {
-        if (a[p][q] == 0) continue;
-        double th = 0.5 * atan2(2 * a[p][q], a[q][q] - a[p][p]), c = cos(th), s = sin(th);
-        for (int k = 0; k < 3; k++) { /* a <- a J (columns p, q) */
-          double akp = a[k][p], akq = a[k][q];
-          a[k][p] = c * akp - s * akq, a[k][q] = s * akp + c * akq;
-        }
-        for (int k = 0; k < 3; k++) { /* a <- J^T a (rows p, q) */
-          double apk = a[p][k], aqk = a[q][k];
-          a[p][k] = c * apk - s * aqk, a[q][k] = s * apk + c * aqk;
-        }
-        for (int k = 0; k < 3; k++) {
-          double vkp = v[k][p], vkq = v[k][q];
-          v[k][p] = c * vkp - s * vkq, v[k][q] = s * vkp + c * vkq;
-        }
-      }
-  }
+  double w[3], V[9];
+  ff_sym3_eigen(C, w, V);
   int best = 0;
   for (int k = 1; k < 3; k++)
-    if (a[k][k] > a[best][best]) best = k;
-  for (int i = 0; i < 3; i++) e[i] = v[i][best];
+    if (w[k] > w[best]) best = k;
+  for (int i = 0; i < 3; i++) e[i] = V[3 * i + best];
 }
 
 /* Centroid, axes (e1 long axis if within 45 deg of x, else x; e3 the vertical made orthogonal to
