@@ -229,20 +229,22 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
       FF_TRY(ff_strdup(path, &op->origin, ctx));
     }
   }
-  /* the folder's other surfaces (tibia, fibula, sesamoids, ...): not used, named */
+  /* the folder's other surfaces (tibia, fibula, sesamoids, ...): not used, named in order */
   {
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    while (d && (e = readdir(d))) {
-      if (!is_surface_file(e->d_name)) continue;
-      int used = 0;
-      for (int b = 0; b < nb0 && !used; b++) used = names_bone(e->d_name, tmpl->bone[b].name);
-      if (used) continue;
-      size_t len = strlen(rep->ignored);
-      snprintf(rep->ignored + len, sizeof(rep->ignored) - len, "%s%s", len ? ", " : "", e->d_name);
-      rep->nignored++;
+    struct dirent **list = NULL;
+    const int nl = scandir(dir, &list, NULL, alphasort);
+    for (int k = 0; k < nl; k++) {
+      const char *name = list[k]->d_name;
+      int used = !is_surface_file(name);
+      for (int b = 0; b < nb0 && !used; b++) used = names_bone(name, tmpl->bone[b].name);
+      if (!used) {
+        size_t len = strlen(rep->ignored);
+        snprintf(rep->ignored + len, sizeof(rep->ignored) - len, "%s%s", len ? ", " : "", name);
+        rep->nignored++;
+      }
+      free(list[k]);
     }
-    if (d) closedir(d);
+    free(list);
   }
   FF_CHECK(ctx, rep->nbone > 0, FF_ERR_INPUT, "%s: no bone of the template %s found (files named <bone>.stl, .obj, .ply or "
                                               ".off: calcaneus.stl, talus.stl, medial_cuneiform.stl, mt1.stl, ...; "

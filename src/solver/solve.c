@@ -268,6 +268,27 @@ static attempt_result attempt(solver_state *s, int step, int incr, double lam1, 
   return ar;
 }
 
+/* A rejected attempt: what the boundary terms make of the failed state added to the detail, the
+ * last converged state restored, the cut-back counted and logged (`what`: the load factor or
+ * the release tried). Returns the attempt's name. */
+static const char *reject(solver_state *s, int step, int incr, const char *what, attempt_result ar) {
+  if (s->m->ncontact) {
+    char note[512];
+    ff_system_diagnose(&s->S, note, sizeof(note));
+    if (note[0]) {
+      size_t len = strlen(s->detail);
+      snprintf(s->detail + len, sizeof(s->detail) - len, "%s%s", len ? "; " : "", note);
+    }
+  }
+  memcpy(s->u, s->u_n, sizeof(double) * (size_t)s->n);
+  s->st->ncutbacks++;
+  const char *why = attempt_name(ar);
+  ff_log(s->ctx, FF_LOG_WARN, "step %d increment %d (%s): %s%s%s; cutting back", step + 1, incr, what, why,
+         s->detail[0] ? ": " : "", s->detail);
+  ff_error_clear(s->ctx);
+  return why;
+}
+
 /* ---- Friction release ----------------------------------------------------------------------
  * The loads of a step are ramped with every node in contact sticking to its plane; then, at the
  * full load, the friction law is brought in by increments of a release r: from r = 0 (the
@@ -321,21 +342,10 @@ static int release_friction(solver_state *s, int step, int ninc, ff_result *r, i
       if (easy) dr = fmin(2 * dr, 1.0);
       continue;
     }
-    if (m->ncontact) {
-      char note[512];
-      ff_system_diagnose(&s->S, note, sizeof(note));
-      if (note[0]) {
-        size_t len = strlen(s->detail);
-        snprintf(s->detail + len, sizeof(s->detail) - len, "%s%s", len ? "; " : "", note);
-      }
-    }
-    memcpy(s->u, s->u_n, sizeof(double) * (size_t)s->n);
-    st->ncutbacks++;
+    char what[64];
+    snprintf(what, sizeof(what), "friction release %.4g", r1);
+    const char *why = reject(s, step, ninc + 1, what, ar);
     cut_here++;
-    const char *why = attempt_name(ar);
-    ff_log(ctx, FF_LOG_WARN, "step %d increment %d (friction release %.4g): %s%s%s; cutting back", step + 1, ninc + 1, r1,
-           why, s->detail[0] ? ": " : "", s->detail);
-    ff_error_clear(ctx);
     dr *= o->cutback > 0 && o->cutback < 1 ? fmax(o->cutback, 0.5) : 0.5;
     if (dr < RELEASE_MIN) {
       st->reason = final_reason(ar, 1);
@@ -424,21 +434,10 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
     }
     /* Rejected: say what the boundary terms make of the failed state, restore the last converged
      * state and cut back. */
-    if (m->ncontact) {
-      char note[512];
-      ff_system_diagnose(&s->S, note, sizeof(note));
-      if (note[0]) {
-        size_t len = strlen(s->detail);
-        snprintf(s->detail + len, sizeof(s->detail) - len, "%s%s", len ? "; " : "", note);
-      }
-    }
-    memcpy(s->u, s->u_n, sizeof(double) * (size_t)s->n);
-    st->ncutbacks++;
+    char what[64];
+    snprintf(what, sizeof(what), "load factor %.4g", lam1);
+    const char *why = reject(s, step, ninc + 1, what, ar);
     cut_here++;
-    const char *why = attempt_name(ar);
-    ff_log(ctx, FF_LOG_WARN, "step %d increment %d (load factor %.4g): %s%s%s; cutting back", step + 1, ninc + 1, lam1,
-           why, s->detail[0] ? ": " : "", s->detail);
-    ff_error_clear(ctx);
     double ndt = dt * o->cutback;
     if (sp->direct || !nlgeom || ndt < dtmin) {
       /* No further cut-back: a fixed-increment or linear step, or the minimum increment. */
