@@ -46,8 +46,38 @@ static int finite_vec(const double *v, int n) {
   return 1;
 }
 
-static const char *node_label(const ff_model *m, int node, char *buf, size_t len) {
-  snprintf(buf, len, "%d", m->node_id ? m->node_id[node] : node + 1);
+/* The name of the smallest element set holding an element at node a (its bone or tissue in a
+ * foot model), or NULL: for messages that point at a place in the model. */
+static const char *node_part(const ff_model *m, int a) {
+  int e = -1;
+  for (int h = 0; h < m->nhex && e < 0; h++)
+    for (int k = 0; k < 8; k++)
+      if (m->hex[8 * (size_t)h + k] == a) {
+        e = h;
+        break;
+      }
+  for (int q = 0; q < m->nrod && e < 0; q++)
+    if (m->rod[2 * (size_t)q] == a || m->rod[2 * (size_t)q + 1] == a) e = m->nhex + q;
+  if (e < 0) return NULL;
+  const char *best = NULL;
+  int bn = 0;
+  for (int k = 0; k < m->nelset; k++) {
+    const ff_set *S = &m->elset[k];
+    if (best && S->n >= bn) continue;
+    for (int i = 0; i < S->n; i++)
+      if (S->item[i] == e) {
+        best = S->name, bn = S->n;
+        break;
+      }
+  }
+  return best;
+}
+
+
+const char *ff_solver_node_where(const ff_model *m, int node, char *buf, size_t len) {
+  const char *part = node_part(m, node);
+  snprintf(buf, len, "%d (%.1f, %.1f, %.1f) mm%s%s", m->node_id ? m->node_id[node] : node + 1, m->x[3 * node],
+           m->x[3 * node + 1], m->x[3 * node + 2], part ? " in " : "", part ? part : "");
   return buf;
 }
 
@@ -183,10 +213,10 @@ static int bfgs_direction(solver_state *s, double *x) {
 static attempt_result factor_status(solver_state *s, int step, int incr, int it, ff_linsol_status lst, int bad,
                                     double beta) {
   if (lst == FF_LINSOL_SINGULAR) {
-    char b[32];
+    char b[256];
     if (bad >= 0)
       snprintf(s->detail, sizeof(s->detail), "singular tangent at node %s, dof %d",
-               node_label(s->m, bad / 3, b, sizeof(b)), bad % 3 + 1);
+               ff_solver_node_where(s->m, bad / 3, b, sizeof(b)), bad % 3 + 1);
     else
       snprintf(s->detail, sizeof(s->detail), "tangent numerically singular (reciprocal condition below 1e-15)");
     return ATT_SINGULAR;
@@ -199,8 +229,8 @@ static attempt_result factor_status(solver_state *s, int step, int incr, int it,
   }
   if (lst == FF_LINSOL_INDEFINITE && !s->st->used_ldl) {
     const ff_linsol_stats *ls = ff_linsol_get_stats(s->ls);
-    char b[32] = "?";
-    if (ls->minor >= 0) node_label(s->m, ls->minor / 3, b, sizeof(b));
+    char b[256] = "?";
+    if (ls->minor >= 0) ff_solver_node_where(s->m, ls->minor / 3, b, sizeof(b));
     ff_log(s->ctx, FF_LOG_WARN,
            "tangent not positive definite (step %d, increment %d, iteration %d; Cholesky stopped at node %s dof "
            "%d; %d negative pivots): using LDL' factorisation",
@@ -371,33 +401,6 @@ static int augmented(solver_state *s, int step, int incr, int *naug, iterate *I)
   return 0;
 }
 
-/* The name of the smallest element set holding an element at node a (its bone or tissue in a
- * foot model), or NULL: for messages that point at a place in the model. */
-static const char *node_part(const ff_model *m, int a) {
-  int e = -1;
-  for (int h = 0; h < m->nhex && e < 0; h++)
-    for (int k = 0; k < 8; k++)
-      if (m->hex[8 * (size_t)h + k] == a) {
-        e = h;
-        break;
-      }
-  for (int q = 0; q < m->nrod && e < 0; q++)
-    if (m->rod[2 * (size_t)q] == a || m->rod[2 * (size_t)q + 1] == a) e = m->nhex + q;
-  if (e < 0) return NULL;
-  const char *best = NULL;
-  int bn = 0;
-  for (int k = 0; k < m->nelset; k++) {
-    const ff_set *S = &m->elset[k];
-    if (best && S->n >= bn) continue;
-    for (int i = 0; i < S->n; i++)
-      if (S->item[i] == e) {
-        best = S->name, bn = S->n;
-        break;
-      }
-  }
-  return best;
-}
-
 /* Appends to s->detail where the last iterate is furthest from equilibrium: the node with the
  * largest out-of-balance force (free dofs), so that a user can see which part of the model
  * does not settle. */
@@ -413,11 +416,9 @@ static void note_residual_peak(solver_state *s) {
   }
   if (best < 0) return;
   size_t len = strlen(s->detail);
-  const char *part = node_part(m, best);
-  snprintf(s->detail + len, sizeof(s->detail) - len,
-           "%slargest out-of-balance force %.3g N at node %d (%.1f, %.1f, %.1f) mm%s%s", len ? "; " : "", sqrt(bmax),
-           m->node_id ? m->node_id[best] : best + 1, m->x[3 * best], m->x[3 * best + 1], m->x[3 * best + 2],
-           part ? " in " : "", part ? part : "");
+  char b[256];
+  snprintf(s->detail + len, sizeof(s->detail) - len, "%slargest out-of-balance force %.3g N at node %s", len ? "; " : "",
+           sqrt(bmax), ff_solver_node_where(m, best, b, sizeof(b)));
 }
 
 attempt_result ff_newton_increment(solver_state *s, int step, int incr, double lam1, int nlgeom, int max_iter,
@@ -479,10 +480,9 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
         double d2 = s->du[3 * a] * s->du[3 * a] + s->du[3 * a + 1] * s->du[3 * a + 1] + s->du[3 * a + 2] * s->du[3 * a + 2];
         if (d2 > b2) b2 = d2, best = a;
       }
-      const char *part = node_part(s->m, best);
-      ff_log(s->ctx, FF_LOG_DEBUG, "iteration %d: largest correction %.3g mm at node %d (%.1f, %.1f, %.1f) mm in %s",
-             base + it, sqrt(b2), s->m->node_id ? s->m->node_id[best] : best + 1, s->m->x[3 * best],
-             s->m->x[3 * best + 1], s->m->x[3 * best + 2], part ? part : "?");
+      char b[256];
+      ff_log(s->ctx, FF_LOG_DEBUG, "iteration %d: largest correction %.3g mm at node %s", base + it, sqrt(b2),
+             ff_solver_node_where(s->m, best, b, sizeof(b)));
     }
     const double rprev = I.rnorm; /* the residual at the current iterate */
     if (I.bfgs) memcpy(s->Rold, s->R, sizeof(double) * (size_t)n);

@@ -49,11 +49,6 @@ void ff_solve_stats_free(ff_solve_stats *s) {
   s->residuals = NULL;
 }
 
-static const char *node_label(const ff_model *m, int node, char *buf, size_t len) {
-  snprintf(buf, len, "%d", m->node_id ? m->node_id[node] : node + 1);
-  return buf;
-}
-
 /* ---- checks ------------------------------------------------------------------------------- */
 
 static int uf_find(int *parent, int x) {
@@ -116,11 +111,11 @@ static int check_rigid_modes(solver_state *s, ff_ctx *ctx) {
     if (!used[i] || uf_find(parent, i) != i || dirs[i] == 7) continue;
     int count = 0;
     for (int j = 0; j < m->nnode; j++) count += used[j] && uf_find(parent, j) == i;
-    char b[32];
+    char b[256];
     FF_RAISE(ctx, FF_ERR_INPUT,
              "%s: unconstrained rigid-body mode: the part containing node %s (%d nodes) has no boundary "
              "condition in %s%s%s- fix at least one node of it in each direction",
-             m->source ? m->source : "model", node_label(m, i, b, sizeof(b)), count, (dirs[i] & 1) ? "" : "x ",
+             m->source ? m->source : "model", ff_solver_node_where(m, i, b, sizeof(b)), count, (dirs[i] & 1) ? "" : "x ",
              (dirs[i] & 2) ? "" : "y ", (dirs[i] & 4) ? "" : "z ");
   }
 cleanup:
