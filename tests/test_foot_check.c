@@ -148,7 +148,12 @@ int main(void) {
    * two self-crossing surfaces at their lines, the 27 joint spaces with the narrowest 0.22 mm */
   char shared[1024];
   if (tu_find_shared(FF_SOURCE_DIR, "anatomy/opensim_gait2392_right/talus_rv.obj", shared, sizeof(shared))) {
-    snprintf(cmd, sizeof(cmd), "'%s' check '%s/tests/opensim/foot_opensim.yaml' > '%s/os.txt' 2>&1", exe, FF_SOURCE_DIR, tmp);
+    /* the model file names its bones as ../../../shared/...: a copy points at the ../shared found
+     * (beside the repository, or two levels up for a clone elsewhere) */
+    snprintf(cmd, sizeof(cmd),
+             "sed 's#\\.\\./\\.\\./\\.\\./shared/#%s/#g' '%s/tests/opensim/foot_opensim.yaml' > '%s/foot_opensim.yaml' && "
+             "'%s' check '%s/foot_opensim.yaml' > '%s/os.txt' 2>&1",
+             shared, FF_SOURCE_DIR, tmp, exe, tmp, tmp);
     rc = tu_run(cmd);
     snprintf(path, sizeof(path), "%s/os.txt", tmp);
     tu_read_text(path, out, sizeof(out));
