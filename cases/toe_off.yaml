@@ -8,6 +8,7 @@ name: toe_off
 description: "seed 001 toe off: Table 1 inclination -21 to -15 deg (mid-range used), Table 2 loads"
 model: ../meshes/foot.yaml
 tendons: ../meshes/tendons.yaml
+tissues: ../materials/tissues_gait.yaml   # seed 001's, cartilage at 10 MPa (its short-time modulus): see that file
 mesh: {h: 2.0}
 body_weight: 600          # seed 001: loads for a body weight of 600 N
 timing: {stance_s: [0.4, 0.75], stance_pct: 100, source: "seed 001 Table 1 (0.5-0.9 m/s); share of a 0.575 s stance (Table 1 toe-off mid-range), meshes/tendons.yaml"}

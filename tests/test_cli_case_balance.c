@@ -45,9 +45,9 @@ int main(void) {
   snprintf(src, sizeof(src), "%s/cases/toe_off.yaml", FF_SOURCE_DIR);
   snprintf(dst, sizeof(dst), "%s/cases/toe_off_free.yaml", tmp);
   snprintf(cmd, sizeof(cmd),
-           "mkdir -p '%s/cases' && sed -e 's#\\.\\./meshes/#%s/meshes/#g' "
+           "mkdir -p '%s/cases' && sed -e 's#\\.\\./meshes/#%s/meshes/#g' -e 's#\\.\\./materials/#%s/materials/#g' "
            "-e 's#hold: \\[rotation, horizontal, vertical\\]#hold: [rotation, horizontal]#' '%s' > '%s'",
-           tmp, FF_SOURCE_DIR, src, dst);
+           tmp, FF_SOURCE_DIR, FF_SOURCE_DIR, src, dst);
   CHECK(tu_run(cmd) == 0, "could not write %s", dst);
   snprintf(cmd, sizeof(cmd), "grep -q 'hold: \\[rotation, horizontal\\]}' '%s'", dst);
   CHECK(tu_run(cmd) == 0, "%s: the vertical hold was not taken out", dst);

@@ -1,10 +1,13 @@
 /* ctest-label: unit */
 /* Where ff_case_build puts a tendon's force (docs/cases.md, "Directions"), on the shipped
  * midstance case at h = 4 mm (a mesh of a second or less):
- *  - FHL, whose last two path points lie on toe_1, acts where it leaves toe_1: on toe_1 surface
- *    nodes within the FHL region's radius (4 mm) of path point 6 (as posed), along the segment
- *    from point 6 to point 5, 923 N summed over its nodes; none of its nodes is in the insertion
- *    region REG_FHL at the tip (41 mm away);
+ *  - FHL, whose last two path points lie on toe_1, acts where it leaves toe_1, towards path point 5
+ *    on metatarsal_1: constant-tension cables from toe_1 surface nodes within the FHL region's
+ *    radius (4 mm) of path point 6 (as posed), none in the insertion region REG_FHL at the tip
+ *    (41 mm away), to one metatarsal_1 node within 4 mm of point 5, their tensions summing to
+ *    923 N, each along the line to that node within 10 deg of the segment from point 6 to 5; and
+ *    the 923 N dead load along that segment on that node (the same force on nearly the same line
+ *    as the cables' at the reference state);
  *  - TS, whose previous point is on the shank, and FDL, a region of four toes, keep the last
  *    segment's pull at their insertion regions (every loaded node in REG_TS / REG_FDL).
  * Tolerances: directions 1e-12 (unit vectors turned by the same rotation), forces 1e-9 relative
@@ -75,6 +78,15 @@ static int near_via(const ff_case_model *cm, int v, void *data) {
   return cm->fm.hm.node_bone[v] == q->bone && d <= q->r + 1e-9 && !in_set(&cm->fm.model, "REG_FHL", v);
 }
 
+/* A node of the bone within the radius of the point (no exclusion): the node of a cable's far end. */
+static int near_p5(const ff_case_model *cm, int v, void *data) {
+  const near_point *q = data;
+  const double *x = cm->x_neutral + 3 * v;
+  double d = sqrt((x[0] - q->p[0]) * (x[0] - q->p[0]) + (x[1] - q->p[1]) * (x[1] - q->p[1]) +
+                  (x[2] - q->p[2]) * (x[2] - q->p[2]));
+  return cm->fm.hm.node_bone[v] == q->bone && d <= q->r + 1e-9;
+}
+
 static int in_ts(const ff_case_model *cm, int v, void *data) {
   (void)data;
   return in_set(&cm->fm.model, "REG_TS", v) && !in_set(&cm->fm.model, "REG_FHL", v);
@@ -142,7 +154,31 @@ int main(void) {
   if (a) {
     for (int i = 0; i < 3; i++) CHECK(fabs(a->dir[i] - u[i]) <= 1e-12, "FHL dir[%d] %.15g, expected %.15g", i, a->dir[i], u[i]);
     CHECK(strstr(a->note, "leaves it at path point 6"), "FHL note '%s'", a->note);
-    check_load(&cm, a, near_via, &q, "FHL");
+    const ff_model *m = &cm.fm.model;
+    CHECK(a->ncable >= 1 && a->cable0 + a->ncable <= m->ncable, "FHL: %d cables", a->ncable);
+    double T = 0;
+    int pnode = a->ncable ? m->cable[a->cable0].p : -1;
+    for (int k = a->cable0; k < a->cable0 + a->ncable && pnode >= 0; k++) {
+      const ff_cable *cb = &m->cable[k];
+      T += cb->tension;
+      CHECK(cb->p == pnode, "FHL: cables to nodes %d and %d", pnode, cb->p);
+      CHECK(near_via(&cm, cb->a, &q), "FHL: cable from node %d, not a toe_1 node near path point 6", cb->a);
+      const double *xa = m->x + 3 * cb->a, *xp = m->x + 3 * cb->p;
+      double d[3] = {xp[0] - xa[0], xp[1] - xa[1], xp[2] - xa[2]}, l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double cosang = (d[0] * u[0] + d[1] * u[1] + d[2] * u[2]) / l;
+      CHECK(cosang > cos(10 * M_PI / 180), "FHL: cable %d at %.1f deg to the segment", k, acos(cosang) * 180 / M_PI);
+    }
+    CHECK(fabs(T - a->load->force) <= 1e-9 * a->load->force, "FHL: cable tensions sum to %.12g N", T);
+    if (pnode >= 0) {
+      const double *x5 = cm.x_neutral + 3 * pnode;
+      const double d5 = sqrt((x5[0] - p5[0]) * (x5[0] - p5[0]) + (x5[1] - p5[1]) * (x5[1] - p5[1]) +
+                             (x5[2] - p5[2]) * (x5[2] - p5[2]));
+      CHECK(cm.fm.hm.node_bone[pnode] == ff_foot_find_bone(&f, "metatarsal_1") && d5 <= 4.0,
+            "FHL: the cables' far node is %.2f mm from path point 5, on bone %d", d5, cm.fm.hm.node_bone[pnode]);
+      near_point q5 = {.bone = ff_foot_find_bone(&f, "metatarsal_1"), .r = 4.0};
+      memcpy(q5.p, p5, sizeof(p5));
+      check_load(&cm, a, near_p5, &q5, "FHL's pull at path point 5");
+    }
   }
   const ff_case_applied *ts = applied(&cm, "TS"), *fdl = applied(&cm, "FDL");
   CHECK(ts && strstr(ts->note, "last segment"), "TS: '%s'", ts ? ts->note : "not applied");

@@ -78,6 +78,7 @@ def case_text(sub, kin, loads, ank):
         name.replace('_', ' '), fmt(i0), fmt(i1)))
     w('model: ../meshes/foot.yaml')
     w('tendons: ../meshes/tendons.yaml')
+    w('tissues: ../materials/tissues_gait.yaml   # seed 001\'s, cartilage at 10 MPa (its short-time modulus): see that file')
     w('mesh: {h: 2.0}')
     w('body_weight: 600          # seed 001: loads for a body weight of 600 N')
     w('timing: {stance_s: [%s, %s], stance_pct: %s, source: "seed 001 Table 1 (0.5-0.9 m/s); share of a %s s stance '

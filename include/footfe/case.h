@@ -145,6 +145,11 @@ typedef struct ff_case_applied {
   double wrap;               /* pulleys: |sum T (u_in + u_out)| of the case's tendons around it (N), the
                                 wrap resultant Table 2's reaction is compared with; else 0 */
   char note[256];            /* where the direction comes from */
+  double prev[3];            /* a tendon acting where it leaves its bone: the path point it heads for */
+  int prev_bone;             /* ... and that point's bone (-1 if none or the shank): the pull is then
+                                cables from the loaded nodes to that point's node (model.h ff_cable)
+                                and the dead load (F, nnodes 1, at) at that node */
+  int cable0, ncable;        /* its cables in the model's list */
 } ff_case_applied;
 
 typedef struct ff_case_model {

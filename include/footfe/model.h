@@ -109,6 +109,14 @@ typedef struct ff_coupling {
   double stiffness_t;/* translational stiffness of the hold (N/mm); <= 0: default (1e6) */
 } ff_coupling;
 
+/* A tendon segment of constant tension between two nodes (a follower load: its pull on node a is
+ * along the current line to node p, and p is pulled back). The tension is `tension` times the
+ * step's load factor. */
+typedef struct ff_cable {
+  int a, p;
+  double tension; /* N at the full load */
+} ff_cable;
+
 typedef struct ff_model {
   char *source;    /* path of the file the model came from, or a description */
   char *heading;   /* *HEADING text, may be NULL */
@@ -145,6 +153,8 @@ typedef struct ff_model {
   ff_contact_plane *contact;
   int ncoupling;
   ff_coupling *coupling;
+  int ncable;
+  ff_cable *cable;
 } ff_model;
 
 /* The boundary faces of the model's hex8 (faces used by exactly one hex), each as 4 node

@@ -34,7 +34,7 @@ static const int *block_nodes(const ff_system_term *T, int b, int *k) {
 /* The terms of m and their blocks' node lists. */
 static int make_terms(const ff_model *m, ff_system *S, ff_ctx *ctx) {
   int err = FF_OK;
-  FF_CALLOC(ctx, S->term, 2 + m->ncontact + m->ncoupling);
+  FF_CALLOC(ctx, S->term, 3 + m->ncontact + m->ncoupling);
   FF_TRY(ff_term_hex8(m, &S->term[S->nterm].t, ctx));
   S->term[S->nterm++].first_elem = 0;
   FF_TRY(ff_term_rod2(m, &S->term[S->nterm].t, ctx));
@@ -45,6 +45,10 @@ static int make_terms(const ff_model *m, ff_system *S, ff_ctx *ctx) {
   }
   for (int k = 0; k < m->ncoupling; k++) {
     FF_TRY(ff_term_coupling(m, k, &S->term[S->nterm].t, ctx));
+    S->term[S->nterm++].first_elem = -1;
+  }
+  if (m->ncable > 0) {
+    FF_TRY(ff_term_cables(m, &S->term[S->nterm].t, ctx));
     S->term[S->nterm++].first_elem = -1;
   }
   for (int q = 0; q < S->nterm; q++) {
@@ -310,7 +314,7 @@ int ff_system_assemble(ff_system *S, const ff_model *m, const ff_assembly_args *
   if (args->want_K) memset(S->val, 0, sizeof(double) * (size_t)S->nnz);
   int nthreads = args->nthreads > 0 ? args->nthreads : omp_get_max_threads();
   const int want_K = args->want_K || args->du_presc != NULL;
-  ff_term_state ts = {.m = m, .u = args->u, .nlgeom = args->nlgeom, .want_K = want_K,
+  ff_term_state ts = {.m = m, .u = args->u, .nlgeom = args->nlgeom, .want_K = want_K, .load = args->load,
                       .want_post = args->post != NULL, .diag_elem = NULL};
   double sum = 0;
   int diag_done = 0;

@@ -61,6 +61,7 @@ typedef struct ff_assembly_args {
   double *fint;             /* out: 3*nnode internal force (N), boundary terms included */
   ff_result *post;          /* optional: element stresses, strains, rod forces, contact and coupling results */
   int nthreads;             /* <= 0: runtime default */
+  double load;              /* the step's load factor of the state (cables scale with it) */
 } ff_assembly_args;
 
 /* Returns FF_ERR_NUMERIC (with *bad_elem the first failing unified element index, lowest index

@@ -30,6 +30,7 @@ typedef struct ff_term_state {
   int want_post;          /* per-block results wanted (ff_result fields), written by post() */
   const double *diag_elem;/* 3*nnode: the tangent's diagonal from the element terms of the current
                              assembly (NULL unless want_K); boundary terms size penalties with it */
+  double load;            /* the step's load factor at this state (cables scale with it) */
 } ff_term_state;
 
 typedef struct ff_term_ops {
@@ -81,5 +82,6 @@ int ff_term_rod2(const ff_model *m, ff_term *t, ff_ctx *ctx);
 /* Boundary terms (src/contact/). */
 int ff_term_contact_plane(const ff_model *m, int k, ff_term *t, ff_ctx *ctx);
 int ff_term_coupling(const ff_model *m, int k, ff_term *t, ff_ctx *ctx);
+int ff_term_cables(const ff_model *m, ff_term *t, ff_ctx *ctx);
 
 #endif

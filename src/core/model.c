@@ -55,6 +55,7 @@ void ff_model_free(ff_model *m) {
     free(m->coupling[i].weight);
   }
   free(m->coupling);
+  free(m->cable);
   memset(m, 0, sizeof(*m));
 }
 

@@ -108,6 +108,8 @@ static void tendon_leaves(const ff_case_model *cm, const double *Rank, const ff_
   segment(cm, Rank, t, j, j - 1, d);
   pose_point(cm, Rank, &t->point[j], via);
   *via_bone = body;
+  pose_point(cm, Rank, &t->point[j - 1], ap->prev);
+  ap->prev_bone = t->point[j - 1].body >= 0 ? t->point[j - 1].body : -1;
   snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): its net force on %s, where it leaves it at path point %d "
            "towards %d of %d", t->name, t->muscle ? t->muscle : "?", f->bone[body].name, j + 1, j, n);
 }
@@ -292,7 +294,7 @@ cleanup:
  * insertion bone (tendon_leaves), split as the load asks. */
 static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, ff_case_model *cm, int bone,
                     const double *p, const double *F, const double *d, double *w, int *nnodes, double *at,
-                    ff_ctx *ctx) {
+                    ff_case_applied *ap, ff_ctx *ctx) {
   int err = FF_OK;
   ff_model *m = &cm->fm.model;
   const ff_hexmesh *hm = &cm->fm.hm;
@@ -313,7 +315,34 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
     set.item[set.n++] = v;
   }
   FF_TRY(load_shares(c, l, l->split == FF_SPLIT_PARTS ? l->parts : 0, m, &set, d, w, ctx));
-  FF_TRY(add_region_load(m, &m->step[0], &set, w, F, nnodes, at, ctx));
+  if (ap->prev_bone >= 0) {
+    /* The tendon from where it leaves the bone to the next path point, on the next bone: a
+     * constant-tension cable from each loaded node to that point's nearest node, and the
+     * tendon's pull, a dead load, at that node. At the reference state the same force on the
+     * same line as the pull at the loaded nodes (the line runs through both points); as the
+     * bone turns, its pull turns with it towards the pulley, which a dead load on the toe does
+     * not: the hallux under FHL's 923 N, a column on a cartilage hinge, buckles under the dead
+     * load and is held under the follower (docs/cases.md, "A tendon along its insertion bone"). */
+    double dist;
+    int P = ff_hexmesh_nearest_node(hm, ap->prev_bone, FF_NODE_BONE_SURFACE, ap->prev, &dist);
+    FF_CHECK(ctx, P >= 0, FF_ERR_INPUT, "load '%s': no node near its pulley", l->name);
+    const double T = norm3(F);
+    ff_cable *nc = realloc(m->cable, sizeof(*nc) * (size_t)(m->ncable + set.n));
+    FF_CHECK(ctx, nc != NULL, FF_ERR_MEMORY, "out of memory");
+    m->cable = nc;
+    ap->cable0 = m->ncable;
+    for (int q = 0; q < set.n; q++)
+      if (w[q] > 0) m->cable[m->ncable++] = (ff_cable){.a = set.item[q], .p = P, .tension = T * w[q]};
+    ff_set one = {.n = 1, .item = &P};
+    double w1 = 1.0;
+    ap->ncable = m->ncable - ap->cable0;
+    FF_TRY(add_region_load(m, &m->step[0], &one, &w1, F, nnodes, at, ctx));
+    ff_log(ctx, FF_LOG_DEBUG, "load %s: %d cables of %.1f N in all to node %d (%.1f mm from its pulley point on %s)",
+           l->name, set.n, T, m->node_id ? m->node_id[P] : P + 1, dist, f->bone[ap->prev_bone].name);
+
+  } else {
+    FF_TRY(add_region_load(m, &m->step[0], &set, w, F, nnodes, at, ctx));
+  }
   if (ctx->verbosity >= FF_LOG_DEBUG)
     for (int q = 0; q < set.n; q++)
       if (w[q] > 0)
@@ -362,7 +391,7 @@ static int build_loads(const ff_case *c, const ff_foot *f, const ff_tendons *td,
       memcpy(ap->F2, F2, sizeof(F2));
     }
     double F[3] = {l->force * d[0], l->force * d[1], l->force * d[2]};
-    if (via_bone >= 0) FF_TRY(via_load(c, l, f, cm, via_bone, via, F, d, w, &ap->nnodes, ap->at, ctx));
+    if (via_bone >= 0) FF_TRY(via_load(c, l, f, cm, via_bone, via, F, d, w, &ap->nnodes, ap->at, ap, ctx));
     else FF_TRY(region_load(c, l, f, m, l->region, F, d, w, &ap->nnodes, ap->at, ctx));
     memcpy(ap->dir, d, sizeof(d));
     memcpy(ap->F, F, sizeof(F));

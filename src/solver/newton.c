@@ -97,6 +97,7 @@ static int push_residual(solver_state *s, double r) {
 int ff_solver_assemble(solver_state *s, const double *u, int nlgeom, int want_K, const double *du_presc,
                        ff_result *post, double *energy) {
   ff_assembly_args a = {.u = u,
+                        .load = s->lam_eval,
                         .nlgeom = nlgeom,
                         .want_K = want_K,
                         .fixed = s->fixed,
@@ -428,6 +429,7 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
   *err = FF_OK;
   *iters = 0;
   s->detail[0] = '\0';
+  s->lam_eval = lam1;
   {
     double fn = 0;
     for (int d = 0; d < n; d++) {
