@@ -345,8 +345,6 @@ typedef struct ff_foot_map_report {
   char ignored[1024];        /* their file names: not used */
   int npoints;               /* attachment points moved onto the user's bones */
   double mean_move, max_move;  /* how far the last step (onto the bone's surface) moved them (mm) */
-  double stretch_min, stretch_max; /* the per-bone stretches along the template bones' principal axes
-                                      (to the bone's similarity scale: 1 where the shapes agree) */
   char worst[256];           /* the point that moved most */
   double foot_scale;         /* the user's foot's size to the template's (cube root of the bones' volumes) */
   ff_foot_alignment alignment; /* the user's bones' alignment */

@@ -16,6 +16,8 @@
 #ifndef FF_TERM_H
 #define FF_TERM_H
 
+#include <math.h>
+
 #include "footfe/model.h"
 #include "footfe/result.h"
 
@@ -32,6 +34,11 @@ typedef struct ff_term_state {
                              assembly (NULL unless want_K); boundary terms size penalties with it */
   double load;            /* the step's load factor at this state (cables scale with it) */
 } ff_term_state;
+
+/* Friction release (begin_increment below): the slip bounds' multiple of Coulomb's at release r,
+ * FF_RELEASE_MAX^(1 - r) in (0, 1), 1 from r = 1 on. */
+#define FF_RELEASE_MAX 16.0
+static inline double ff_release_bound(double r) { return r < 1 ? pow(FF_RELEASE_MAX, 1.0 - r) : 1.0; }
 
 typedef struct ff_term_ops {
   const char *name;
@@ -51,7 +58,6 @@ typedef struct ff_term_ops {
    * slip bounds brought down from a multiple of Coulomb's at small release to Coulomb's at 1
    * (solve.c, "Friction release"; plane.c). */
   void (*begin_increment)(void *data, double load_ratio, double release);
-#define FF_RELEASE_MAX 16.0 /* the slip bounds at release r in (0, 1): FF_RELEASE_MAX^(1 - r) times Coulomb's */
   /* At a converged state u: update multipliers or active sets; returns 0 if the term is
    * satisfied, FF_AUGMENT_FORCES if another round of iterations is needed and only the forces
    * have moved (the tangent holds), FF_AUGMENT_TANGENT if the tangent has changed too (a rod let

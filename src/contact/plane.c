@@ -198,7 +198,7 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
     P->flips[j] = 0;
   }
   P->friction_rounds = release > 0;
-  P->cap_factor = release > 0 && release < 1 ? pow(FF_RELEASE_MAX, 1.0 - release) : 1.0;
+  P->cap_factor = release > 0 ? ff_release_bound(release) : 1.0;
   P->coulomb = 0;
   P->penalty_pending = 1;
 }

@@ -99,6 +99,7 @@ static void tendon_leaves(const ff_case_model *cm, const double *Rank, const ff_
   const int n = t->npoint, j = leave_index(t), body = t->point[n - 1].body;
   const ff_foot_region *g = &f->region[ff_foot_find_region(f, l->region)];
   *via_bone = -1;
+  ap->prev_bone = -1;
   if (j == n - 1 || body < 0 || g->npart != 1 || g->part[0].bone != body) {
     segment(cm, Rank, t, n - 1, n - 2, d);
     snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): last segment, towards path point %d of %d", t->name,
@@ -339,7 +340,6 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
     FF_TRY(add_region_load(m, &m->step[0], &one, &w1, F, nnodes, at, ctx));
     ff_log(ctx, FF_LOG_DEBUG, "load %s: %d cables of %.1f N in all to node %d (%.1f mm from its pulley point on %s)",
            l->name, set.n, T, m->node_id ? m->node_id[P] : P + 1, dist, f->bone[ap->prev_bone].name);
-
   } else {
     FF_TRY(add_region_load(m, &m->step[0], &set, w, F, nnodes, at, ctx));
   }

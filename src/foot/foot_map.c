@@ -266,7 +266,6 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
   FF_CALLOC(ctx, Ss, nb + 1);
   FF_CALLOC(ctx, Ms, 9 * (size_t)nb);
   double vt_all = 0, vu_all = 0;
-  rep->stretch_min = HUGE_VAL, rep->stretch_max = 0;
   for (int b = 0, b0 = 0; b < nb; b++, b0++) {
     while (!keep[b0]) b0++;
     double vt, vu, Ct[9], Cu[9];
@@ -290,8 +289,6 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
         for (int j = 0; j < 3; j++) cu += e[i] * Cu[3 * i + j] * e[j];
       double sk = w[k] > 0 && cu > 0 ? sqrt(cu / w[k]) : Ss[b];
       sk = fmin(fmax(sk, Ss[b] / 1.5), Ss[b] * 1.5);
-      rep->stretch_min = fmin(rep->stretch_min, sk / Ss[b]);
-      rep->stretch_max = fmax(rep->stretch_max, sk / Ss[b]);
       for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) Ms[9 * b + 3 * i + j] += sk * e[i] * e[j];
     }

@@ -190,6 +190,8 @@ static void step_setup(solver_state *s, const ff_step *sp, const unsigned char *
 
 static int fill_result(solver_state *s, ff_result *r, int nlgeom, int step, int inc, double time) {
   double energy;
+  const double period = s->m->step[step].period > 0 ? s->m->step[step].period : 1.0;
+  s->lam_eval = time / period; /* the state filled (after a cut-back, not the attempt's) */
   memcpy(r->u, s->u, sizeof(double) * (size_t)s->n);
   if (r->fc) {
     memset(r->fc, 0, 3 * sizeof(double) * (size_t)r->nnode);
@@ -326,7 +328,7 @@ static int release_friction(solver_state *s, int step, int ninc, ff_result *r, i
       ninc++;
       FF_TRY(log_increment(st, cap_inc, step, period, iters, cut_here, ctx));
       ff_log(ctx, FF_LOG_INFO, "step %d increment %d: friction released to %.4g (slip bounds %.3g times Coulomb's)",
-             step + 1, ninc, rcur, rcur < 1 ? pow(FF_RELEASE_MAX, 1.0 - rcur) : 1.0);
+             step + 1, ninc, rcur, ff_release_bound(rcur));
       cut_here = 0;
       if (o->increment_done) {
         FF_TRY(fill_result(s, r, 1, step, ninc, period));
@@ -347,7 +349,7 @@ static int release_friction(solver_state *s, int step, int ninc, ff_result *r, i
       snprintf(st->message, sizeof(st->message),
                "step %d at full load: friction released only to %.4g (slip bounds %.3g times Coulomb's): %s%s%s%s; "
                "the next release increment %.3g would be below the minimum %.3g",
-               step + 1, rcur, rcur < 1 ? pow(FF_RELEASE_MAX, 1.0 - rcur) : 1.0, why, s->detail[0] ? " (" : "", s->detail,
+               step + 1, rcur, ff_release_bound(rcur), why, s->detail[0] ? " (" : "", s->detail,
                s->detail[0] ? ")" : "", dr, RELEASE_MIN);
       break;
     }

@@ -51,11 +51,11 @@ typedef struct solver_state {
 attempt_result ff_newton_increment(solver_state *s, int step, int incr, double lam1, int nlgeom, int max_iter,
                                    const double *extrap, int method, int *iters, int *err);
 
-/* Assemble at u (newton.c); the time goes to the statistics. */
 /* "N (x, y, z) mm in SET": a node's number, place and the smallest element set holding it (its
  * bone or tissue in a foot model), for messages. */
 const char *ff_solver_node_where(const ff_model *m, int node, char *buf, size_t len);
 
+/* Assemble at u (newton.c); the time goes to the statistics. */
 int ff_solver_assemble(solver_state *s, const double *u, int nlgeom, int want_K, const double *du_presc,
                        ff_result *post, double *energy);
 
