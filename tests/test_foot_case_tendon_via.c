@@ -106,8 +106,7 @@ static void posed_dir(const ff_case_model *cm, const double *a, const double *b,
 
 /* A foot-bone path point where the case's mesh has it (the bone's placement). */
 static void bone_point(const ff_case_model *cm, const ff_tendon_point *p, double *q) {
-  const double *x = cm->fm.bone_xform + 12 * p->body;
-  for (int i = 0; i < 3; i++) q[i] = x[4 * i] * p->p[0] + x[4 * i + 1] * p->p[1] + x[4 * i + 2] * p->p[2] + x[4 * i + 3];
+  ff_foot_xform_point(cm->fm.bone_xform + 12 * p->body, p->p, q);
 }
 
 int main(void) {

@@ -42,10 +42,6 @@ static int write_obj(const char *path, const ff_surface *s, const double *M, con
   return fclose(f);
 }
 
-static void apply(const double *T, const double *p, double *q) {
-  for (int i = 0; i < 3; i++) q[i] = T[4 * i] * p[0] + T[4 * i + 1] * p[1] + T[4 * i + 2] * p[2] + T[4 * i + 3];
-}
-
 /* Run footfe model on dir; read the model back into m. */
 static int model(const char *exe, const char *dir, const char *out, const char *extra, ff_foot *m, char *log, size_t n) {
   char cmd[4096], lp[1100];
@@ -117,7 +113,7 @@ int main(void) {
       for (int e = 0; e < 2; e++)
         for (int k = 0; k < a[e]->npart; k++) {
           double q[3];
-          apply(At, a[e]->part[k].at, q);
+          ff_foot_xform_point(At, a[e]->part[k].at, q);
           for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(q[d] - b[e]->part[k].at[d]));
         }
     }
@@ -139,7 +135,7 @@ int main(void) {
     for (int g = 0; g < t.nregion; g++)
       for (int k = 0; k < t.region[g].npart; k++) {
         double q[3], w[3];
-        apply(At, t.region[g].part[k].at, q);
+        ff_foot_xform_point(At, t.region[g].part[k].at, q);
         w[0] = sigma * q[0], w[1] = sigma * q[1], w[2] = sigma * q[2] + pad * (1 - sigma);
         for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(w[d] - m.region[g].part[k].at[d]));
       }
@@ -237,8 +233,8 @@ int main(void) {
               x[r] = c[r] + M[3 * r] * (p[0] - c[0]) + M[3 * r + 1] * (p[1] - c[1]) + M[3 * r + 2] * (p[2] - c[2]);
               xs[r] = c[r] + sv * (p[r] - c[r]);
             }
-            apply(m.scan.transform, x, q);
-            apply(m.scan.transform, xs, qs);
+            ff_foot_xform_point(m.scan.transform, x, q);
+            ff_foot_xform_point(m.scan.transform, xs, qs);
             for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(q[d] - o[e]->part[k].at[d]));
             sim = fmax(sim, sqrt((q[0] - qs[0]) * (q[0] - qs[0]) + (q[1] - qs[1]) * (q[1] - qs[1]) +
                                  (q[2] - qs[2]) * (q[2] - qs[2])));
