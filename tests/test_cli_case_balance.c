@@ -1,5 +1,5 @@
 /* footfe run's balance check before solving (docs/cases.md, "What holds the foot" and "Toe-off"):
- * Table 2's toe-off loads pull the foot up by 483.8 N (their sum along the lines of action, the
+ * Table 2's toe-off loads pull the foot up by 397.9 N (their sum along the lines of action, the
  * same figure the dry run prints), so with the shank holding the talus in every direction the
  * case builds and says that the ankle holds the foot down, and without the vertical hold it stops
  * with exit code 1, the pull in newtons and body weights, and no output directory.
@@ -37,7 +37,7 @@ int main(void) {
            tmp);
   int rc = run_all(cmd, path, text, sizeof(text));
   CHECK(rc == 0, "toe-off held at the ankle: exit %d (%s)", rc, text);
-  CHECK(strstr(text, "they pull the foot up by 483.8 N, which the ankle (held vertically) must hold down") != NULL,
+  CHECK(strstr(text, "they pull the foot up by 397.9 N, which the ankle (held vertically) must hold down") != NULL,
         "toe-off dry run does not say the ankle holds the foot down:\n%s", text);
 
   /* The same case without the vertical hold: the ground alone cannot balance it. */
@@ -55,8 +55,8 @@ int main(void) {
   snprintf(cmd, sizeof(cmd), "'%s' run '%s' --h 4 -o '%s'", exe, dst, out);
   rc = run_all(cmd, path, text, sizeof(text));
   CHECK(rc == 1, "toe-off without the vertical hold: exit %d, expected 1 (%s)", rc, text);
-  CHECK(strstr(text, "the loads cannot be balanced by the ground") && strstr(text, "pulls the foot up by 483.8 N") &&
-            strstr(text, "(0.81 body weights)") && strstr(text, "toe_off_free.yaml"),
+  CHECK(strstr(text, "the loads cannot be balanced by the ground") && strstr(text, "pulls the foot up by 397.9 N") &&
+            strstr(text, "(0.66 body weights)") && strstr(text, "toe_off_free.yaml"),
         "toe-off without the vertical hold: message lacks the file, the pull or its size:\n%s", text);
   struct stat sb;
   CHECK(stat(out, &sb) != 0, "%s was made", out);

@@ -8,8 +8,12 @@
  *    923 N, each along the line to that node within 10 deg of the segment from point 6 to 5; and
  *    the 923 N dead load along that segment on that node (the same force on nearly the same line
  *    as the cables' at the reference state);
- *  - TS, whose previous point is on the shank, and FDL, a region of four toes, keep the last
- *    segment's pull at their insertion regions (every loaded node in REG_TS / REG_FDL).
+ *  - FDL, whose last two path points lie on toe_3 and whose region has a part on each lesser
+ *    toe, acts so on each toe: cables from toe_k to a node of metatarsal_k (the same ray: the
+ *    path's point 6 on metatarsal_3, shifted by the offset between the region's parts), a
+ *    quarter of the 16 N per toe, and no load in REG_FDL at the tips;
+ *  - TS, whose previous point is on the shank, keeps the last segment's pull at its insertion
+ *    region (every loaded node in REG_TS).
  * Tolerances: directions 1e-12 (unit vectors turned by the same rotation), forces 1e-9 relative
  * (sums of a few doubles), distances 1e-9 mm beyond the radius (coordinates moved by one rigid
  * motion). */
@@ -92,10 +96,6 @@ static int in_ts(const ff_case_model *cm, int v, void *data) {
   return in_set(&cm->fm.model, "REG_TS", v) && !in_set(&cm->fm.model, "REG_FHL", v);
 }
 
-static int in_fdl(const ff_case_model *cm, int v, void *data) {
-  (void)data;
-  return in_set(&cm->fm.model, "REG_FDL", v) && !in_set(&cm->fm.model, "REG_TS", v);
-}
 
 /* The unit vector from a to b turned by the case's positioning R. */
 static void posed_dir(const ff_case_model *cm, const double *a, const double *b, double *u) {
@@ -181,9 +181,32 @@ int main(void) {
   }
   const ff_case_applied *ts = applied(&cm, "TS"), *fdl = applied(&cm, "FDL");
   CHECK(ts && strstr(ts->note, "last segment"), "TS: '%s'", ts ? ts->note : "not applied");
-  CHECK(fdl && strstr(fdl->note, "last segment"), "FDL: '%s'", fdl ? fdl->note : "not applied");
+  CHECK(fdl && strstr(fdl->note, "leaves it") && strstr(fdl->note, "slips"), "FDL: '%s'", fdl ? fdl->note : "not applied");
   if (ts) check_load(&cm, ts, in_ts, NULL, "TS");
-  if (fdl) check_load(&cm, fdl, in_fdl, NULL, "FDL");
+  if (fdl) {
+    /* A slip per lesser toe: cables from toe_k to metatarsal_k, a quarter of the force each. */
+    const ff_model *m = &cm.fm.model;
+    double Tk[6] = {0};
+    for (int k = fdl->cable0; k < fdl->cable0 + fdl->ncable; k++) {
+      const ff_cable *cb = &m->cable[k];
+      const char *ba = f.bone[cm.fm.hm.node_bone[cb->a]].name, *bp = f.bone[cm.fm.hm.node_bone[cb->p]].name;
+      const int ray = !strncmp(ba, "toe_", 4) ? atoi(ba + 4) : 0;
+      CHECK(ray >= 2 && ray <= 5 && !strncmp(bp, "metatarsal_", 11) && atoi(bp + 11) == ray,
+            "FDL: cable %d from %s to %s, not from a lesser toe to its own metatarsal", k, ba, bp);
+      CHECK(!in_set(m, "REG_FDL", cb->a), "FDL: cable %d starts in the insertion region at the tip", k);
+      if (ray >= 2 && ray <= 5) Tk[ray] += cb->tension;
+    }
+    for (int ray = 2; ray <= 5; ray++)
+      CHECK(fabs(Tk[ray] - 0.25 * fdl->load->force) <= 1e-9 * fdl->load->force, "FDL: slip to toe_%d pulls %.12g N",
+            ray, Tk[ray]);
+    int tip = 0;
+    for (int v = 0; v < m->nnode; v++) {
+      double F[3];
+      tip += in_set(m, "REG_FDL", v) && node_load(m, v, F);
+    }
+    CHECK(tip == 0, "FDL: %d loaded nodes in the insertion region at the tips", tip);
+    CHECK(fdl->nnodes == 4, "FDL: the dead pull on %d nodes, expected one per slip", fdl->nnodes);
+  }
 
   ff_case_model_free(&cm);
   ff_tendons_free(&td);

@@ -185,6 +185,25 @@ void ff_run_reactions(const ff_run_job *job, double grf[3], double hold_f[3], do
   *imbalance = sqrt(s);
 }
 
+/* Skin nodes that pull on the ground (a contact force against the plane's normal): a node whose
+ * hold the active set froze after three changes in an increment keeps it even if its force has
+ * changed sign (docs/contact.md); the count and the largest pull, in N. */
+void ff_run_ground_pull(const ff_run_job *job, int *npull, double *largest) {
+  const ff_model *m = &job->cm.fm.model;
+  *npull = 0;
+  *largest = 0;
+  if (m->ncontact == 0) return;
+  const double *nrm = m->contact[0].normal;
+  const double nl = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+  for (int v = 0; v < m->nnode; v++) {
+    const double fn = (job->r.fc[3 * v] * nrm[0] + job->r.fc[3 * v + 1] * nrm[1] + job->r.fc[3 * v + 2] * nrm[2]) / nl;
+    if (fn < 0) {
+      (*npull)++;
+      if (-fn > *largest) *largest = -fn;
+    }
+  }
+}
+
 /* Point fields of the contact for the VTU: pressure and traction (by current tributary area on
  * the ground) and the contact state. */
 static int write_vtu(const char *path, const ff_run_job *job, ff_ctx *ctx) {
@@ -277,6 +296,11 @@ static int write_summary(const char *path, const ff_run_job *job, const ff_run_p
   cJSON_AddItemToObject(re, "applied_loads_N", vec3(cm->F, 1.0));
   cJSON_AddItemToObject(re, "applied_moment_about_ankle_Nmm", vec3(cm->M, 1.0));
   cJSON_AddNumberToObject(re, "imbalance_N", imb);
+  int npull;
+  double pull;
+  ff_run_ground_pull(job, &npull, &pull);
+  cJSON_AddNumberToObject(re, "ground_pulling_nodes", npull);
+  cJSON_AddNumberToObject(re, "ground_largest_pull_N", pull);
   cJSON *s = cJSON_AddObjectToObject(root, "solve");
   cJSON_AddNumberToObject(s, "increments", st->nincrements);
   cJSON_AddNumberToObject(s, "iterations", st->niterations);
@@ -435,6 +459,12 @@ int ff_cli_run(int argc, char **argv) {
              "moment (%.2f, %.2f, %.2f) N m; imbalance %.2e N\n",
              grf[0], grf[1], grf[2], grf[0] / W, grf[1] / W, grf[2] / W, hf[0], hf[1], hf[2], hm[0] / 1000, hm[1] / 1000,
              hm[2] / 1000, imb);
+    int npull;
+    double pull;
+    ff_run_ground_pull(&job, &npull, &pull);
+    if (npull > 0)
+      fprintf(stderr, "footfe: warning: %d skin nodes pull on the ground (largest %.3g N): their contact hold was frozen "
+              "after repeated changes (docs/contact.md)\n", npull, pull);
   }
   if (!job.st.converged) {
     fprintf(stderr, "footfe: did not converge: %s: %s\n", ff_reason_name(job.st.reason), job.st.message);

@@ -37,6 +37,7 @@ int ff_run_option(int argc, char **argv, int *i, ff_cli_common *cc, ff_run_opts 
 int ff_run_build(ff_run_job *job, const ff_run_opts *o, ff_ctx *ctx);
 int ff_run_solve(ff_run_job *job, const ff_run_opts *o, ff_ctx *ctx);
 /* Ground reaction, the ankle hold's force and moment, and the norm of the unbalanced force. */
+void ff_run_ground_pull(const ff_run_job *job, int *npull, double *largest);
 void ff_run_reactions(const ff_run_job *job, double grf[3], double hold_f[3], double hold_m[3], double *imbalance);
 /* The result files into outdir; keep (may be NULL) receives the post-processed figures (free
  * with ff_run_post_free). */

@@ -27,6 +27,8 @@ typedef struct phase {
   char message[1200];      /* the reason it did not converge or could not run */
   double stance_pct;
   double grf[3], hold_f[3], hold_m[3], moment_share, body_weight;
+  double imbalance, largest_pull; /* N: applied + ground + hold; the largest skin node's pull on the ground */
+  int npull;                      /* skin nodes pulling on the ground */
   double wall, peak_mb;
   int increments, iterations, factorisations, changes, augment;
   ff_run_post post;
@@ -54,8 +56,8 @@ static int run_phase(const char *cases, const char *name, const char *outdir, co
   FF_TRY(ff_run_solve(&job, o, ctx));
   P->converged = job.st.converged;
   snprintf(P->message, sizeof(P->message), "%s", job.st.message);
-  double imb;
-  ff_run_reactions(&job, P->grf, P->hold_f, P->hold_m, &imb);
+  ff_run_reactions(&job, P->grf, P->hold_f, P->hold_m, &P->imbalance);
+  ff_run_ground_pull(&job, &P->npull, &P->largest_pull);
   P->moment_share = sqrt(P->hold_m[0] * P->hold_m[0] + P->hold_m[1] * P->hold_m[1] + P->hold_m[2] * P->hold_m[2]) /
                     (job.c.body_weight * job.cm.foot_length);
   P->increments = job.st.nincrements;
@@ -158,7 +160,7 @@ static int write_csv(const char *path, const phase *P, ff_ctx *ctx) {
              "dimensionless (docs/plantar.md)\n");
   fprintf(f, "subphase,stance_pct,converged,grf_vertical_bw,grf_ap_bw,grf_ml_medial_bw,grf_vertical_n,ankle_fx_n,"
              "ankle_fy_n,ankle_mx_nmm,ankle_my_nmm,ankle_mz_nmm,ankle_moment_share,h,m,f,e_h,e_mh,wall_s,increments,"
-             "iterations,factorisations,contact_changes,peak_mb\n");
+             "iterations,factorisations,contact_changes,peak_mb,imbalance_n,pulling_nodes,largest_pull_n\n");
   for (int k = 0; k < 6; k++) {
     const phase *p = &P[k];
     const double W = p->body_weight > 0 ? p->body_weight : 600;
@@ -172,8 +174,10 @@ static int write_csv(const char *path, const phase *P, ff_ctx *ctx) {
       if (p->converged && p->have_post && p->post.sip.defined[s]) fprintf(f, ",%.4f", p->post.sip.value[s]);
       else fprintf(f, ",");
     }
-    fprintf(f, ",%.1f,%d,%d,%d,%d,%.0f\n", p->wall, p->increments, p->iterations, p->factorisations, p->changes,
+    fprintf(f, ",%.1f,%d,%d,%d,%d,%.0f", p->wall, p->increments, p->iterations, p->factorisations, p->changes,
             p->peak_mb);
+    if (p->converged) fprintf(f, ",%.3e,%d,%.3g\n", p->imbalance, p->npull, p->largest_pull);
+    else fprintf(f, ",,,\n");
   }
   FF_TRY(ff_outfile_commit(&out, ctx));
 cleanup:
@@ -303,19 +307,20 @@ static int write_report(const char *path, const phase *P, const grf_ref *g, cons
     if (!P[k].converged) fprintf(f, "- %s: %s\n", P[k].name, P[k].message);
   fprintf(f, "\n## Ground reaction\n\n![ground reaction](stance_grf.png)\n\n");
   fprintf(f, "| subphase | vertical (BW) | typical (BW) | difference (BW) | antero-posterior (BW) | typical (BW) | ankle "
-             "hold (N) | ankle moment (%% BW x foot length) |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
+             "hold (N) | ankle moment (%% BW x foot length) | imbalance (N) | skin nodes pulling |\n"
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   double worst = 0;
   for (int k = 0; k < 6; k++) {
     const phase *p = &P[k];
     double tv = interp(g->pct, g->vert, g->n, p->stance_pct), ta = interp(g->pct, g->ap, g->n, p->stance_pct);
     if (!p->converged) {
-      fprintf(f, "| %s | - | %.3f | - | - | %.3f | - | - |\n", p->name, tv, ta);
+      fprintf(f, "| %s | - | %.3f | - | - | %.3f | - | - | - | - |\n", p->name, tv, ta);
       continue;
     }
     const double W = p->body_weight, v = p->grf[2] / W;
     if (fabs(v - tv) > worst) worst = fabs(v - tv);
-    fprintf(f, "| %s | %.3f | %.3f | %+.3f | %.3f | %.3f | (%.0f, %.0f) | %.1f |\n", p->name, v, tv, v - tv,
-            p->grf[0] / W, ta, p->hold_f[0], p->hold_f[1], 100 * p->moment_share);
+    fprintf(f, "| %s | %.3f | %.3f | %+.3f | %.3f | %.3f | (%.0f, %.0f) | %.1f | %.1e | %d |\n", p->name, v, tv,
+            v - tv, p->grf[0] / W, ta, p->hold_f[0], p->hold_f[1], 100 * p->moment_share, p->imbalance, p->npull);
   }
   fprintf(f, "\nLargest difference of the vertical reaction from the typical curve: %.3f BW (the seed's figure: within "
              "0.08 BW of its measured curves). The typical curve is OpenSim's subject01 walk1 (body weight 712 N), "

@@ -29,7 +29,9 @@
  * FLIPS_FREEZE times in an increment keeps the hold of its last change for the rest of the
  * increment, so that a node at the edge of the contact patch cannot make the rounds cycle (left
  * to the law max(0, ...) at every iteration instead, such a node makes Newton itself cycle
- * between two states); what the frozen nodes leave (a small pull or penetration) is logged. */
+ * between two states); what the frozen nodes leave (a small pull or penetration) footfe run
+ * counts and reports (ff_run_ground_pull). The multipliers of the other nodes are augmented in
+ * the same round as the set's changes (plane_augment). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -69,7 +71,7 @@ static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1]
 
 /* A node's hold in the active set; NODE_FREE (the law max(0, ...) at every evaluation) only
  * before the first increment sets the holds, e.g. for a tangent assembled at set-up. */
-enum { NODE_FREE = 0, NODE_CLOSED = 1, NODE_OPEN = 2 };
+enum { NODE_FREE = 0, NODE_CLOSED = 1, NODE_OPEN = 2, NODE_FLIPPED = 4 /* within plane_augment only */ };
 enum { FLIPS_FREEZE = 3 };
 
 /* What node j of the set does at state u: gap, normal force, tangential force, state, and
@@ -203,47 +205,46 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
   P->penalty_pending = 1;
 }
 
-/* Converged round: penetration within gap_tol, and (with friction) the multipliers, which set the
- * slip bounds, moved in all by less than FRICTION_TOL of the total normal force, so that the
- * friction forces are within that share of Coulomb's; otherwise lam_bar <- lam and another round. */
+/* Converged round: no node on the wrong side of its hold, penetration within gap_tol, and (with
+ * friction) the multipliers, which set the slip bounds, moved in all by less than FRICTION_TOL of
+ * the total normal force, so that the friction forces are within that share of Coulomb's.
+ * Otherwise the nodes on the wrong side open or close, and in the same round the multipliers of
+ * the others are augmented, lam_bar <- lam: at the edge of a patch that peels or spreads (the
+ * friction release lets the skin relax) the set takes a round for every ring of nodes, and the
+ * multipliers settle alongside instead of waiting for it. */
 #define FRICTION_TOL 1e-3
 static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   plane *P = data;
+  if (!P->have_k) return 0;
   double worst = 0, dlam = 0, lsum = 0;
-  /* The active set first: nodes on the wrong side open or close, and the round is repeated. */
   int changed = 0;
-  for (int j = 0; j < P->n && P->have_k; j++) {
-    if (P->mode[j] == NODE_FREE || P->flips[j] >= FLIPS_FREEZE) continue;
-    node_eval e;
-    eval_node(P, j, s->u, &e, NULL);
-    const double lt = P->lam_bar[j] - P->k[j] * e.g;
-    const int flip = (P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0);
-    if (!flip) continue;
-    changed = 1;
-    P->flips[j]++;
-    P->mode[j] = P->mode[j] == NODE_CLOSED ? NODE_OPEN : NODE_CLOSED;
-    if (P->mode[j] == NODE_OPEN) P->lam_bar[j] = 0;
-  }
-  if (changed) {
-    for (int j = 0; j < P->n; j++) {
-      node_eval e;
-      eval_node(P, j, s->u, &e, NULL);
-      if (e.state != FF_CONTACT_OPEN && fabs(e.g) > worst) worst = fabs(e.g);
-    }
-    *measure = worst;
-    return FF_AUGMENT_TANGENT;
-  }
   for (int j = 0; j < P->n; j++) {
     node_eval e;
     eval_node(P, j, s->u, &e, NULL);
+    if (P->mode[j] != NODE_FREE && P->flips[j] < FLIPS_FREEZE) {
+      const double lt = P->lam_bar[j] - P->k[j] * e.g;
+      if ((P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0)) {
+        changed = 1;
+        P->flips[j]++;
+        P->mode[j] = P->mode[j] == NODE_CLOSED ? NODE_OPEN : NODE_CLOSED;
+        /* Opened: no force; closed: the penalty alone (lam_bar of an open node is 0) at first. */
+        P->lam_bar[j] = 0.0;
+        P->mode[j] |= NODE_FLIPPED;
+        continue;
+      }
+    }
     if (e.lam > 0 && fabs(e.g) > worst) worst = fabs(e.g);
     dlam += fabs(e.lam - P->lam_bar[j]);
     lsum += e.lam;
   }
   *measure = worst;
   const int friction = P->mu > 0 && P->friction_rounds;
-  if (worst <= P->gap_tol && (!friction || (P->coulomb && dlam <= FRICTION_TOL * lsum))) return 0;
+  if (!changed && worst <= P->gap_tol && (!friction || (P->coulomb && dlam <= FRICTION_TOL * lsum))) return 0;
   for (int j = 0; j < P->n; j++) {
+    if (P->mode[j] & NODE_FLIPPED) {
+      P->mode[j] &= (unsigned char)~NODE_FLIPPED;
+      continue;
+    }
     node_eval e;
     eval_node(P, j, s->u, &e, NULL);
     P->lam_bar[j] = e.lam;
@@ -256,7 +257,7 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
       P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
     return FF_AUGMENT_TANGENT;
   }
-  return FF_AUGMENT_FORCES;
+  return changed ? FF_AUGMENT_TANGENT : FF_AUGMENT_FORCES;
 }
 
 static void plane_commit(void *data, const ff_term_state *s) {

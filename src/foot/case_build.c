@@ -84,6 +84,17 @@ static int leave_index(const ff_tendon *t) {
   return j;
 }
 
+/* The part of region g on bone `body`, if every part of g is on a bone of its own; else -1. */
+static int part_on_bone(const ff_foot_region *g, int body) {
+  int k0 = -1;
+  for (int k = 0; k < g->npart; k++) {
+    for (int q = 0; q < k; q++)
+      if (g->part[q].bone == g->part[k].bone) return -1;
+    if (g->part[k].bone == body) k0 = k;
+  }
+  return k0;
+}
+
 /* A tendon that runs along its insertion bone before it leaves it (FHL, EHL along the hallux)
  * presses on the bone at every path point there: at P_k, T (u_k,k-1 + u_k,k+1), and at the
  * insertion T u_n,n-1. On the one body these forces sum to T u_j,j-1 acting at P_j, the point
@@ -93,14 +104,17 @@ static int leave_index(const ff_tendon *t) {
  * tip of a long bone is a different moment about its proximal joint, and, as a dead load, one
  * that grows with the bone's turn (the hallux, 55 mm from its MTP joint, swung 15 degrees at 10 %
  * of midstance's 923 N and its tangent lost definiteness). Only for an insertion on one bone,
- * the bone of the tendon's last point; *via_bone -1 otherwise. */
+ * the bone of the tendon's last point; *via_bone -1 otherwise. A tendon that splits into slips on
+ * several bones (EDL and FDL on the four lesser toes; their path follows one, the third) acts
+ * so on each: the path's points are carried over to the other slips by the shift between the
+ * region's parts (via_load). */
 static void tendon_leaves(const ff_case_model *cm, const double *Rank, const ff_foot *f, const ff_case_load *l,
                           const ff_tendon *t, double *d, double *via, int *via_bone, ff_case_applied *ap) {
   const int n = t->npoint, j = leave_index(t), body = t->point[n - 1].body;
   const ff_foot_region *g = &f->region[ff_foot_find_region(f, l->region)];
   *via_bone = -1;
   ap->prev_bone = -1;
-  if (j == n - 1 || body < 0 || g->npart != 1 || g->part[0].bone != body) {
+  if (j == n - 1 || body < 0 || part_on_bone(g, body) < 0) {
     segment(cm, Rank, t, n - 1, n - 2, d);
     snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): last segment, towards path point %d of %d", t->name,
              t->muscle ? t->muscle : "?", n - 1, n);
@@ -111,8 +125,9 @@ static void tendon_leaves(const ff_case_model *cm, const double *Rank, const ff_
   *via_bone = body;
   pose_point(cm, Rank, &t->point[j - 1], ap->prev);
   ap->prev_bone = t->point[j - 1].body >= 0 ? t->point[j - 1].body : -1;
-  snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): its net force on %s, where it leaves it at path point %d "
-           "towards %d of %d", t->name, t->muscle ? t->muscle : "?", f->bone[body].name, j + 1, j, n);
+  snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): its net force on %s%s, where it leaves it at path point %d "
+           "towards %d of %d", t->name, t->muscle ? t->muscle : "?", f->bone[body].name,
+           g->npart > 1 ? " (and its slips on the region's other bones, shifted)" : "", j + 1, j, n);
 }
 
 /* Direction of load l in the neutral frame (unit), its note and (pulleys) the wrap resultant;
@@ -290,16 +305,31 @@ cleanup:
   return err;
 }
 
-/* Force F (direction d) on the surface nodes of bone within the insertion region's radius of
- * point p (the nearest one if none lies that close): a tendon's net force where it leaves its
- * insertion bone (tendon_leaves), split as the load asks. */
-static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, ff_case_model *cm, int bone,
-                    const double *p, const double *F, const double *d, double *w, int *nnodes, double *at,
-                    ff_case_applied *ap, ff_ctx *ctx) {
+/* The bone-surface node nearest to p on a bone other than `not`, and its bone (-1 if none). */
+static int nearest_other_bone(const ff_hexmesh *hm, int not, const double *p, int *bone, double *dist) {
+  int best = -1;
+  double d2min = HUGE_VAL;
+  for (int v = 0; v < hm->nnode; v++) {
+    if (hm->node_bone[v] < 0 || hm->node_bone[v] == not || !(hm->node_flags[v] & FF_NODE_BONE_SURFACE)) continue;
+    const double *x = hm->x + 3 * v;
+    const double d2 = (x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) + (x[2] - p[2]) * (x[2] - p[2]);
+    if (d2 < d2min) d2min = d2, best = v;
+  }
+  *bone = best >= 0 ? hm->node_bone[best] : -1;
+  *dist = best >= 0 ? sqrt(d2min) : HUGE_VAL;
+  return best;
+}
+
+/* One slip of via_load: force F (direction d) on the surface nodes of bone within radius r of
+ * point p (the nearest one if none lies that close), split as the load asks into `parts`; with
+ * prev_bone >= 0, as cables towards the node of prev_bone nearest to prev, and the dead pull
+ * there. */
+static int via_part(const ff_case *c, const ff_case_load *l, const ff_foot *f, ff_case_model *cm, int bone, double r,
+                    int parts, const double *p, const double *prev, int prev_bone, const double *F, const double *d,
+                    double *w, int *nnodes, double *at, ff_ctx *ctx) {
   int err = FF_OK;
   ff_model *m = &cm->fm.model;
   const ff_hexmesh *hm = &cm->fm.hm;
-  const double r = f->region[ff_foot_find_region(f, l->region)].part[0].radius;
   ff_set set = {0};
   FF_CALLOC(ctx, set.item, m->nnode);
   for (int v = 0; v < m->nnode; v++) {
@@ -315,8 +345,8 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
              l->name, f->bone[bone].name);
     set.item[set.n++] = v;
   }
-  FF_TRY(load_shares(c, l, l->split == FF_SPLIT_PARTS ? l->parts : 0, m, &set, d, w, ctx));
-  if (ap->prev_bone >= 0) {
+  FF_TRY(load_shares(c, l, parts, m, &set, d, w, ctx));
+  if (prev_bone >= 0) {
     /* The tendon from where it leaves the bone to the next path point, on the next bone: a
      * constant-tension cable from each loaded node to that point's nearest node, and the
      * tendon's pull, a dead load, at that node. At the reference state the same force on the
@@ -325,21 +355,19 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
      * not: the hallux under FHL's 923 N, a column on a cartilage hinge, buckles under the dead
      * load and is held under the follower (docs/cases.md, "A tendon along its insertion bone"). */
     double dist;
-    int P = ff_hexmesh_nearest_node(hm, ap->prev_bone, FF_NODE_BONE_SURFACE, ap->prev, &dist);
+    int P = ff_hexmesh_nearest_node(hm, prev_bone, FF_NODE_BONE_SURFACE, prev, &dist);
     FF_CHECK(ctx, P >= 0, FF_ERR_INPUT, "load '%s': no node near its pulley", l->name);
     const double T = norm3(F);
     ff_cable *nc = realloc(m->cable, sizeof(*nc) * (size_t)(m->ncable + set.n));
     FF_CHECK(ctx, nc != NULL, FF_ERR_MEMORY, "out of memory");
     m->cable = nc;
-    ap->cable0 = m->ncable;
     for (int q = 0; q < set.n; q++)
       if (w[q] > 0) m->cable[m->ncable++] = (ff_cable){.a = set.item[q], .p = P, .tension = T * w[q]};
     ff_set one = {.n = 1, .item = &P};
     double w1 = 1.0;
-    ap->ncable = m->ncable - ap->cable0;
     FF_TRY(add_region_load(m, &m->step[0], &one, &w1, F, nnodes, at, ctx));
-    ff_log(ctx, FF_LOG_DEBUG, "load %s: %d cables of %.1f N in all to node %d (%.1f mm from its pulley point on %s)",
-           l->name, set.n, T, m->node_id ? m->node_id[P] : P + 1, dist, f->bone[ap->prev_bone].name);
+    ff_log(ctx, FF_LOG_DEBUG, "load %s: %d cables of %.1f N in all to node %d (%.1f mm from its path point on %s)",
+           l->name, set.n, T, m->node_id ? m->node_id[P] : P + 1, dist, f->bone[prev_bone].name);
   } else {
     FF_TRY(add_region_load(m, &m->step[0], &set, w, F, nnodes, at, ctx));
   }
@@ -350,6 +378,61 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
                m->node_id ? m->node_id[set.item[q]] : set.item[q] + 1, w[q] * norm3(F), f->bone[bone].name);
 cleanup:
   free(set.item);
+  return err;
+}
+
+static void set_centroid(const ff_model *m, const ff_set *set, double *c) {
+  c[0] = c[1] = c[2] = 0;
+  for (int k = 0; k < set->n; k++)
+    for (int q = 0; q < 3; q++) c[q] += m->x[3 * set->item[k] + q] / set->n;
+}
+
+/* A tendon's net force where it leaves its insertion bone (tendon_leaves), on the surface nodes
+ * of that bone within the region's radius of point p. A region of several parts, each on its own
+ * bone (a tendon's slips, EDL on the lesser toes), takes each part's weight of the force on its
+ * bone: p and the next path point shifted by the offset from the centroid of the path's part
+ * (the one on `bone`) to that of the part, the next point's bone the nearest other bone there
+ * (metatarsal 2 for the slip to toe 2). */
+static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, ff_case_model *cm, int bone,
+                    const double *p, const double *F, const double *d, double *w, int *nnodes, double *at,
+                    ff_case_applied *ap, ff_ctx *ctx) {
+  int err = FF_OK;
+  ff_model *m = &cm->fm.model;
+  const ff_foot_region *g = &f->region[ff_foot_find_region(f, l->region)];
+  const int k0 = part_on_bone(g, bone);
+  ap->cable0 = m->ncable;
+  *nnodes = 0;
+  at[0] = at[1] = at[2] = 0;
+  if (g->npart == 1) {
+    FF_TRY(via_part(c, l, f, cm, bone, g->part[0].radius, l->split == FF_SPLIT_PARTS ? l->parts : 0, p, ap->prev,
+                    ap->prev_bone, F, d, w, nnodes, at, ctx));
+  } else {
+    double c0[3];
+    set_centroid(m, region_set(m, l->region, k0 + 1), c0);
+    for (int k = 0; k < g->npart; k++) {
+      const double share = g->part[k].weight;
+      if (!(share > 0)) continue;
+      const ff_set *set = region_set(m, l->region, k + 1);
+      FF_CHECK(ctx, set && set->n > 0, FF_ERR_INPUT, "%s:%d:%d: load '%s': the region '%s' has no nodes in the mesh",
+               c->path, l->region_line, l->region_col, l->name, l->region);
+      double ck[3], pk[3], qk[3], Fk[3], atk[3], dist;
+      set_centroid(m, set, ck);
+      for (int i = 0; i < 3; i++) {
+        pk[i] = p[i] + ck[i] - c0[i];
+        qk[i] = ap->prev[i] + ck[i] - c0[i];
+        Fk[i] = F[i] * share;
+      }
+      int qbone = ap->prev_bone;
+      if (k != k0 && qbone >= 0) nearest_other_bone(&cm->fm.hm, g->part[k].bone, qk, &qbone, &dist);
+      const int parts = l->split == FF_SPLIT_PARTS ? (int)fmax(1.0, floor(l->parts * share + 0.5)) : 0;
+      int nk = 0;
+      FF_TRY(via_part(c, l, f, cm, g->part[k].bone, g->part[k].radius, parts, pk, qk, qbone, Fk, d, w, &nk, atk, ctx));
+      *nnodes += nk;
+      for (int i = 0; i < 3; i++) at[i] += share * atk[i];
+    }
+  }
+  ap->ncable = m->ncable - ap->cable0;
+cleanup:
   return err;
 }
 

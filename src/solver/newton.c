@@ -31,7 +31,7 @@
 #define BFGS_REUSE_GAIN 0.25
 /* Augmentation rounds (contact multipliers, the rods' slack/taut set) within one increment before it counts as not
  * converged (each round divides the penetration by about the penalty factor, 100 by default). */
-#define MAX_AUGMENT 12
+#define MAX_AUGMENT 20
 
 static double dot_free(const solver_state *s, const double *a, const double *b) {
   double sum = 0;
