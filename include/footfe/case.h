@@ -94,6 +94,8 @@ typedef struct ff_case {
   char *description;
   char *model, *tissues, *tendons; /* resolved paths (tissues NULL: beside the model; tendons may be NULL) */
   double h;                  /* mesh size (mm) */
+  double rod_patch;          /* mm: rod ends spread over the bone-surface nodes within it (mesh:
+                                rod_patch:, default FF_CASE_ROD_PATCH; 0: each end on one node) */
   double body_weight;        /* N */
   double stance_s[2];        /* timing from initial contact (s), informative (Table 1) */
   int has_timing;
@@ -165,6 +167,10 @@ typedef struct ff_case_model {
   double F[3], M[3];         /* sum of the applied loads and their moment about ankle_ref */
   double foot_length;        /* heel to hallux (mm) */
 } ff_case_model;
+
+/* The default radius of the rod ends' patches (mm): about a ligament insertion's footprint
+ * shared among a bundle's rods (docs/mesher.md, "Rod ends"). */
+#define FF_CASE_ROD_PATCH 2.5
 
 typedef struct ff_case_build_opts {
   double h;                  /* > 0: overrides the case's mesh size */

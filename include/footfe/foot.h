@@ -222,6 +222,9 @@ typedef struct ff_foot_build_opts {
   const struct ff_surgery *surgery; /* applied by ff_surgery_apply to the model file; its mesh-level
                                 parts (cut planes, fusions, partial releases, stiffness scales)
                                 are done here (NULL: none; docs/surgery.md) */
+  double rod_patch_radius;   /* mm, > 0: each rod end spread over its bone's surface nodes within
+                                this distance of its node, equal shares (ff_model.rod_patch_*;
+                                at least the node itself); 0: each end on its node alone */
   double stand_load;         /* > 0: add a static NLGEOM step, plantar skin fixed, this many N
                                 downwards over the AJL (talar trochlea) region nodes */
   /* Called after each stage with a short line (may be NULL); the library itself never prints. */

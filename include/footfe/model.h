@@ -137,6 +137,13 @@ typedef struct ff_model {
   int *rod_mat;
   double *rod_area;  /* cross-section (mm^2) */
   double *rod_share; /* fraction of a bundle law carried by this rod (1/n for n rods), default 1 */
+  /* Rod ends spread over patches (NULL: each end is its node): end e of rod q (index 2q + e) is
+   * the weighted mean of nodes rod_patch_node[rod_patch_start[2q+e] .. rod_patch_start[2q+e+1]-1]
+   * with weights rod_patch_w (summing to 1), and its force is shared among them by the same
+   * weights: a distributing coupling of the end to the patch (docs/mesher.md, "Rod ends"). */
+  int *rod_patch_start; /* 2*nrod + 1 */
+  int *rod_patch_node;
+  double *rod_patch_w;
 
   int nmat;
   ff_material *mat;

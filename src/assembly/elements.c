@@ -72,26 +72,72 @@ typedef struct {
   int changes;              /* changes since the start (for the statistics) */
 } rod_term;
 
-static int rod2_nodes(const void *data, int b, int *nodes) {
-  const rod_term *t = data;
-  nodes[0] = t->m->rod[2 * (size_t)b];
-  nodes[1] = t->m->rod[2 * (size_t)b + 1];
-  return 2;
+/* End e (0, 1) of rod q: its patch of nodes and weights (one node, weight 1, without patches). */
+static int rod_end(const ff_model *m, int q, int e, const int **nodes, const double **w) {
+  static const double one = 1.0;
+  const size_t k = 2 * (size_t)q + (size_t)e;
+  if (!m->rod_patch_start) {
+    *nodes = m->rod + k;
+    *w = &one;
+    return 1;
+  }
+  *nodes = m->rod_patch_node + m->rod_patch_start[k];
+  *w = m->rod_patch_w + m->rod_patch_start[k];
+  return m->rod_patch_start[k + 1] - m->rod_patch_start[k];
 }
 
+/* Reference position X and displacement ue (3 each) of end e of rod q: its patch's weighted means. */
+static void rod_end_state(const ff_model *m, const double *u, int q, int e, double *X, double *ue) {
+  const int *nd;
+  const double *w;
+  const int n = rod_end(m, q, e, &nd, &w);
+  for (int i = 0; i < 3; i++) X[i] = ue[i] = 0;
+  for (int a = 0; a < n; a++)
+    for (int i = 0; i < 3; i++) {
+      X[i] += w[a] * m->x[3 * (size_t)nd[a] + i];
+      ue[i] += w[a] * u[3 * (size_t)nd[a] + i];
+    }
+}
+
+static int rod2_nodes(const void *data, int b, int *nodes) {
+  const rod_term *t = data;
+  const int *n0, *n1;
+  const double *w;
+  const int a = rod_end(t->m, b, 0, &n0, &w), c = rod_end(t->m, b, 1, &n1, &w);
+  memcpy(nodes, n0, sizeof(int) * (size_t)a);
+  memcpy(nodes + a, n1, sizeof(int) * (size_t)c);
+  return a + c;
+}
+
+/* The rod between its two end points; with patches, each end's force shared among its nodes by
+ * their weights and the tangent K_ab w_a w_b (the end's position is linear in theirs). */
 static int rod2_eval(void *data, int q, const ff_term_state *s, double *fe, double *Ke, double *energy,
                      ff_result *r) {
   const rod_term *t = data;
   const ff_model *m = t->m;
   double X[6], ue[6];
-  gather(m, s->u, m->rod + 2 * (size_t)q, 2, X, ue);
+  rod_end_state(m, s->u, q, 0, X, ue);
+  rod_end_state(m, s->u, q, 1, X + 3, ue + 3);
   ff_rod2_out ro;
   const ff_material *mat = &m->mat[m->rod_mat[q]];
   int rc = ff_rod2_eval(X, ue, mat, m->rod_area[q], m->rod_share ? m->rod_share[q] : 1.0, s->nlgeom, s->want_K,
                         (ff_rod_hold)t->hold[q], &ro);
   if (rc != FF_OK) return rc;
-  memcpy(fe, ro.f, sizeof(ro.f));
-  if (s->want_K) memcpy(Ke, ro.K, sizeof(ro.K));
+  const int *nd[2];
+  const double *w[2];
+  const int ne[2] = {rod_end(m, q, 0, &nd[0], &w[0]), rod_end(m, q, 1, &nd[1], &w[1])}, k = ne[0] + ne[1];
+  for (int a = 0; a < k; a++) {
+    const int ea = a < ne[0] ? 0 : 1;
+    const double wa = w[ea][a - ea * ne[0]];
+    for (int i = 0; i < 3; i++) fe[3 * a + i] = wa * ro.f[3 * ea + i];
+    if (!s->want_K) continue;
+    for (int b = 0; b < k; b++) {
+      const int eb = b < ne[0] ? 0 : 1;
+      const double wab = wa * w[eb][b - eb * ne[0]];
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) Ke[(size_t)(3 * a + i) * (size_t)(3 * k) + 3 * b + j] = wab * ro.K[6 * (3 * ea + i) + 3 * eb + j];
+    }
+  }
   *energy = 0; /* the rod laws give forces, not energies */
   if (s->want_post && r) {
     r->rod_force[q] = ro.force;
@@ -102,10 +148,11 @@ static int rod2_eval(void *data, int q, const ff_term_state *s, double *fe, doub
 
 /* Stretch - 1 of rod q at displacement u. */
 static double rod_strain(const ff_model *m, const double *u, int q) {
-  const int a = m->rod[2 * (size_t)q], b = m->rod[2 * (size_t)q + 1];
-  double L2 = 0, l2 = 0;
+  double Xa[3], ua[3], Xb[3], ub[3], L2 = 0, l2 = 0;
+  rod_end_state(m, u, q, 0, Xa, ua);
+  rod_end_state(m, u, q, 1, Xb, ub);
   for (int i = 0; i < 3; i++) {
-    double D0 = m->x[3 * b + i] - m->x[3 * a + i], D = D0 + u[3 * b + i] - u[3 * a + i];
+    double D0 = Xb[i] - Xa[i], D = D0 + ub[i] - ua[i];
     L2 += D0 * D0;
     l2 += D * D;
   }
@@ -179,7 +226,12 @@ int ff_term_rod2(const ff_model *m, ff_term *t, ff_ctx *ctx) {
   FF_CALLOC(ctx, d->committed, n);
   FF_CALLOC(ctx, d->flips, n);
   for (int q = 0; q < m->nrod; q++) d->committed[q] = d->hold[q] = FF_ROD_HOLD_TAUT; /* at rest length */
-  *t = (ff_term){.ops = &rod2_ops, .data = d, .nblock = m->nrod, .max_nodes = 2};
+  int maxn = 2;
+  for (int q = 0; q < m->nrod && m->rod_patch_start; q++) {
+    const int k = m->rod_patch_start[2 * q + 2] - m->rod_patch_start[2 * q];
+    if (k > maxn) maxn = k;
+  }
+  *t = (ff_term){.ops = &rod2_ops, .data = d, .nblock = m->nrod, .max_nodes = maxn};
   d = NULL;
 cleanup:
   rod2_destroy(d);

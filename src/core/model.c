@@ -33,6 +33,9 @@ void ff_model_free(ff_model *m) {
   free(m->rod_mat);
   free(m->rod_area);
   free(m->rod_share);
+  free(m->rod_patch_start);
+  free(m->rod_patch_node);
+  free(m->rod_patch_w);
   for (int i = 0; i < m->nmat; i++) {
     free(m->mat[i].name);
     free(m->mat[i].solid_params);

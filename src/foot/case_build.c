@@ -622,6 +622,7 @@ int ff_case_build(const ff_case *c, const ff_foot *f, const ff_tissues *tis, con
   ff_foot_build_opts_default(&bo);
   bo.mesh.h = o && o->h > 0 ? o->h : c->h;
   bo.surgery = c->surgery.nop ? &c->surgery : NULL;
+  bo.rod_patch_radius = c->rod_patch;
   if (o) {
     bo.progress = o->progress;
     bo.progress_data = o->progress_data;

@@ -6,6 +6,7 @@
 #include "footfe/surgery.h"
 
 #include <float.h>
+#include <limits.h>
 #include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
@@ -1015,6 +1016,58 @@ cleanup:
   return err;
 }
 
+/* Rod ends spread over patches (o->rod_patch_radius > 0): each end's bone-surface nodes within
+ * the radius of its node, equal weights; an end off every bone keeps its node alone. A tendon or
+ * ligament inserts over an area, and a rod's force on one node is a point load whose stress peak
+ * grows without bound as h shrinks; over a patch of fixed size the traction is bounded (docs/
+ * mesher.md, "Rod ends"). The patch nodes are labelled ligament nodes too (sites' attachment
+ * flag). */
+static int stage_rod_patches(build *B) {
+  int err = FF_OK;
+  ff_foot_mesh *fm = B->fm;
+  ff_model *m = &fm->model;
+  const double R = B->o->rod_patch_radius;
+  if (!(R > 0) || m->nrod == 0) return FF_OK;
+  const surf_nodes *S = &B->S;
+  const int *node_bone = fm->hm.node_bone;
+  long total = 0;
+  for (int k = 0; k < 2 * m->nrod; k++) {
+    const int v = m->rod[k], b = node_bone[v];
+    int n = 1;
+    if (b >= 0)
+      for (int i = S->so[b]; i < S->so[b + 1]; i++) {
+        const int a = S->sn[i];
+        n += a != v && dist3(m->x + 3 * a, m->x + 3 * v) <= R;
+      }
+    total += n;
+  }
+  FF_CHECK(B->ctx, total < INT_MAX, FF_ERR_INPUT, "too many rod patch nodes");
+  FF_CALLOC(B->ctx, m->rod_patch_start, 2 * (size_t)m->nrod + 1);
+  FF_CALLOC(B->ctx, m->rod_patch_node, (size_t)total);
+  FF_CALLOC(B->ctx, m->rod_patch_w, (size_t)total);
+  int p = 0, nmax = 0;
+  for (int k = 0; k < 2 * m->nrod; k++) {
+    const int v = m->rod[k], b = node_bone[v], p0 = p;
+    m->rod_patch_start[k] = p;
+    m->rod_patch_node[p++] = v; /* the end's own node first */
+    if (b >= 0)
+      for (int i = S->so[b]; i < S->so[b + 1]; i++) {
+        const int a = S->sn[i];
+        if (a != v && dist3(m->x + 3 * a, m->x + 3 * v) <= R) m->rod_patch_node[p++] = a;
+      }
+    for (int i = p0; i < p; i++) {
+      m->rod_patch_w[i] = 1.0 / (p - p0);
+      fm->node_label[m->rod_patch_node[i]] |= FF_LABEL_LIGAMENT;
+    }
+    if (p - p0 > nmax) nmax = p - p0;
+  }
+  m->rod_patch_start[2 * m->nrod] = p;
+  say(B->o, "rod ends: spread over the bone-surface nodes within %.2g mm (%.1f nodes each on average, at most %d)", R,
+      (double)p / (2 * m->nrod), nmax);
+cleanup:
+  return err;
+}
+
 /* Whether element e (a hex, reference centroid c) or rod is selected by the scale op. */
 static int scale_selects(const build *B, const ff_surgery_op *op, int e, const double *c) {
   const ff_hexmesh *hm = &B->fm->hm;
@@ -1222,6 +1275,7 @@ int ff_foot_build(const ff_foot *f, const ff_tissues *t, const ff_foot_build_opt
   FF_TRY(stage_element_sets(&B));
   FF_TRY(stage_surface_nodes(&B));
   FF_TRY(stage_rods(&B));
+  FF_TRY(stage_rod_patches(&B));
   FF_TRY(stage_scale(&B));
   FF_TRY(stage_plantar_skin(&B));
   FF_TRY(stage_load_regions(&B));

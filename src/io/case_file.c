@@ -12,6 +12,7 @@
 void ff_case_init(ff_case *c) {
   memset(c, 0, sizeof(*c));
   c->h = FF_MESH_DEFAULT_H;
+  c->rod_patch = FF_CASE_ROD_PATCH;
   c->body_weight = 600.0;
   c->pivot = FF_PIVOT_HEEL;
   c->hold_ankle = FF_HOLD_ROTATION | FF_HOLD_HORIZONTAL;
@@ -382,10 +383,11 @@ int ff_case_read(const char *path, ff_case *c, ff_ctx *ctx) {
   if (v[5]) FF_TRY(read_file_key(&y, v[5], "the tissue file", &c->tissues));
   if (v[6]) FF_TRY(read_file_key(&y, v[6], "the tendon file", &c->tendons));
   if (v[7]) {
-    static const char *const mk[] = {"h", NULL};
-    yaml_node_t *mv[1];
+    static const char *const mk[] = {"h", "rod_patch", NULL};
+    yaml_node_t *mv[2];
     FF_TRY(ff_yaml_map(&y, v[7], "the mesh", mk, mv));
     if (mv[0]) FF_TRY(number_in(&y, mv[0], "the mesh size h (mm)", 0.05, 50, 0, &c->h));
+    if (mv[1]) FF_TRY(number_in(&y, mv[1], "the rod ends' patch radius (mm, 0: none)", 0, 20, 0, &c->rod_patch));
   }
   if (v[8]) FF_TRY(number_in(&y, v[8], "the body weight (N)", 0, INFINITY, 1, &c->body_weight));
   if (v[9]) {
