@@ -13,6 +13,12 @@
  *     term's tangent against central differences of its forces (step 1e-6 mm), to 1e-6 of the
  *     tangent's largest entry; the forces on each patch sum to the rod's axial force along its
  *     axis (1e-12 relative) and each node's share is its weight (1e-12).
+ *  3. Why: a bone-like block (20 x 20 x 10 mm, E 7300 MPa, nu 0.3, linear, bottom fixed) pulled
+ *     up by 100 N through a rod on the centre of its top face, meshed at h = 2, 1 and 0.5 mm. On
+ *     one node the force is a point load and the peak element von Mises grows as the mesh is
+ *     refined (about as 1/h^2: required to grow by more than 2.5 times from h = 1 to 0.5); spread
+ *     over the top-face nodes within 2.5 mm (footfe's default patch) it settles (required to
+ *     change by less than 25 % from h = 1 to 0.5). The figures are printed.
  * ctest-label: verification */
 #include "test_contact_util.h"
 
@@ -166,8 +172,79 @@ static void part2(void) {
   ff_model_free(&m);
 }
 
+/* Peak element von Mises of the block of part 3 at mesh size h, the rod's lower end spread over
+ * the top-face nodes within R of the face's centre (R = 0: the centre node alone). */
+static double block_peak(double h, double R) {
+  const int nx = (int)lround(20 / h), nz = (int)lround(10 / h);
+  ff_model m;
+  tm_box(&m, nx, nx, nz, 20, 20, 10);
+  const int top = tm_node(nx, nx, nx / 2, nx / 2, nz), anchor = m.nnode;
+  m.x = realloc(m.x, sizeof(double) * 3 * (size_t)(m.nnode + 1));
+  m.node_id = realloc(m.node_id, sizeof(int) * (size_t)(m.nnode + 1));
+  m.x[3 * anchor] = 10, m.x[3 * anchor + 1] = 10, m.x[3 * anchor + 2] = 30;
+  m.node_id[anchor] = anchor + 1;
+  m.nnode++;
+  const int bone = tm_material(&m, "bone", "linear_elastic", "E=7300, nu=0.3", NULL, NULL);
+  for (int e = 0; e < m.nhex; e++) m.hex_mat[e] = bone;
+  const int rod = tm_material(&m, "rod", NULL, NULL, "linear", "E=1000");
+  const int pair[2] = {top, anchor};
+  tm_rods(&m, 1, pair, rod, 1.0);
+  int *node = tm_alloc(sizeof(int) * (size_t)(m.nnode + 1));
+  double *w = tm_alloc(sizeof(double) * (size_t)(m.nnode + 1));
+  int n = 0;
+  node[n++] = top;
+  for (int j = 0; j <= nx; j++)
+    for (int i = 0; i <= nx; i++) {
+      const int v = tm_node(nx, nx, i, j, nz);
+      const double dx = m.x[3 * v] - 10, dy = m.x[3 * v + 1] - 10;
+      if (v != top && dx * dx + dy * dy <= R * R) node[n++] = v;
+    }
+  node[n] = anchor;
+  for (int k = 0; k < n; k++) w[k] = 1.0 / n;
+  w[n] = 1.0;
+  const int start[3] = {0, n, n + 1};
+  set_patches(&m, start, node, w);
+  free(node);
+  free(w);
+  const int st = tm_step(&m, 0, 1.0, 1e-3);
+  for (int j = 0; j <= nx; j++)
+    for (int i = 0; i <= nx; i++)
+      for (int d = 0; d < 3; d++) tm_fix(&m, st, tm_node(nx, nx, i, j, 0), d, 0.0);
+  tm_fix(&m, st, anchor, 0, 0.0), tm_fix(&m, st, anchor, 1, 0.0);
+  tm_load(&m, st, anchor, 2, 100.0);
+  ff_solver_options o;
+  ff_solver_options_default(&o);
+  ff_result r;
+  ff_solve_stats ss;
+  tc_solve(&m, &r, &ss, &o);
+  CHECK(ss.converged, "block h %g R %g: not converged: %s", h, R, ss.message);
+  double peak = 0;
+  for (int e = 0; e < m.nhex; e++) peak = fmax(peak, r.hex_vm[e]);
+  CHECK(fabs(r.rod_force[0] - 100.0) < 1e-6, "block h %g: the rod carries %.9g N, not the anchor's 100 N", h,
+        r.rod_force[0]);
+  ff_result_free(&r);
+  ff_solve_stats_free(&ss);
+  ff_model_free(&m);
+  return peak;
+}
+
+static void part3(void) {
+  const double hs[3] = {2, 1, 0.5};
+  double one[3], patch[3];
+  for (int k = 0; k < 3; k++) {
+    one[k] = block_peak(hs[k], 0.0);
+    patch[k] = block_peak(hs[k], 2.5);
+    printf("block pulled by 100 N, h = %.1f mm: peak von Mises %.3f MPa on one node, %.3f MPa over the 2.5 mm patch\n",
+           hs[k], one[k], patch[k]);
+  }
+  CHECK(one[2] > 2.5 * one[1], "one node: the peak grew only %.2f times from h = 1 to 0.5", one[2] / one[1]);
+  CHECK(fabs(patch[2] / patch[1] - 1) < 0.25, "patch: the peak changed %.2f times from h = 1 to 0.5",
+        patch[2] / patch[1]);
+}
+
 int main(void) {
   part1();
   part2();
+  part3();
   return fails ? 1 : 0;
 }
