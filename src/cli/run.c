@@ -462,6 +462,12 @@ int ff_cli_run(int argc, char **argv) {
     int npull;
     double pull;
     ff_run_ground_pull(&job, &npull, &pull);
+    const double scale = sqrt(job.cm.F[0] * job.cm.F[0] + job.cm.F[1] * job.cm.F[1] + job.cm.F[2] * job.cm.F[2]) +
+                         sqrt(grf[0] * grf[0] + grf[1] * grf[1] + grf[2] * grf[2]) +
+                         sqrt(hf[0] * hf[0] + hf[1] * hf[1] + hf[2] * hf[2]);
+    if (job.st.converged && imb > 1e-6 * scale)
+      fprintf(stderr, "footfe: warning: the ground and ankle reactions do not balance the loads: %.3g N left over "
+              "(more than 1e-6 of the forces)\n", imb);
     if (npull > 0)
       fprintf(stderr, "footfe: warning: %d skin nodes pull on the ground (largest %.3g N): their contact hold was frozen "
               "after repeated changes (docs/contact.md)\n", npull, pull);

@@ -114,7 +114,7 @@ static int bones(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx) {
   p->nbone = nb;
   for (int b = 0; b < nb; b++) {
     ff_run_bone *B = &p->bone[b];
-    B->name = job->f.bone[b].name;
+    snprintf(B->name, sizeof(B->name), "%s", job->f.bone[b].name);
     int n = 0, arg = -1;
     for (int e = 0; e < m->nhex; e++) {
       if (hm->tissue[e] != FF_TISSUE_BONE || hm->owner[e] != b) continue;
@@ -150,7 +150,10 @@ static int ligaments(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx) {
   const ff_foot *f = &job->f;
   FF_CALLOC(ctx, p->lig, f->nlig);
   p->nlig = f->nlig;
-  for (int i = 0; i < f->nlig; i++) p->lig[i].name = f->lig[i].name, p->lig[i].fascia = f->lig[i].fascia;
+  for (int i = 0; i < f->nlig; i++) {
+    snprintf(p->lig[i].name, sizeof(p->lig[i].name), "%s", f->lig[i].name);
+    p->lig[i].fascia = f->lig[i].fascia;
+  }
   for (int q = 0; q < m->nrod; q++) {
     ff_run_ligament *L = &p->lig[job->cm.fm.rod_bundle[q]];
     L->force += job->r.rod_force[q];
@@ -170,7 +173,10 @@ static int joints(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx) {
   const ff_foot *f = &job->f;
   FF_CALLOC(ctx, p->joint, f->nart);
   p->njoint = f->nart;
-  for (int a = 0; a < f->nart; a++) p->joint[a].a = f->bone[f->art[2 * a]].name, p->joint[a].b = f->bone[f->art[2 * a + 1]].name;
+  for (int a = 0; a < f->nart; a++) {
+    snprintf(p->joint[a].a, sizeof(p->joint[a].a), "%s", f->bone[f->art[2 * a]].name);
+    snprintf(p->joint[a].b, sizeof(p->joint[a].b), "%s", f->bone[f->art[2 * a + 1]].name);
+  }
   for (int e = 0; e < m->nhex; e++) {
     if (hm->tissue[e] != FF_TISSUE_CARTILAGE || hm->owner[e] < 0 || hm->owner[e] >= f->nart) continue;
     ff_run_joint *J = &p->joint[hm->owner[e]];

@@ -6,8 +6,10 @@
 #include "cli/run_job.h"
 #include "footfe/plantar.h"
 
+/* Names are copies: the stance report reads them after each subphase's job is freed. */
+#define FF_RUN_NAME 96
 typedef struct ff_run_bone {
-  const char *name;
+  char name[FF_RUN_NAME];
   int nelem;
   double max_vm;   /* largest element von Mises (MPa) */
   double p99_vm;   /* 99th percentile over the bone's elements (MPa) */
@@ -15,14 +17,14 @@ typedef struct ff_run_bone {
 } ff_run_bone;
 
 typedef struct ff_run_ligament {
-  const char *name;
+  char name[FF_RUN_NAME];
   int fascia;
   int rods, taut, overstretched;
   double force;    /* sum of its rods' forces (N) */
 } ff_run_ligament;
 
 typedef struct ff_run_joint {
-  const char *a, *b;     /* the articulation's bones */
+  char a[FF_RUN_NAME], b[FF_RUN_NAME]; /* the articulation's bones */
   int nelem;
   double max_vm, mean_vm; /* over its cartilage elements (MPa) */
 } ff_run_joint;

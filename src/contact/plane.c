@@ -26,11 +26,11 @@
  * or open (no force), so that the iterations see a smooth problem and converge at Newton's rate;
  * at the round's end a held-closed node pulling on the plane (lam < 0) opens and a held-open
  * node inside it (lam_bar - k g > 0) closes, and another round follows. A node that has changed
- * FLIPS_FREEZE times in an increment keeps the hold of its last change for the rest of the
- * increment, so that a node at the edge of the contact patch cannot make the rounds cycle (left
+ * FLIPS_FREEZE times in an increment is held closed for the rest of the increment (its last
+ * change closes it, or it stays closed), so that a node at the edge of the contact patch cannot make the rounds cycle (left
  * to the law max(0, ...) at every iteration instead, such a node makes Newton itself cycle
- * between two states); what the frozen nodes leave (a small pull or penetration) footfe run
- * counts and reports (ff_run_ground_pull). The multipliers of the other nodes are augmented in
+ * between two states); what the frozen nodes leave (a slight pull) footfe run counts and
+ * reports (ff_run_ground_pull). The multipliers of the other nodes are augmented in
  * the same round as the set's changes (plane_augment). */
 #include <math.h>
 #include <stdio.h>
@@ -224,8 +224,11 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
     if (P->mode[j] != NODE_FREE && P->flips[j] < FLIPS_FREEZE) {
       const double lt = P->lam_bar[j] - P->k[j] * e.g;
       if ((P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0)) {
+        /* The last change a node may make leaves it closed: frozen open it could sit inside the
+         * ground with no force (push-off at h = 4: one node 0.034 mm in, an 89 N hole in the
+         * balance), frozen closed it carries at most a slight pull, which is reported. */
+        if (++P->flips[j] >= FLIPS_FREEZE && P->mode[j] == NODE_CLOSED) goto measure;
         changed = 1;
-        P->flips[j]++;
         P->mode[j] = P->mode[j] == NODE_CLOSED ? NODE_OPEN : NODE_CLOSED;
         /* Opened: no force; closed: the penalty alone (lam_bar of an open node is 0) at first. */
         P->lam_bar[j] = 0.0;
@@ -233,6 +236,7 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
         continue;
       }
     }
+  measure:
     if (e.lam > 0 && fabs(e.g) > worst) worst = fabs(e.g);
     dlam += fabs(e.lam - P->lam_bar[j]);
     lsum += e.lam;
