@@ -290,8 +290,10 @@ static void plane_post(void *data, const ff_term_state *s, ff_result *r) {
     if (P->have_k) eval_node(P, j, s->u, &e, NULL);
     /* At the accepted state (post follows commit) the tangential force is the committed one and
      * the state is as the commit found it (re-evaluated there, a slipping node sits exactly on its
-     * bound and would read as stick). */
-    for (int i = 0; i < 3; i++) r->fc[3 * v + i] += e.lam * P->nrm[i] + (e.lam > 0 ? P->tt[3 * j + i] : 0.0);
+     * bound and would read as stick). A node held closed carries its tangential force whatever
+     * the sign of its normal one, as in the residual (a frozen node that pulls slightly). */
+    const int closed = e.lam > 0 || e.state != FF_CONTACT_OPEN;
+    for (int i = 0; i < 3; i++) r->fc[3 * v + i] += e.lam * P->nrm[i] + (closed ? P->tt[3 * j + i] : 0.0);
     if (e.lam > 0 || e.state != FF_CONTACT_OPEN) r->contact_state[v] = P->state_c[j];
   }
   for (int f = 0; f < P->nface; f++) {
