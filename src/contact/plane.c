@@ -223,11 +223,11 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
     eval_node(P, j, s->u, &e, NULL);
     if (P->mode[j] != NODE_FREE && P->flips[j] < FLIPS_FREEZE) {
       const double lt = P->lam_bar[j] - P->k[j] * e.g;
-      if ((P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0)) {
-        /* The last change a node may make leaves it closed: frozen open it could sit inside the
-         * ground with no force (push-off at h = 4: one node 0.034 mm in, an 89 N hole in the
-         * balance), frozen closed it carries at most a slight pull, which is reported. */
-        if (++P->flips[j] >= FLIPS_FREEZE && P->mode[j] == NODE_CLOSED) goto measure;
+      const int wrong = (P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0);
+      /* The last change a node may make leaves it closed: frozen open it could sit inside the
+       * ground with no force (push-off at h = 4: one node 0.034 mm in, an 89 N hole in the
+       * balance), frozen closed it carries at most a slight pull, which is reported. */
+      if (wrong && (++P->flips[j] < FLIPS_FREEZE || P->mode[j] == NODE_OPEN)) {
         changed = 1;
         P->mode[j] = P->mode[j] == NODE_CLOSED ? NODE_OPEN : NODE_CLOSED;
         /* Opened: no force; closed: the penalty alone (lam_bar of an open node is 0) at first. */
@@ -236,7 +236,6 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
         continue;
       }
     }
-  measure:
     if (e.lam > 0 && fabs(e.g) > worst) worst = fabs(e.g);
     dlam += fabs(e.lam - P->lam_bar[j]);
     lsum += e.lam;

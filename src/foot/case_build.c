@@ -273,6 +273,19 @@ static const ff_set *region_set(const ff_model *m, const char *region, int part)
   return k >= 0 ? &m->nset[k] : NULL;
 }
 
+/* Reference centroid of a node set. */
+static void set_centroid(const ff_model *m, const ff_set *set, double *c) {
+  c[0] = c[1] = c[2] = 0;
+  for (int k = 0; k < set->n; k++)
+    for (int q = 0; q < 3; q++) c[q] += m->x[3 * set->item[k] + q] / set->n;
+}
+
+/* The split of a part carrying `share` of load l: its share of the split's parts, at least one
+ * (0: the split is not into parts). */
+static int part_split(const ff_case_load *l, double share) {
+  return l->split == FF_SPLIT_PARTS ? (int)fmax(1.0, floor(l->parts * share + 0.5)) : 0;
+}
+
 /* Force F (neutral frame, direction d) on the region: a region of several parts takes each
  * part's weight of it (and of the split's parts, at least one each). *nnodes and at: the nodes
  * loaded and their force-weighted centroid. */
@@ -288,7 +301,7 @@ static int region_load(const ff_case *c, const ff_case_load *l, const ff_foot *f
     const ff_set *set = region_set(m, region, g->npart > 1 ? k + 1 : 0);
     FF_CHECK(ctx, set && set->n > 0, FF_ERR_INPUT, "%s:%d:%d: load '%s': the region '%s' has no nodes in the mesh",
              c->path, l->region_line, l->region_col, l->name, region);
-    int parts = l->split == FF_SPLIT_PARTS ? (int)fmax(1.0, floor(l->parts * share + 0.5)) : 0;
+    const int parts = part_split(l, share);
     double Fk[3] = {F[0] * share, F[1] * share, F[2] * share}, atk[3];
     int nk = 0;
     FF_TRY(load_shares(c, l, parts, m, set, d, w, ctx));
@@ -306,17 +319,15 @@ cleanup:
 }
 
 /* The bone-surface node nearest to p on a bone other than `not`, and its bone (-1 if none). */
-static int nearest_other_bone(const ff_hexmesh *hm, int not, const double *p, int *bone, double *dist) {
+static int nearest_other_bone(const ff_hexmesh *hm, int nbone, int not, const double *p, int *bone, double *dist) {
   int best = -1;
-  double d2min = HUGE_VAL;
-  for (int v = 0; v < hm->nnode; v++) {
-    if (hm->node_bone[v] < 0 || hm->node_bone[v] == not || !(hm->node_flags[v] & FF_NODE_BONE_SURFACE)) continue;
-    const double *x = hm->x + 3 * v;
-    const double d2 = (x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) + (x[2] - p[2]) * (x[2] - p[2]);
-    if (d2 < d2min) d2min = d2, best = v;
+  *bone = -1;
+  *dist = HUGE_VAL;
+  for (int b = 0; b < nbone; b++) {
+    double db;
+    const int v = b == not ? -1 : ff_hexmesh_nearest_node(hm, b, FF_NODE_BONE_SURFACE, p, &db);
+    if (v >= 0 && db < *dist) best = v, *bone = b, *dist = db;
   }
-  *bone = best >= 0 ? hm->node_bone[best] : -1;
-  *dist = best >= 0 ? sqrt(d2min) : HUGE_VAL;
   return best;
 }
 
@@ -381,12 +392,6 @@ cleanup:
   return err;
 }
 
-static void set_centroid(const ff_model *m, const ff_set *set, double *c) {
-  c[0] = c[1] = c[2] = 0;
-  for (int k = 0; k < set->n; k++)
-    for (int q = 0; q < 3; q++) c[q] += m->x[3 * set->item[k] + q] / set->n;
-}
-
 /* A tendon's net force where it leaves its insertion bone (tendon_leaves), on the surface nodes
  * of that bone within the region's radius of point p. A region of several parts, each on its own
  * bone (a tendon's slips, EDL on the lesser toes), takes each part's weight of the force on its
@@ -423,8 +428,8 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
         Fk[i] = F[i] * share;
       }
       int qbone = ap->prev_bone;
-      if (k != k0 && qbone >= 0) nearest_other_bone(&cm->fm.hm, g->part[k].bone, qk, &qbone, &dist);
-      const int parts = l->split == FF_SPLIT_PARTS ? (int)fmax(1.0, floor(l->parts * share + 0.5)) : 0;
+      if (k != k0 && qbone >= 0) nearest_other_bone(&cm->fm.hm, f->nbone, g->part[k].bone, qk, &qbone, &dist);
+      const int parts = part_split(l, share);
       int nk = 0;
       FF_TRY(via_part(c, l, f, cm, g->part[k].bone, g->part[k].radius, parts, pk, qk, qbone, Fk, d, w, &nk, atk, ctx));
       *nnodes += nk;
@@ -459,11 +464,9 @@ static int build_loads(const ff_case *c, const ff_foot *f, const ff_tendons *td,
       const ff_set *to = region_set(m, l->region_to, 0);
       FF_CHECK(ctx, to && to->n > 0, FF_ERR_INPUT, "%s:%d:%d: load '%s': the region '%s' has no nodes in the mesh",
                c->path, l->line, l->col, l->name, l->region_to);
-      double ca[3] = {0, 0, 0}, cb[3] = {0, 0, 0};
-      for (int k = 0; k < set->n; k++)
-        for (int q = 0; q < 3; q++) ca[q] += m->x[3 * set->item[k] + q] / set->n;
-      for (int k = 0; k < to->n; k++)
-        for (int q = 0; q < 3; q++) cb[q] += m->x[3 * to->item[k] + q] / to->n;
+      double ca[3], cb[3];
+      set_centroid(m, set, ca);
+      set_centroid(m, to, cb);
       for (int q = 0; q < 3; q++) d[q] = cb[q] - ca[q];
       FF_CHECK(ctx, unit_or_zero(d), FF_ERR_INPUT, "%s:%d:%d: load '%s': its two regions have the same centre", c->path,
                l->line, l->col, l->name);
