@@ -11,6 +11,10 @@
  *    point lands where that stretch takes it, within 0.5 mm (the map stretches along the template
  *    bone's principal axes to the user bone's extent), and the check names the overlaps that
  *    stretching in place makes;
+ *  - every bone bent, swayed and tapered about its centroid (a smooth non-affine warp of up to
+ *    about 4 mm): the points land nearer where that warp takes them than the affine maps alone
+ *    (--affine) put them, under 0.4 times as far on average and 0.6 times at most (the
+ *    deformable registration, ff_surface_register);
  * each written model read back and passing footfe check with no error, and the larger left foot's
  * model meshed with a standing step (600 N, h = 4) and solved to convergence.
  * ctest-label: unit
@@ -57,6 +61,38 @@ static int model(const char *exe, const char *dir, const char *out, const char *
     return -1;
   }
   return rc;
+}
+
+/* A smooth non-affine warp of one bone about its centroid c, in its principal axes e1 (longest),
+ * e2, e3 with half-length l = sqrt(3 var1), t = (p - c).e1 / l:
+ *   p' = p + 0.08 l (t^2 - 1/3) e2 + 0.04 l sin(pi t) e3 + 0.05 ((p - c).e2) t e2,
+ * a bend, an S-shaped sway and a taper. */
+typedef struct bend_info {
+  double c[3], e[3][3], l;
+} bend_info;
+
+static void bend_setup(const ff_surface *s, bend_info *bi) {
+  double V, C[9], w[3], E[9];
+  ff_surface_volume_moments(s, bi->c, &V, C);
+  ff_sym3_eigen(C, w, E);
+  int o[3] = {0, 1, 2};
+  for (int a = 0; a < 3; a++)
+    for (int b = a + 1; b < 3; b++)
+      if (w[o[b]] > w[o[a]]) {
+        int tmp = o[a];
+        o[a] = o[b], o[b] = tmp;
+      }
+  for (int k = 0; k < 3; k++)
+    for (int i = 0; i < 3; i++) bi->e[k][i] = E[3 * i + o[k]];
+  bi->l = sqrt(3 * w[o[0]]);
+}
+
+static void bend(const bend_info *bi, const double p[3], double q[3]) {
+  double d[3] = {p[0] - bi->c[0], p[1] - bi->c[1], p[2] - bi->c[2]};
+  const double t = (d[0] * bi->e[0][0] + d[1] * bi->e[0][1] + d[2] * bi->e[0][2]) / bi->l;
+  const double s2 = d[0] * bi->e[1][0] + d[1] * bi->e[1][1] + d[2] * bi->e[1][2];
+  const double a2 = 0.08 * bi->l * (t * t - 1.0 / 3) + 0.05 * s2 * t, a3 = 0.04 * bi->l * sin(M_PI * t);
+  for (int i = 0; i < 3; i++) q[i] = p[i] + a2 * bi->e[1][i] + a3 * bi->e[2][i];
 }
 
 int main(void) {
@@ -250,6 +286,68 @@ int main(void) {
     }
     free(Mb);
     free(cb);
+  }
+  /* 5. every bone bent and twisted about its centroid (a smooth non-affine warp, up to about
+   * 3 mm): with the warp every point lands near where the bend takes it, far nearer than by the
+   * affine maps alone (--affine) */
+  {
+    char d5[512];
+    snprintf(d5, sizeof(d5), "%s/bent", tmp);
+    snprintf(cmd, sizeof(cmd), "mkdir -p '%s'", d5);
+    tu_run(cmd);
+    bend_info *bi = calloc((size_t)t.nbone, sizeof(*bi));
+    for (int b = 0; b < t.nbone; b++) {
+      bend_setup(&s[b], &bi[b]);
+      ff_surface bs;
+      ff_surface_copy(&s[b], &bs, &ctx);
+      for (int v = 0; v < bs.nvert; v++) bend(&bi[b], s[b].x + 3 * v, bs.x + 3 * v);
+      snprintf(path, sizeof(path), "%s/%s.obj", d5, t.bone[b].name);
+      write_obj(path, &bs, I, zero, 1000.0);
+      ff_surface_free(&bs);
+    }
+    double mean[2] = {0, 0}, worst[2] = {0, 0};
+    int npt = 0;
+    for (int pass = 0; pass < 2; pass++) {
+      snprintf(path, sizeof(path), "%s/bent%s.yaml", tmp, pass ? "_affine" : "");
+      rc = model(exe, d5, path, pass ? "--affine" : "", &m, log, sizeof(log));
+      if (pass == 0)
+        CHECK(strstr(log, "warped onto these"), "footfe model on the bent bones: no registration reported\n%s", log);
+      ff_ctx_init(&ctx);
+      ff_foot_init(&m);
+      rc = ff_foot_read(path, &m, &ctx);
+      CHECK(rc == 0, "%s: %s", path, ctx.err_msg);
+      if (rc) continue;
+      npt = 0;
+      for (int i = 0; i < t.nlig + t.nregion; i++) {
+        const ff_foot_region *a[2], *o[2];
+        int ne = 1;
+        if (i < t.nlig) a[0] = &t.lig[i].from, a[1] = &t.lig[i].to, o[0] = &m.lig[i].from, o[1] = &m.lig[i].to, ne = 2;
+        else a[0] = &t.region[i - t.nlig], o[0] = &m.region[i - t.nlig];
+        for (int e = 0; e < ne; e++)
+          for (int k = 0; k < a[e]->npart; k++) {
+            double x[3], q[3];
+            bend(&bi[a[e]->part[k].bone], a[e]->part[k].at, x);
+            ff_foot_xform_point(m.scan.transform, x, q);
+            const double *g = o[e]->part[k].at;
+            const double d = sqrt((q[0] - g[0]) * (q[0] - g[0]) + (q[1] - g[1]) * (q[1] - g[1]) + (q[2] - g[2]) * (q[2] - g[2]));
+            mean[pass] += d, worst[pass] = fmax(worst[pass], d), npt++;
+          }
+      }
+      if (npt) mean[pass] /= npt;
+      ff_foot_free(&m);
+    }
+    /* Bounds relative to the affine maps': the warp takes the surfaces onto each other to
+     * about 0.05 mm, but a point may slide along its surface where the bend leaves no trace in
+     * the shape (along a straight shaft; a frame the bent calcaneus tilts by 1.2 deg), which no
+     * surface matching sees: measured 0.30 against 0.97 mm on average, 1.8 against 3.9 at most. */
+    CHECK(mean[0] < 0.4 * mean[1] && worst[0] < 0.6 * worst[1],
+          "the bent bones: attachment points %.3f mm off where the bend takes them on average (at most %.3f mm), "
+          "against %.3f (%.3f) mm by the affine maps alone",
+          mean[0], worst[0], mean[1], worst[1]);
+    printf("the bent bones: %d attachment points %.3f mm from where the bend takes them on average (at most %.3f mm) "
+           "with the warp, %.3f (at most %.3f) mm by the affine maps alone\n",
+           npt, mean[0], worst[0], mean[1], worst[1]);
+    free(bi);
   }
   for (int b = 0; b < t.nbone; b++) ff_surface_free(&s[b]);
   free(s);

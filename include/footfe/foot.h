@@ -349,6 +349,12 @@ typedef struct ff_foot_map_report {
   int npoints;               /* attachment points moved onto the user's bones */
   double mean_move, max_move;  /* how far the last step (onto the bone's surface) moved them (mm) */
   char worst[256];           /* the point that moved most */
+  double affine_mean_move;   /* the same mean had the points been moved by the affine maps alone */
+  int deformable;            /* the template's bones were warped onto the user's (ff_surface_register) */
+  double reg_before_mean, reg_after_mean; /* mean over the bones of the template-user surface distance
+                                             after the affine map and after the warp (mm) */
+  double reg_before_max, reg_after_max;   /* the largest over all bones (mm) */
+  char reg_worst[64];        /* the bone with the largest distance after the warp */
   double foot_scale;         /* the user's foot's size to the template's (cube root of the bones' volumes) */
   ff_foot_alignment alignment; /* the user's bones' alignment */
 } ff_foot_map_report;
@@ -361,7 +367,13 @@ typedef struct ff_foot_map_report {
  * the affine map that takes the template bone's volume centroid onto the user bone's and stretches
  * it along its principal axes to the user bone's extent along them, in their aligned frames, then
  * onto its surface; the rest with the foot's scale). */
-int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out, ff_foot_map_report *rep, ff_ctx *ctx);
+typedef struct ff_foot_map_opts {
+  double scale;              /* the files' units times scale = mm (1) */
+  int affine_only;           /* 1: move the points by the per-bone affine maps alone (no warp) */
+} ff_foot_map_opts;
+void ff_foot_map_opts_default(ff_foot_map_opts *o);
+int ff_foot_map(const ff_foot *tmpl, const char *dir, const ff_foot_map_opts *opt, ff_foot *out, ff_foot_map_report *rep,
+                ff_ctx *ctx);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Checking a model before meshing (footfe check)                                             */

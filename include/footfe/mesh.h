@@ -79,6 +79,36 @@ int ff_surface_winding(const ff_surface *s, const double p[3]);
  * its triangle (-1 for an empty surface, distance HUGE_VAL). O(ntri) per call. */
 double ff_surface_closest(const ff_surface *s, const double p[3], double q[3], int *tri);
 
+/* ------------------------------------------------------------------------------------------ */
+/* Non-rigid registration (mesh/register.c)                                                   */
+
+/* A smooth warp of space, p -> p + the sum over its levels of a normalised-Gaussian mean of the
+ * pulls at the level's points (the source's vertices gathered in cells of half its width). */
+typedef struct ff_warp {
+  int nlevel;
+  double *sigma;     /* nlevel: each level's width (mm) */
+  int *start;        /* nlevel + 1: level l's points are start[l] .. start[l + 1] of c, wr, w */
+  double *c;         /* 3 per point: their places (mm) */
+  double *wr;        /* 3 per point: mass times pull (summed over the level's iterations) */
+  double *w;         /* per point: mass */
+} ff_warp;
+
+typedef struct ff_register_report {
+  double before_mean, before_max; /* symmetric surface distance before (area-weighted mean, largest; mm) */
+  double after_mean, after_max;   /* and after the warp */
+  int iterations;
+} ff_register_report;
+
+void ff_warp_init(ff_warp *w);
+void ff_warp_free(ff_warp *w);
+/* Fit a warp that carries surface `from` onto `to` (both closed, in the same frame, roughly
+ * aligned already, e.g. by an affine map): coarse to fine, from the source's radius of gyration
+ * to a tenth of it (docs/foot_model.md, "Deformable registration"). Identical surfaces
+ * give the identity. */
+int ff_surface_register(const ff_surface *from, const ff_surface *to, ff_warp *w, ff_register_report *rep, ff_ctx *ctx);
+/* q = the warp of p (q may alias p). */
+void ff_warp_apply(const ff_warp *w, const double p[3], double q[3]);
+
 /* What ff_surface_check found. Counts are 0 when the property holds; *_at is the location
  * (mm) of the first instance found (in a deterministic order). */
 typedef struct ff_surface_report {

@@ -102,7 +102,8 @@ cleanup:
 
 int ff_cli_model(int argc, char **argv) {
   const char *dir = NULL, *out = NULL, *tmpl = NULL;
-  double scale = 1.0;
+  ff_foot_map_opts mo;
+  ff_foot_map_opts_default(&mo);
   int quiet = 0, tolerate = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v;
@@ -110,18 +111,20 @@ int ff_cli_model(int argc, char **argv) {
       if (!(v = ff_cli_value(argc, argv, &i))) return FF_EXIT_INPUT;
       if (!strcmp(a, "-o")) out = v;
       else if (!strcmp(a, "--template")) tmpl = v;
-      else if (ff_cli_parse_double(a, v, 1e-9, 1e9, 1, &scale)) return FF_EXIT_INPUT;
+      else if (ff_cli_parse_double(a, v, 1e-9, 1e9, 1, &mo.scale)) return FF_EXIT_INPUT;
     } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
       quiet = 1;
     } else if (!strcmp(a, "--tolerate-self-crossing")) {
       tolerate = 1;
+    } else if (!strcmp(a, "--affine")) {
+      mo.affine_only = 1;
     } else if (ff_cli_positional("model", "bone folder", a, &dir)) {
       return FF_EXIT_INPUT;
     }
   }
   if (!dir || !out) {
     fprintf(stderr, "footfe: error: usage: footfe model BONES_DIR -o MODEL.yaml [--template meshes/foot.yaml] [--scale S] "
-                    "[--tolerate-self-crossing] [--quiet]\n");
+                    "[--affine] [--tolerate-self-crossing] [--quiet]\n");
     return FF_EXIT_INPUT;
   }
   char tpath[4096];
@@ -137,7 +140,7 @@ int ff_cli_model(int argc, char **argv) {
   ff_foot_init(&back);
   ff_foot_map_report rep;
   int err = ff_foot_read(tmpl, &t, &ctx), code = FF_EXIT_OK;
-  if (!err) err = ff_foot_map(&t, dir, scale, &m, &rep, &ctx);
+  if (!err) err = ff_foot_map(&t, dir, &mo, &m, &rep, &ctx);
   if (!err) {
     char comment[12000];
     snprintf(comment, sizeof(comment),
@@ -163,6 +166,12 @@ int ff_cli_model(int argc, char **argv) {
            rep.npoints, rep.mean_move, rep.max_move, rep.worst[0] ? rep.worst : "-", rep.foot_scale,
            rep.alignment.mirrored ? ", a left foot mirrored" : "", rep.alignment.calcaneal_pitch_deg,
            rep.alignment.mt1_declination_deg);
+  if (!err && rep.deformable && !quiet)
+    printf("model: the template's bones warped onto these: surface distance %.2f mm after the affine maps, %.2f mm after the "
+           "warp (mean over the bones; at most %.2f mm, %s); without the warp the points would have stepped %.2f mm onto "
+           "their bones\n",
+           rep.reg_before_mean, rep.reg_after_mean, rep.reg_after_max, rep.reg_worst[0] ? rep.reg_worst : "-",
+           rep.affine_mean_move);
   if (!err && rep.nrerouted && !quiet)
     printf("model: %d fascia ends and load-region parts moved from the missing toes to their metatarsal heads\n",
            rep.nrerouted);

@@ -186,8 +186,13 @@ static void reroute_toes(const ff_foot *tmpl, const ff_surface *ts, const double
   }
 }
 
-int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out, ff_foot_map_report *rep, ff_ctx *ctx) {
+void ff_foot_map_opts_default(ff_foot_map_opts *o) { *o = (ff_foot_map_opts){.scale = 1.0}; }
+
+int ff_foot_map(const ff_foot *tmpl, const char *dir, const ff_foot_map_opts *opt, ff_foot *out, ff_foot_map_report *rep,
+                ff_ctx *ctx) {
   int err = FF_OK, nb0 = tmpl->nbone;
+  const double scale = opt->scale;
+  ff_warp *warp = NULL;
   ff_surface *ts = NULL, *us = NULL;
   double *Sc = NULL, *Ss = NULL, *Uc = NULL, *Ms = NULL;
   int *keep = NULL;
@@ -294,8 +299,31 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
     }
   }
   rep->foot_scale = cbrt(vu_all / vt_all);
+  /* per bone: the template's surface carried by its affine map, then warped onto the user's */
+  FF_CALLOC(ctx, warp, nb + 1);
+  for (int b = 0, b0 = 0; b < nb; b++, b0++) {
+    while (!keep[b0]) b0++;
+    ff_warp_init(&warp[b]);
+    if (opt->affine_only) continue;
+    ff_surface from;
+    ff_surface_init(&from);
+    err = ff_surface_copy(&ts[b0], &from, ctx);
+    for (int v = 0; !err && v < from.nvert; v++) map_point(Uc, Ms, Sc, b, ts[b0].x + 3 * v, from.x + 3 * v);
+    ff_register_report rr;
+    if (!err) err = ff_surface_register(&from, &us[b], &warp[b], &rr, ctx);
+    ff_surface_free(&from);
+    FF_TRY(err);
+    rep->reg_before_mean += rr.before_mean / nb;
+    rep->reg_after_mean += rr.after_mean / nb;
+    if (rr.after_max > rep->reg_after_max) {
+      rep->reg_after_max = rr.after_max;
+      snprintf(rep->reg_worst, sizeof(rep->reg_worst), "%s", out->bone[b].name);
+    }
+    rep->reg_before_max = fmax(rep->reg_before_max, rr.before_max);
+  }
+  rep->deformable = !opt->affine_only;
   /* every point on a bone: the template file's frame -> aligned -> the bone's map -> onto its surface */
-  double moved_sum = 0;
+  double moved_sum = 0, affine_sum = 0;
   for (int i = 0; i < out->nlig + out->nregion; i++) {
     ff_foot_region *ends[2];
     int nend = 1;
@@ -308,6 +336,11 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
         double a[3], m[3], q[3];
         ff_foot_xform_point(At, pt->at, a);
         map_point(Uc, Ms, Sc, b, a, m);
+        if (!opt->affine_only) {
+          double qa[3];
+          affine_sum += ff_surface_closest(&us[b], m, qa, NULL);
+          ff_warp_apply(&warp[b], m, m);
+        }
         double dist = ff_surface_closest(&us[b], m, q, NULL);
         memcpy(pt->at, q, sizeof(q));
         rep->npoints++;
@@ -320,6 +353,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
       }
   }
   rep->mean_move = rep->npoints ? moved_sum / rep->npoints : 0;
+  rep->affine_mean_move = rep->npoints ? (opt->affine_only ? moved_sum : affine_sum) / rep->npoints : 0;
   /* the axes: MTP on the toe's map, the ankle on the talus'; the pivots and the footprint
    * boxes with the whole foot (x and y scaled about the heel, z above the ground kept) */
   ff_foot_positioning *P = &out->pos;
@@ -328,6 +362,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
     double a[3], v[3];
     ff_foot_xform_point(At, P->mtp[k].point, a);
     map_point(Uc, Ms, Sc, b, a, P->mtp[k].point);
+    ff_warp_apply(&warp[b], P->mtp[k].point, P->mtp[k].point);
     ff_foot_xform_vector(At, P->mtp[k].axis, v);
     memcpy(P->mtp[k].axis, v, sizeof(v));
   }
@@ -340,6 +375,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, double scale, ff_foot *out
     if (k == 0 && out->landmarks.talus >= 0) {
       const int b = out->landmarks.talus;
       map_point(Uc, Ms, Sc, b, a, ax[k]->point);
+      ff_warp_apply(&warp[b], ax[k]->point, ax[k]->point);
     } else {
       ax[k]->point[0] = sf * a[0], ax[k]->point[1] = sf * a[1], ax[k]->point[2] = a[2];
     }
@@ -367,6 +403,9 @@ cleanup:
     for (int b = 0; b < nb0; b++) ff_surface_free(&ts[b]);
   if (us)
     for (int b = 0; b < out->nbone; b++) ff_surface_free(&us[b]);
+  if (warp)
+    for (int b = 0; b < out->nbone; b++) ff_warp_free(&warp[b]);
+  free(warp);
   free(ts);
   free(us);
   free(Sc);

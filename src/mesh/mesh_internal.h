@@ -88,6 +88,8 @@ void ffm_tritree_free(ffm_tritree *tt);
 /* Squared distance from p to the surface if below cap2 (q = the closest point), else cap2 and
  * q = p. */
 double ffm_tritree_closest(const ffm_tritree *tt, const double p[3], double cap2, double q[3]);
+/* The same, with the closest point's triangle in *tri (-1 when none is closer than the cap). */
+double ffm_tritree_closest_tri(const ffm_tritree *tt, const double p[3], double cap2, double q[3], int *tri);
 
 /* The smooth skin of the plantar soft tissue (skin.c): a distance-like field phi at the voxel
  * centres, < 0 inside the envelope, whose zero level is the skin. */

@@ -359,8 +359,13 @@ static double box_dist2(const double *bx, const double *p) {
 }
 
 double ffm_tritree_closest(const ffm_tritree *tt, const double p[3], double cap2, double q[3]) {
+  return ffm_tritree_closest_tri(tt, p, cap2, q, NULL);
+}
+
+double ffm_tritree_closest_tri(const ffm_tritree *tt, const double p[3], double cap2, double q[3], int *tri) {
   double best = cap2;
   q[0] = p[0], q[1] = p[1], q[2] = p[2];
+  if (tri) *tri = -1;
   if (tt->nnode == 0) return best;
   int stack[128], ns = 0; /* depth <= log2(ntri) + 1 */
   stack[ns++] = 0;
@@ -374,7 +379,10 @@ double ffm_tritree_closest(const ffm_tritree *tt, const double p[3], double cap2
         double c[3];
         ffm_closest_on_tri(p, s->x + 3 * s->tri[3 * t], s->x + 3 * s->tri[3 * t + 1], s->x + 3 * s->tri[3 * t + 2], c);
         double d2 = (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]) + (c[2] - p[2]) * (c[2] - p[2]);
-        if (d2 < best) best = d2, q[0] = c[0], q[1] = c[1], q[2] = c[2];
+        if (d2 < best) {
+          best = d2, q[0] = c[0], q[1] = c[1], q[2] = c[2];
+          if (tri) *tri = t;
+        }
       }
       continue;
     }
