@@ -107,6 +107,8 @@ typedef struct ff_case {
   double ankle_deg;          /* the shank's angle to the foot, + dorsiflexion */
   char *position_source, *shank_source;
   double mu;                 /* friction of the ground */
+  int friction_release;      /* ground: friction_path: release (1): stick through the load ramp, release at full
+                                load; ramp (0, the default): friction along the load ramp */
   double kappa, gap_tol;     /* contact controls (0: defaults) */
   unsigned hold_ankle;       /* FF_HOLD_* bits: what the ankle reference point holds */
   double ankle_stiffness;    /* rotational hold, N mm/rad (0: default) */

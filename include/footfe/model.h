@@ -70,6 +70,10 @@ typedef struct ff_step {
   double dtmin, dtmax;
   int max_inc;     /* maximum number of increments (*STEP, INC=), default 100 */
   int max_iter;    /* Newton iterations per increment, default 25 (seed 001) */
+  int friction_ramp; /* contact with friction: 1, the friction law from the second increment on (along
+                        the load ramp; the first finds the contact patch sticking); 0 (a deck's
+                        default), the skin sticks through the ramp and friction is released at the
+                        full load (docs/contact.md, "Friction path") */
   int nbc;         /* prescribed displacements active in this step (model-level ones included) */
   ff_dof_value *bc;
   int nload;       /* concentrated loads (N), dead loads ramped over the step */

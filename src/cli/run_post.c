@@ -416,10 +416,12 @@ int ff_run_report(const char *path, const ff_run_job *job, const ff_run_post *p,
   }
   fprintf(f, "## Position\n\nInclination %+.1f deg (Table 1 convention: + heel down) about the %s pivot, toes %s, "
              "shank at %+.2f deg to the foot (+ dorsiflexion; %s). The ground is z = 0 under the lowest skin node; "
-             "friction %.2f.\n\n",
+             "friction %.2f, %s.\n\n",
           c->inclination_deg, c->pivot == FF_PIVOT_HEEL ? "heel" : c->pivot == FF_PIVOT_FOREFOOT ? "forefoot" : "ankle",
           c->toes_flat ? "flat on the ground" : "aligned with the metatarsals", c->ankle_deg,
-          c->shank_source ? c->shank_source : "no source given", c->mu);
+          c->shank_source ? c->shank_source : "no source given", c->mu,
+          c->friction_release ? "the skin sticking through the load ramp and friction released at the full load"
+                              : "acting along the load ramp (from its second increment on)");
   fprintf(f, "## Loads\n\nGround frame (x forward, y medial, z up).\n\n| load | region | N | direction | vector | nodes "
              "| source and line of action |\n|---|---|---:|---|---|---:|---|\n");
   for (int i = 0; i < cm->napplied; i++) {

@@ -613,6 +613,7 @@ static int make_step(const ff_case *c, ff_model *m, ff_ctx *ctx) {
   s->dtmax = c->dtmax > 0 ? c->dtmax : 0.1;
   s->max_inc = c->max_increments > 0 ? c->max_increments : 300;
   s->max_iter = c->max_iterations > 0 ? c->max_iterations : 25;
+  s->friction_ramp = !c->friction_release;
 cleanup:
   return err;
 }

@@ -105,14 +105,19 @@ static int read_shank(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
 }
 
 static int read_ground(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
-  static const char *const keys[] = {"friction", "kappa", "gap_tol", "source", NULL};
-  yaml_node_t *v[4];
+  static const char *const keys[] = {"friction", "kappa", "gap_tol", "source", "friction_path", NULL};
+  yaml_node_t *v[5];
   int err;
   if ((err = ff_yaml_map(y, n, "the ground", keys, v))) return err;
   if ((err = ff_yaml_required(y, n, v[0], "friction", "the ground"))) return err;
   if ((err = number_in(y, v[0], "the friction coefficient", 0, 10, 0, &c->mu))) return err;
   if (v[1] && (err = number_in(y, v[1], "the penalty factor kappa", 0, INFINITY, 1, &c->kappa))) return err;
   if (v[2] && (err = number_in(y, v[2], "the gap tolerance (mm)", 0, INFINITY, 1, &c->gap_tol))) return err;
+  if (v[4]) {
+    if (ff_yaml_is(v[4], "ramp")) c->friction_release = 0;
+    else if (ff_yaml_is(v[4], "release")) c->friction_release = 1;
+    else return ff_yaml_error(y, v[4], "expected the friction path: ramp (friction along the load ramp) or release (the skin sticking through the ramp, friction released at the full load)");
+  }
   return FF_OK;
 }
 

@@ -247,10 +247,12 @@ static ff_reason final_reason(attempt_result ar, int exhausted) {
 }
 
 /* One attempt at the increment to lam1; BFGS that fails is retried by full Newton first. */
+#define NEWTON_HOLD 4
 static attempt_result attempt(solver_state *s, int step, int incr, double lam1, int nlgeom, int max_iter,
                               const double *extrap, int *iters, int *err) {
   /* A linear step is solved in one Newton iteration, unless contact makes it nonlinear. */
-  const int method = nlgeom || s->m->ncontact ? s->opt->method : FF_METHOD_NEWTON;
+  int method = nlgeom || s->m->ncontact ? s->opt->method : FF_METHOD_NEWTON;
+  if (s->newton_hold > 0) method = FF_METHOD_NEWTON, s->newton_hold--;
   attempt_result ar = ff_newton_increment(s, step, incr, lam1, nlgeom, max_iter, extrap, method, iters, err);
   if (method == FF_METHOD_BFGS && !*err && (ar == ATT_ITERLIMIT || ar == ATT_DIVERGED || ar == ATT_NAN)) {
     /* Quasi-Newton can fail where full Newton converges (a strongly nonlinear increment):
@@ -261,6 +263,10 @@ static attempt_result attempt(solver_state *s, int step, int incr, double lam1, 
     memcpy(s->u, s->u_n, sizeof(double) * (size_t)s->n);
     s->st->nretries++;
     ar = ff_newton_increment(s, step, incr, lam1, nlgeom, max_iter, extrap, FF_METHOD_NEWTON, iters, err);
+    /* Where Newton did what BFGS could not, the next increments go to Newton at once (a stretch
+     * of the load path where quasi-Newton updates do not capture the tangent, as when the
+     * contact patch's stick and slip keep changing), and they can then count as easy and grow. */
+    if (ar == ATT_OK) s->newton_hold = NEWTON_HOLD;
   }
   return ar;
 }
@@ -378,12 +384,17 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
   int max_inc = sp->max_inc > 0 ? sp->max_inc : 100;
   double tcur = 0, dt_prev = 0;
   int ninc = 0, cut_here = 0;
-  /* Friction is released after the ramp (below): the loads are ramped with the skin sticking. */
+  /* Friction is released after the ramp (below), the loads ramped with the skin sticking, unless
+   * the step has friction act along the ramp. */
   int release = 0;
   for (int k = 0; k < m->ncontact; k++) release |= m->contact[k].mu > 0;
   /* (A linear step has one increment: it enforces the friction law at once.) */
   s->release = s->release_committed = release && !nlgeom ? 1.0 : 0.0;
-  release = release && nlgeom;
+  /* Along the ramp, friction acts from the second increment on: the first one finds the contact
+   * patch (the body comes down onto the plane) with the skin sticking, and the next lets go the
+   * little tangential force that left beyond Coulomb's bound at 1 % of the load. */
+  const int ramp = release && nlgeom && sp->friction_ramp;
+  release = release && nlgeom && !sp->friction_ramp;
   while (tcur < period * (1 - 1e-12)) {
     if (ninc >= max_inc) {
       st->reason = FF_REASON_INCREMENT_LIMIT;
@@ -404,6 +415,7 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
     if (ar == ATT_OK) {
       ff_system_commit(&s->S, m, s->u, nlgeom);
       s->fnorm_committed = s->fnorm_trial;
+      if (ramp) s->release = s->release_committed = 1.0;
       memcpy(s->u_prev, s->u_n, sizeof(double) * (size_t)s->n);
       dt_prev = dt;
       tcur += dt;

@@ -35,6 +35,7 @@ typedef struct solver_state {
    * increment control reads these, not the increment's total, which also counts the rounds that
    * only follow a changed active set or moved multiplier (docs/contact.md). */
   int round_iter_max, round_fresh_max;
+  int newton_hold;        /* increments left that go straight to full Newton (after BFGS failed and Newton did it) */
   double lam_eval;        /* the load factor of the states assembled (cables scale with it) */
   double release;         /* friction release of the increment being tried (0 while the loads ramp; solve.c) */
   double release_committed; /* ... of the last accepted state */
