@@ -63,6 +63,22 @@ static int model(const char *exe, const char *dir, const char *out, const char *
   return rc;
 }
 
+/* Every attachment point of the template t (bundle ends' and regions' parts) paired with the
+ * same point of a model m mapped from it: their count (at most MAX_PAIRS). */
+#define MAX_PAIRS 512
+static int part_pairs(const ff_foot *t, const ff_foot *m, const ff_foot_part **tp, const ff_foot_part **mp) {
+  int n = 0;
+  for (int i = 0; i < t->nlig + t->nregion; i++) {
+    const ff_foot_region *a[2], *o[2];
+    int ne = 1;
+    if (i < t->nlig) a[0] = &t->lig[i].from, a[1] = &t->lig[i].to, o[0] = &m->lig[i].from, o[1] = &m->lig[i].to, ne = 2;
+    else a[0] = &t->region[i - t->nlig], o[0] = &m->region[i - t->nlig];
+    for (int e = 0; e < ne; e++)
+      for (int k = 0; k < a[e]->npart && n < MAX_PAIRS; k++) tp[n] = &a[e]->part[k], mp[n++] = &o[e]->part[k];
+  }
+  return n;
+}
+
 /* A smooth non-affine warp of one bone about its centroid c, in its principal axes e1 (longest),
  * e2, e3 with half-length l = sqrt(3 var1), t = (p - c).e1 / l:
  *   p' = p + 0.08 l (t^2 - 1/3) e2 + 0.04 l sin(pi t) e3 + 0.05 ((p - c).e2) t e2,
@@ -99,6 +115,7 @@ int main(void) {
   const char *exe = getenv("FF_FOOTFE");
   if (!exe) return 1;
   char tmp[256], path[1024], d1[512], d2[512], d3[512], log[65536];
+  const ff_foot_part *tp[MAX_PAIRS], *mp[MAX_PAIRS];
   if (tu_mkdtemp(tmp, sizeof(tmp), "ff_model")) return 1;
   ff_ctx ctx;
   ff_ctx_init(&ctx);
@@ -253,28 +270,22 @@ int main(void) {
     CHECK(rc == 0, "%s: %s", path, ctx.err_msg);
     if (rc == 0) {
       double worst = 0, sim = 0;
-      for (int i = 0; i < t.nlig + t.nregion; i++) {
-        const ff_foot_region *a[2], *o[2];
-        int ne = 1;
-        if (i < t.nlig) a[0] = &t.lig[i].from, a[1] = &t.lig[i].to, o[0] = &m.lig[i].from, o[1] = &m.lig[i].to, ne = 2;
-        else a[0] = &t.region[i - t.nlig], o[0] = &m.region[i - t.nlig];
-        for (int e = 0; e < ne; e++)
-          for (int k = 0; k < a[e]->npart; k++) {
-            const int b = a[e]->part[k].bone;
-            const double *p = a[e]->part[k].at, *c = cb + 3 * b, *M = Mb + 9 * b;
-            double x[3], q[3], xs[3], qs[3];
-            /* the stretch, and the similarity of the same volume, both in the files' frame */
-            const double sv = cbrt(1.15 * 0.95 * 0.95);
-            for (int r = 0; r < 3; r++) {
-              x[r] = c[r] + M[3 * r] * (p[0] - c[0]) + M[3 * r + 1] * (p[1] - c[1]) + M[3 * r + 2] * (p[2] - c[2]);
-              xs[r] = c[r] + sv * (p[r] - c[r]);
-            }
-            ff_foot_xform_point(m.scan.transform, x, q);
-            ff_foot_xform_point(m.scan.transform, xs, qs);
-            for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(q[d] - o[e]->part[k].at[d]));
-            sim = fmax(sim, sqrt((q[0] - qs[0]) * (q[0] - qs[0]) + (q[1] - qs[1]) * (q[1] - qs[1]) +
-                                 (q[2] - qs[2]) * (q[2] - qs[2])));
-          }
+      const int np = part_pairs(&t, &m, tp, mp);
+      for (int j = 0; j < np; j++) {
+        const int b = tp[j]->bone;
+        const double *p = tp[j]->at, *c = cb + 3 * b, *M = Mb + 9 * b;
+        double x[3], q[3], xs[3], qs[3];
+        /* the stretch, and the similarity of the same volume, both in the files' frame */
+        const double sv = cbrt(1.15 * 0.95 * 0.95);
+        for (int r = 0; r < 3; r++) {
+          x[r] = c[r] + M[3 * r] * (p[0] - c[0]) + M[3 * r + 1] * (p[1] - c[1]) + M[3 * r + 2] * (p[2] - c[2]);
+          xs[r] = c[r] + sv * (p[r] - c[r]);
+        }
+        ff_foot_xform_point(m.scan.transform, x, q);
+        ff_foot_xform_point(m.scan.transform, xs, qs);
+        for (int d = 0; d < 3; d++) worst = fmax(worst, fabs(q[d] - mp[j]->at[d]));
+        sim = fmax(sim, sqrt((q[0] - qs[0]) * (q[0] - qs[0]) + (q[1] - qs[1]) * (q[1] - qs[1]) +
+                             (q[2] - qs[2]) * (q[2] - qs[2])));
       }
       /* 0.5 mm: the longer calcaneus tilts the aligned frame by 0.2 deg (pitch 12.4 against 12.2 deg), which
        * the map, built in the two aligned frames, does not undo (0.2 deg x 70 mm = 0.25 mm) */
@@ -317,21 +328,14 @@ int main(void) {
       rc = ff_foot_read(path, &m, &ctx);
       CHECK(rc == 0, "%s: %s", path, ctx.err_msg);
       if (rc) continue;
-      npt = 0;
-      for (int i = 0; i < t.nlig + t.nregion; i++) {
-        const ff_foot_region *a[2], *o[2];
-        int ne = 1;
-        if (i < t.nlig) a[0] = &t.lig[i].from, a[1] = &t.lig[i].to, o[0] = &m.lig[i].from, o[1] = &m.lig[i].to, ne = 2;
-        else a[0] = &t.region[i - t.nlig], o[0] = &m.region[i - t.nlig];
-        for (int e = 0; e < ne; e++)
-          for (int k = 0; k < a[e]->npart; k++) {
-            double x[3], q[3];
-            bend(&bi[a[e]->part[k].bone], a[e]->part[k].at, x);
-            ff_foot_xform_point(m.scan.transform, x, q);
-            const double *g = o[e]->part[k].at;
-            const double d = sqrt((q[0] - g[0]) * (q[0] - g[0]) + (q[1] - g[1]) * (q[1] - g[1]) + (q[2] - g[2]) * (q[2] - g[2]));
-            mean[pass] += d, worst[pass] = fmax(worst[pass], d), npt++;
-          }
+      npt = part_pairs(&t, &m, tp, mp);
+      for (int j = 0; j < npt; j++) {
+        double x[3], q[3];
+        bend(&bi[tp[j]->bone], tp[j]->at, x);
+        ff_foot_xform_point(m.scan.transform, x, q);
+        const double *g = mp[j]->at;
+        const double d = sqrt((q[0] - g[0]) * (q[0] - g[0]) + (q[1] - g[1]) * (q[1] - g[1]) + (q[2] - g[2]) * (q[2] - g[2]));
+        mean[pass] += d, worst[pass] = fmax(worst[pass], d);
       }
       if (npt) mean[pass] /= npt;
       ff_foot_free(&m);

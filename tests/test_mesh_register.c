@@ -12,18 +12,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "ff_test_util.h"
 #include "footfe/mesh.h"
 
 static int fails = 0;
-#define CHECK(cond, ...)                                                   \
-  do {                                                                     \
-    if (!(cond)) {                                                         \
-      fprintf(stderr, "%s:%d: ", __FILE__, __LINE__);                      \
-      fprintf(stderr, __VA_ARGS__);                                        \
-      fputc('\n', stderr);                                                 \
-      fails++;                                                             \
-    }                                                                      \
-  } while (0)
+#define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
 
 static const double AX[3] = {12, 10, 8};
 
