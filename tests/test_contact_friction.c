@@ -9,7 +9,9 @@
  *  - the sole moved 0.05 mm sideways (prescribed), under N: every sole node slips and the
  *    friction forces' magnitudes sum to mu N to 1e-3 (the augmented Lagrangian stops when the slip
  *    bounds move by less than 1e-3 of the total normal force), opposing the motion (along x to
- *    1e-3: the slip directions fan out by the sole's lateral expansion). */
+ *    1e-3: the slip directions fan out by the sole's lateral expansion);
+ *  - the same stick and slide in a large-deformation step of four increments, with friction
+ *    released after the load ramp and with friction along it (ff_step.friction_ramp). */
 /* ctest-label: verification */
 #include "test_contact_util.h"
 
@@ -17,14 +19,18 @@
 enum { NX = 6, NY = 6, NZ = 3 };
 static const double L = 10.0, H = 5.0, E = 100.0, NU = 0.3, MU = 0.5, P = 0.1; /* N = P L^2 = 10 N */
 
-/* mode 0: push the top with T by force, 1: move the sole by 0.05 mm. */
-static void build(ff_model *m, int mode, double T, int *sole) {
+/* mode 0: push the top with T by force, 1: move the sole by 0.05 mm; path 0: a linear step (one
+ * increment, the law at once), 1: large deformation in increments of 0.25 with friction released
+ * after the ramp, 2: the same with friction along the ramp. */
+static void build(ff_model *m, int mode, double T, int *sole, int path) {
   tm_box(m, NX, NY, NZ, L, L, H);
   char spec[64];
   snprintf(spec, sizeof(spec), "E=%g, nu=%g", E, NU);
   int mat = tm_material(m, "block", "linear_elastic", spec, NULL, NULL);
   for (int e = 0; e < m->nhex; e++) m->hex_mat[e] = mat;
-  int st = tm_step(m, 0, 1.0, 1e-4);
+  int st = tm_step(m, path > 0, path > 0 ? 0.25 : 1.0, 1e-4);
+  if (path > 0) m->step[st].dtmax = 0.25;
+  m->step[st].friction_ramp = path == 2;
   *sole = tc_nset_plane(m, "SOLE", 2, 0.0);
   tc_plane(m, *sole, (double[3]){0, 0, 0}, (double[3]){0, 0, 1}, MU);
   tc_top_traction(m, st, NX, NY, NZ, L, L, 2, -P);
@@ -54,7 +60,7 @@ int main(void) {
     ff_model m;
     int sole;
     const double T = 0.3 * N;
-    build(&m, 0, T, &sole);
+    build(&m, 0, T, &sole, 0);
     ff_result r;
     ff_solve_stats ss;
     /* Equilibrium to well below the 1e-6 checked (the default force tolerance is 1e-4). */
@@ -82,7 +88,7 @@ int main(void) {
   { /* slides */
     ff_model m;
     int sole;
-    build(&m, 1, 0, &sole);
+    build(&m, 1, 0, &sole, 0);
     ff_result r;
     ff_solve_stats ss;
     tc_solve(&m, &r, &ss, NULL);
@@ -112,7 +118,7 @@ int main(void) {
   { /* cannot stand */
     ff_model m;
     int sole;
-    build(&m, 0, 0.7 * N, &sole);
+    build(&m, 0, 0.7 * N, &sole, 0);
     ff_result r;
     ff_solve_stats ss;
     TM_OK(&ctx, ff_result_alloc(&r, &m, &ctx));
@@ -125,6 +131,47 @@ int main(void) {
     ff_result_free(&r);
     ff_solve_stats_free(&ss);
     ff_model_free(&m);
+  }
+  /* Loaded in increments (large deformation), friction released after the ramp or acting along
+   * it: the block sticks under T = 0.3 N either way, the friction balancing T, and slides when its
+   * sole is moved, the friction forces summing to mu N. */
+  for (int path = 1; path <= 2; path++) {
+    const char *how = path == 1 ? "released after the ramp" : "along the ramp";
+    for (int mode = 0; mode < 2; mode++) {
+      ff_model m;
+      int sole;
+      const double T = 0.3 * N;
+      build(&m, mode, mode ? 0 : T, &sole, path);
+      ff_result r;
+      ff_solve_stats ss;
+      ff_solver_options o;
+      ff_solver_options_default(&o);
+      o.tol_force = 1e-9;
+      tc_solve(&m, &r, &ss, &o);
+      CHECK(ss.converged, "friction %s, %s: not converged: %s", how, mode ? "slide" : "stick", ss.message);
+      double f[3];
+      int nslip, nopen;
+      sums(&m, &r, sole, f, &nslip, &nopen);
+      if (mode == 0) {
+        CHECK(fabs(f[0] + T) < 1e-6 * T, "friction %s, stick: friction %.9g N, applied %.9g N", how, f[0], T);
+        CHECK(nslip <= 4 * NX, "friction %s, stick: %d sole nodes slip, more than the rim's %d", how, nslip, 4 * NX);
+      } else {
+        double tsum = 0;
+        for (int k = 0; k < m.nset[sole].n; k++) {
+          int v = m.nset[sole].item[k];
+          tsum += hypot(r.fc[3 * v], r.fc[3 * v + 1]);
+        }
+        CHECK(fabs(tsum - MU * f[2]) < 1e-3 * MU * N && nslip == m.nset[sole].n,
+              "friction %s, slide: friction magnitudes sum to %.9g N, mu N = %.9g N; %d of %d slip", how, tsum,
+              MU * f[2], nslip, m.nset[sole].n);
+      }
+      if (verbose)
+        printf("friction %s, %s: friction %.9g N, normal %.9g N, %d of %d slipping, %d increments\n", how,
+               mode ? "slide" : "stick", f[0], f[2], nslip, m.nset[sole].n, ss.nincrements);
+      ff_result_free(&r);
+      ff_solve_stats_free(&ss);
+      ff_model_free(&m);
+    }
   }
   return fails ? 1 : 0;
 }
