@@ -51,6 +51,14 @@ static void sums(const ff_model *m, const ff_result *r, int sole, double f[3], i
   }
 }
 
+/* Solved to equilibrium well below the 1e-6 checked (the default force tolerance is 1e-4). */
+static void solve_tight(ff_model *m, ff_result *r, ff_solve_stats *ss) {
+  ff_solver_options o;
+  ff_solver_options_default(&o);
+  o.tol_force = 1e-9;
+  tc_solve(m, r, ss, &o);
+}
+
 int main(void) {
   const double N = P * L * L, G = E / (2 * (1 + NU));
   const int verbose = getenv("FF_TEST_VERBOSE") != NULL;
@@ -63,11 +71,7 @@ int main(void) {
     build(&m, 0, T, &sole, 0);
     ff_result r;
     ff_solve_stats ss;
-    /* Equilibrium to well below the 1e-6 checked (the default force tolerance is 1e-4). */
-    ff_solver_options o;
-    ff_solver_options_default(&o);
-    o.tol_force = 1e-9;
-    tc_solve(&m, &r, &ss, &o);
+    solve_tight(&m, &r, &ss);
     CHECK(ss.converged, "stick: not converged: %s", ss.message);
     double f[3];
     int nslip, nopen;
@@ -144,10 +148,7 @@ int main(void) {
       build(&m, mode, mode ? 0 : T, &sole, path);
       ff_result r;
       ff_solve_stats ss;
-      ff_solver_options o;
-      ff_solver_options_default(&o);
-      o.tol_force = 1e-9;
-      tc_solve(&m, &r, &ss, &o);
+      solve_tight(&m, &r, &ss);
       CHECK(ss.converged, "friction %s, %s: not converged: %s", how, mode ? "slide" : "stick", ss.message);
       double f[3];
       int nslip, nopen;

@@ -1,5 +1,6 @@
-/* footfe stance: the six subphases of seed 001 one after the other (each as footfe run writes
- * it, into DIR/<subphase>/), then the stance report: stance.csv and stance_report.md with the
+/* footfe stance: the six subphases of seed 001 one after the other, or --jobs N at a time in
+ * processes of their own (each as footfe run writes it, into DIR/<subphase>/), then the stance
+ * report: stance.csv and stance_report.md with the
  * ground reaction against the typical curve, Table 3 side by side with the seed's test, and the
  * seed's findings checked one by one (docs/cases.md, "The stance report"). A subphase that fails
  * is reported as such; the others go on. */
@@ -8,6 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <omp.h>
 
 #include "cli/cli.h"
 #include "cli/run_job.h"
@@ -78,6 +82,109 @@ cleanup:
   ff_run_job_free(&job);
   return err == FF_ERR_MEMORY || err == FF_ERR_INTERNAL ? err : FF_OK; /* input and IO problems of one subphase
                                                                           are reported, the others still run */
+}
+
+/* ---- subphases in parallel (--jobs N) ------------------------------------------------------
+ * Each subphase runs in a child process (fork) with its share of the threads, its lines in
+ * DIR/<subphase>.log; it hands its phase to the parent through DIR/.<subphase>.phase: the struct
+ * with its post-processing's arrays emptied, then the bones and joints the report reads. Results
+ * do not depend on the thread count, so they are those of a run one after the other. */
+static int phase_save(const char *path, const phase *P) {
+  FILE *f = fopen(path, "wb");
+  if (!f) return -1;
+  phase q = *P;
+  q.name = NULL;
+  memset(&q.post, 0, sizeof(q.post));
+  q.post.sip = P->post.sip;
+  q.post.nbone = P->post.nbone, q.post.njoint = P->post.njoint;
+  q.post.arch_dorsal_s3 = P->post.arch_dorsal_s3, q.post.arch_plantar_s1 = P->post.arch_plantar_s1;
+  q.post.lpl_insertion_vm = P->post.lpl_insertion_vm, q.post.mt3_peak_at = P->post.mt3_peak_at;
+  q.post.cart_max_principal = P->post.cart_max_principal, q.post.pad_max_vm = P->post.pad_max_vm;
+  int ok = fwrite(&q, sizeof(q), 1, f) == 1 &&
+           fwrite(P->post.bone, sizeof(ff_run_bone), (size_t)q.post.nbone, f) == (size_t)q.post.nbone &&
+           fwrite(P->post.joint, sizeof(ff_run_joint), (size_t)q.post.njoint, f) == (size_t)q.post.njoint;
+  return fclose(f) == 0 && ok ? 0 : -1;
+}
+
+static int phase_load(const char *path, const char *name, phase *P) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return -1;
+  int ok = fread(P, sizeof(*P), 1, f) == 1 && P->post.nbone >= 0 && P->post.njoint >= 0 && P->post.nbone < 1000 &&
+           P->post.njoint < 1000;
+  P->name = name;
+  const int nb = ok ? P->post.nbone : 0, nj = ok ? P->post.njoint : 0;
+  P->post.nbone = P->post.njoint = 0;
+  P->post.bone = nb ? calloc((size_t)nb, sizeof(ff_run_bone)) : NULL;
+  P->post.joint = nj ? calloc((size_t)nj, sizeof(ff_run_joint)) : NULL;
+  ok = ok && (!nb || P->post.bone) && (!nj || P->post.joint) &&
+       fread(P->post.bone, sizeof(ff_run_bone), (size_t)nb, f) == (size_t)nb &&
+       fread(P->post.joint, sizeof(ff_run_joint), (size_t)nj, f) == (size_t)nj;
+  fclose(f);
+  if (!ok) {
+    ff_run_post_free(&P->post);
+    return -1;
+  }
+  P->post.nbone = nb, P->post.njoint = nj;
+  return 0;
+}
+
+static int run_parallel(const char *cases, const char *outdir, const ff_run_opts *o, int jobs, phase *P, ff_ctx *ctx) {
+  int err = FF_OK;
+  pid_t pid[6];
+  double t_start[6];
+  int next = 0, running = 0, done = 0;
+  const int threads = o->nthreads > 0 ? o->nthreads : omp_get_max_threads();
+  char path[4096];
+  while (done < 6) {
+    while (running < jobs && next < 6) {
+      const int k = next++;
+      fflush(stdout);
+      fflush(stderr);
+      t_start[k] = ff_wtime();
+      pid[k] = fork();
+      FF_CHECK(ctx, pid[k] >= 0, FF_ERR_IO, "stance: cannot start a process for %s", subphases[k]);
+      if (pid[k] == 0) { /* the child: one subphase, its lines in its log */
+        snprintf(path, sizeof(path), "%s/%s.log", outdir, subphases[k]);
+        if (!freopen(path, "w", stdout) || dup2(fileno(stdout), fileno(stderr)) < 0) _exit(3);
+        ff_run_opts oc = *o;
+        oc.nthreads = threads / jobs > 1 ? threads / jobs : 1;
+        omp_set_num_threads(oc.nthreads);
+        ctx->nthreads = oc.nthreads;
+        phase q;
+        memset(&q, 0, sizeof(q));
+        int rc = run_phase(cases, subphases[k], outdir, &oc, &q, ctx);
+        snprintf(path, sizeof(path), "%s/.%s.phase", outdir, subphases[k]);
+        if (phase_save(path, &q)) rc = FF_ERR_IO;
+        fflush(stdout);
+        _exit(rc == FF_OK ? 0 : 3);
+      }
+      running++;
+      if (!o->quiet) printf("stance: %s started (its lines in %s/%s.log)\n", subphases[k], outdir, subphases[k]);
+    }
+    int status = 0;
+    const pid_t w = waitpid(-1, &status, 0);
+    FF_CHECK(ctx, w > 0, FF_ERR_IO, "stance: waiting for the subphases' processes failed");
+    int k = 0;
+    while (k < 6 && pid[k] != w) k++;
+    if (k == 6) continue;
+    running--, done++;
+    snprintf(path, sizeof(path), "%s/.%s.phase", outdir, subphases[k]);
+    if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0 && phase_load(path, subphases[k], &P[k]) == 0)) {
+      memset(&P[k], 0, sizeof(P[k]));
+      P[k].name = subphases[k];
+      snprintf(P[k].message, sizeof(P[k].message), "its process ended abnormally (%s %d; see %s/%s.log)",
+               WIFSIGNALED(status) ? "signal" : "exit code", WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status),
+               outdir, subphases[k]);
+      fprintf(stderr, "footfe: %s: %s\n", subphases[k], P[k].message);
+    }
+    remove(path);
+    if (!o->quiet)
+      printf("stance: %s %s (%.0f s)\n", subphases[k],
+             P[k].converged ? "converged" : P[k].ran ? "did not converge" : "did not run", ff_wtime() - t_start[k]);
+  }
+cleanup:
+  /* on an error, the children still running are left to finish; nothing is reported from them */
+  return err;
 }
 
 /* ---- reference data (cases/reference/, written by tools/make_cases.py) ----------------------- */
@@ -360,13 +467,14 @@ cleanup:
 }
 
 static void usage_error(void) {
-  fprintf(stderr, "footfe: error: usage: footfe stance -o DIR [--h H] [--cases DIR] [--threads N] [--quiet]\n");
+  fprintf(stderr, "footfe: error: usage: footfe stance -o DIR [--h H] [--cases DIR] [--jobs N] [--threads N] [--quiet]\n");
 }
 
 int ff_cli_stance(int argc, char **argv) {
   ff_cli_common cc = {0};
   ff_run_opts o = {0};
   const char *cases = NULL;
+  int jobs = 1;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     int k = ff_run_option(argc, argv, &i, &cc, &o);
@@ -374,6 +482,9 @@ int ff_cli_stance(int argc, char **argv) {
     if (k > 0) continue;
     if (!strcmp(a, "--cases")) {
       if (!(cases = ff_cli_value(argc, argv, &i))) return FF_EXIT_INPUT;
+    } else if (!strcmp(a, "--jobs")) {
+      const char *v = ff_cli_value(argc, argv, &i);
+      if (!v || ff_cli_parse_int(a, v, 1, 6, &jobs)) return FF_EXIT_INPUT;
     } else {
       fprintf(stderr, "footfe: error: stance: unknown option '%s'\n", a);
       return FF_EXIT_INPUT;
@@ -408,7 +519,9 @@ int ff_cli_stance(int argc, char **argv) {
   snprintf(path, sizeof(path), "%s/reference/sip_table3.csv", cases);
   FF_TRY(read_table3(path, t3, &nt3, &ctx));
   FF_TRY(ff_cli_mkdirs(cc.outdir, &ctx));
-  for (int k = 0; k < 6; k++) FF_TRY(run_phase(cases, subphases[k], cc.outdir, &o, &P[k], &ctx));
+  if (jobs > 1) FF_TRY(run_parallel(cases, cc.outdir, &o, jobs, P, &ctx));
+  else
+    for (int k = 0; k < 6; k++) FF_TRY(run_phase(cases, subphases[k], cc.outdir, &o, &P[k], &ctx));
   snprintf(path, sizeof(path), "%s/stance.csv", cc.outdir);
   FF_TRY(write_csv(path, P, &ctx));
   snprintf(path, sizeof(path), "%s/stance_grf.png", cc.outdir);
