@@ -1,7 +1,7 @@
 /* footfe stance --jobs: the subphases in processes of their own give the report of a run one after
  * the other. A cases folder of six subphases, two of them the standing case (which converges at
  * h = 4) and four that cannot be built (a load on a region the model lacks): with --jobs 2 and
- * with --jobs 1 the same stance.csv, column by column except the wall times; the two standing
+ * with --jobs 1 the same stance.csv, column by column except the wall times and peak memories; the two standing
  * rows converged and equal to each other, the four others not run, each with its reason in the
  * report; --jobs 0 and --jobs 7 are errors naming the option. Exit code 2 (not all converged).
  * ctest-label: slow
@@ -18,17 +18,19 @@ static int fails = 0;
 static const char *const names[6] = {"initial_contact", "heel_strike", "midstance", "forefoot_contact", "push_off",
                                      "toe_off"};
 
-/* stance.csv's data rows with the wall-time column (wall_s) blanked. */
+/* stance.csv's data rows with the columns of the process's own measures (wall_s, peak_mb)
+ * blanked. */
 static void rows(const char *path, char out[6][2048]) {
   char text[65536];
   tu_read_text(path, text, sizeof(text));
-  int wall = -1, r = 0;
+  int wall = -1, mem = -1, r = 0;
   for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
     if (line[0] == '#') continue;
     if (wall < 0) { /* the header: which column is wall_s */
       int col = 0;
       for (const char *c = line; *c; c++) {
         if (!strncmp(c, "wall_s", 6) && (c == line || c[-1] == ',')) wall = col;
+        if (!strncmp(c, "peak_mb", 7) && (c == line || c[-1] == ',')) mem = col;
         col += *c == ',';
       }
       continue;
@@ -38,7 +40,7 @@ static void rows(const char *path, char out[6][2048]) {
     size_t m = 0;
     for (const char *c = line; *c && m + 1 < 2048; c++) {
       if (*c == ',') col++;
-      if (col == wall && *c != ',') continue;
+      if ((col == wall || col == mem) && *c != ',') continue;
       out[r][m++] = *c;
     }
     out[r++][m] = '\0';
@@ -115,7 +117,7 @@ int main(void) {
     CHECK(rc == 1 && strstr(text, "--jobs"), "stance --jobs %d: exit %d, expected 1 naming the option\n%s", j ? 7 : 0,
           rc, text);
   }
-  printf("stance --jobs 2 and --jobs 1: the same six rows; standing converged twice alike, four not run\n");
+  if (!fails) printf("stance --jobs 2 and --jobs 1: the same six rows; standing converged twice alike, four not run\n");
   if (!fails && !getenv("FF_TEST_KEEP")) tu_rmrf(tmp);
   else printf("kept %s\n", tmp);
   return fails ? 1 : 0;
