@@ -21,10 +21,12 @@
  * iteration), and added: D_i += u(c_i). sigma starts at SIGMA_START_FRACTION of the bone's radius
  * of gyration (the whole bone bends as one) and shrinks by LEVEL_RATIO per level down to
  * SIGMA_MIN_FRACTION of it (a few mm on a metatarsal); a level iterates until its last step moved
- * the surface by less than LEVEL_TOL of sigma (RMS), at most MAX_ITER_PER_LEVEL times. With the
- * masses fixed per level, a level's iterations add up to one field (the sum of the pulls), so
- * that the warp of any point is p + the sum of the levels' fields at p: exactly the displacement
- * the control points received. A normalised Gaussian is a weighted mean of the control points'
+ * the surface by less than LEVEL_DROP of its first step or LEVEL_TOL of sigma (RMS), at most
+ * MAX_ITER_PER_LEVEL times. For the sums the vertices are gathered in cells of CELL_FRACTION sigma
+ * (their masses and pulls added at the cell's mass centroid), so that a coarse level costs a few
+ * dozen terms per point. With the masses fixed per level, a level's iterations add up to one
+ * field (the sum of the pulls), so that the warp of any point is p + the sum of the levels'
+ * fields at p: exactly the displacement the control points received. A normalised Gaussian is a weighted mean of the control points'
  * pulls: the field never overshoots them, a point off the surface moves like the surface nearest
  * it, and identical surfaces give exactly zero.
  * What surface matching cannot see it does not recover: a slide of the surface along itself
@@ -36,7 +38,6 @@
 #include <string.h>
 
 #include "footfe/mesh.h"
-#include "footfe/tensor.h"
 #include "mesh/mesh_internal.h"
 
 #define LEVEL_RATIO 0.7
