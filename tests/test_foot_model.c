@@ -241,14 +241,11 @@ int main(void) {
     tu_run(cmd);
     double *Mb = calloc(9 * (size_t)t.nbone, sizeof(double)), *cb = calloc(3 * (size_t)t.nbone, sizeof(double));
     for (int b = 0; b < t.nbone; b++) {
-      double V, C[9], w[3], E[9];
-      ff_surface_volume_moments(&s[b], cb + 3 * b, &V, C);
-      ff_sym3_eigen(C, w, E);
-      int k1 = 0;
-      for (int k = 1; k < 3; k++)
-        if (w[k] > w[k1]) k1 = k;
+      bend_info ax; /* the bone's centroid and long axis */
+      bend_setup(&s[b], &ax);
+      memcpy(cb + 3 * b, ax.c, sizeof(ax.c));
       for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) Mb[9 * b + 3 * i + j] = 0.95 * (i == j) + 0.20 * E[3 * i + k1] * E[3 * j + k1];
+        for (int j = 0; j < 3; j++) Mb[9 * b + 3 * i + j] = 0.95 * (i == j) + 0.20 * ax.e[0][i] * ax.e[0][j];
       /* x' = M (x - c) + c, written in mm: M x / 1000 * 1000 + (c - M c) */
       double tb[3];
       for (int i = 0; i < 3; i++) {
@@ -299,7 +296,7 @@ int main(void) {
     free(cb);
   }
   /* 5. every bone bent and twisted about its centroid (a smooth non-affine warp, up to about
-   * 3 mm): with the warp every point lands near where the bend takes it, far nearer than by the
+   * 4 mm): with the warp every point lands near where the bend takes it, far nearer than by the
    * affine maps alone (--affine) */
   {
     char d5[512];

@@ -87,19 +87,17 @@ cleanup:
 /* ---- subphases in parallel (--jobs N) ------------------------------------------------------
  * Each subphase runs in a child process (fork) with its share of the threads, its lines in
  * DIR/<subphase>.log; it hands its phase to the parent through DIR/.<subphase>.phase: the struct
- * with its post-processing's arrays emptied, then the bones and joints the report reads. Results
+ * with its post-processing's pointers emptied, then the bones and joints the report reads. Results
  * do not depend on the thread count, so they are those of a run one after the other. */
 static int phase_save(const char *path, const phase *P) {
   FILE *f = fopen(path, "wb");
   if (!f) return -1;
+  /* the struct as it is, its pointers emptied (the bones and joints follow it) */
   phase q = *P;
   q.name = NULL;
-  memset(&q.post, 0, sizeof(q.post));
-  q.post.sip = P->post.sip;
-  q.post.nbone = P->post.nbone, q.post.njoint = P->post.njoint;
-  q.post.arch_dorsal_s3 = P->post.arch_dorsal_s3, q.post.arch_plantar_s1 = P->post.arch_plantar_s1;
-  q.post.lpl_insertion_vm = P->post.lpl_insertion_vm, q.post.mt3_peak_at = P->post.mt3_peak_at;
-  q.post.cart_max_principal = P->post.cart_max_principal, q.post.pad_max_vm = P->post.pad_max_vm;
+  memset(&q.post.grid, 0, sizeof(q.post.grid));
+  q.post.bone = NULL, q.post.joint = NULL, q.post.lig = NULL, q.post.nlig = 0;
+  q.post.xy = q.post.force = q.post.area = NULL, q.post.face = q.post.region = NULL, q.post.nface = 0;
   int ok = fwrite(&q, sizeof(q), 1, f) == 1 &&
            fwrite(P->post.bone, sizeof(ff_run_bone), (size_t)q.post.nbone, f) == (size_t)q.post.nbone &&
            fwrite(P->post.joint, sizeof(ff_run_joint), (size_t)q.post.njoint, f) == (size_t)q.post.njoint;

@@ -337,8 +337,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, const ff_foot_map_opts *op
         ff_foot_xform_point(At, pt->at, a);
         map_point(Uc, Ms, Sc, b, a, m);
         if (!opt->affine_only) {
-          double qa[3];
-          affine_sum += ff_surface_closest(&us[b], m, qa, NULL);
+          affine_sum += ff_surface_closest(&us[b], m, NULL, NULL);
           ff_warp_apply(&warp[b], m, m);
         }
         double dist = ff_surface_closest(&us[b], m, q, NULL);

@@ -131,50 +131,29 @@ static double tri_area(const double *a, const double *b, const double *c) {
   return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
-/* Cells of size hc over the points x (from lo): cl[i] = the cell of point i, numbered in the
- * order of the cells' first points (so cl[i] <= i); the number of cells. order is scratch. */
-static const int64_t *cell_keys;
+/* Cells of size hc over the points x (from lo): cl[i] = the cell of point i, the cells numbered
+ * in the order of their keys (deterministic); the number of cells. pts is scratch of n. */
+typedef struct cell_point {
+  int64_t key;
+  int i;
+} cell_point;
 static int by_key(const void *a, const void *b) {
-  const int i = *(const int *)a, j = *(const int *)b;
-  const int64_t ki = cell_keys[i], kj = cell_keys[j];
-  return ki < kj ? -1 : ki > kj ? 1 : (i > j) - (i < j);
+  const cell_point *p = a, *q = b;
+  return p->key < q->key ? -1 : p->key > q->key ? 1 : (p->i > q->i) - (p->i < q->i);
 }
-static int cluster(const double *x, int n, const double lo[3], double hc, int *cl, int *order) {
-  int64_t *key = malloc(sizeof(int64_t) * (size_t)(n > 0 ? n : 1));
-  if (!key) { /* out of memory: every point its own cell (correct, slower) */
-    for (int i = 0; i < n; i++) cl[i] = i;
-    return n;
-  }
+static int cluster(const double *x, int n, const double lo[3], double hc, int *cl, cell_point *pts) {
   for (int i = 0; i < n; i++) {
     int64_t c[3];
     for (int k = 0; k < 3; k++) c[k] = (int64_t)floor((x[3 * i + k] - lo[k]) / hc);
-    key[i] = (c[2] << 42) | (c[1] << 21) | c[0];
-    order[i] = i;
+    pts[i] = (cell_point){(c[2] << 42) | (c[1] << 21) | c[0], i};
   }
-  cell_keys = key;
-  qsort(order, (size_t)n, sizeof(int), by_key);
-  /* the cells in the order of their first (lowest-numbered) points */
-  for (int i = 0; i < n; i++) cl[i] = -1;
-  int *first = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1)), ncell = 0;
-  if (!first) {
-    free(key);
-    for (int i = 0; i < n; i++) cl[i] = i;
-    return n;
+  qsort(pts, (size_t)n, sizeof(*pts), by_key);
+  int ncell = 0;
+  for (int a = 0; a < n; a++) {
+    if (a > 0 && pts[a].key != pts[a - 1].key) ncell++;
+    cl[pts[a].i] = ncell;
   }
-  for (int a = 0; a < n;) {
-    int b = a, lowest = order[a];
-    while (b < n && key[order[b]] == key[order[a]]) lowest = order[b] < lowest ? order[b] : lowest, b++;
-    for (int k = a; k < b; k++) cl[order[k]] = lowest; /* provisional: the cell's lowest point */
-    a = b;
-  }
-  for (int i = 0; i < n; i++) first[i] = -1;
-  for (int i = 0; i < n; i++) {
-    if (first[cl[i]] < 0) first[cl[i]] = ncell++;
-    cl[i] = first[cl[i]];
-  }
-  free(first);
-  free(key);
-  return ncell;
+  return n ? ncell + 1 : 0;
 }
 
 /* The pulls of one iteration: r (3 per source vertex) the weighted sum of its matches' pulls, m
@@ -238,7 +217,8 @@ int ff_surface_register(const ff_surface *from, const ff_surface *to, ff_warp *w
   ff_surface moved;
   ff_surface_init(&moved);
   double *va = NULL, *D = NULL, *r = NULL, *m = NULL, *wm = NULL, *cen = NULL, *ca = NULL, *u = NULL;
-  int *cl = NULL, *order = NULL;
+  int *cl = NULL;
+  cell_point *cells = NULL;
   ff_warp_init(w);
   memset(rep, 0, sizeof(*rep));
   FF_CHECK(ctx, n > 0 && from->ntri > 0 && to->ntri > 0, FF_ERR_INPUT, "registration: an empty surface (%s onto %s)",
@@ -290,7 +270,7 @@ int ff_surface_register(const ff_surface *from, const ff_surface *to, ff_warp *w
   FF_CALLOC(ctx, wm, n);
   FF_CALLOC(ctx, u, 3 * (size_t)n);
   FF_CALLOC(ctx, cl, n);
-  FF_CALLOC(ctx, order, n);
+  FF_CALLOC(ctx, cells, n);
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
   for (int i = 0; i < n; i++)
     for (int k = 0; k < 3; k++) lo[k] = fmin(lo[k], from->x[3 * i + k]);
@@ -299,7 +279,7 @@ int ff_surface_register(const ff_surface *from, const ff_surface *to, ff_warp *w
     w->nlevel = L + 1;
     w->sigma[L] = sigma;
     /* the level's points: the control points gathered in cells of CELL_FRACTION sigma */
-    const int ncl = cluster(from->x, n, lo, CELL_FRACTION * sigma, cl, order);
+    const int ncl = cluster(from->x, n, lo, CELL_FRACTION * sigma, cl, cells);
     const int s0 = w->start[L];
     w->start[L + 1] = s0 + ncl;
     double *pc = w->c + 3 * (size_t)s0, *pr = w->wr + 3 * (size_t)s0, *pm = w->w + s0;
@@ -358,7 +338,7 @@ cleanup:
   free(u);
   free(wm);
   free(cl);
-  free(order);
+  free(cells);
   if (err) ff_warp_free(w);
   return err;
 }
