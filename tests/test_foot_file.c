@@ -104,6 +104,9 @@ static void check_small(const char *dir) {
   snprintf(want, sizeof(want), "%s/sub/a.obj", dir);
   CHECK(f.nbone == 2 && !strcmp(f.bone[0].file, want) && !strcmp(f.bone[1].file, "/abs/b.stl"), "files %s %s",
         f.bone[0].file, f.bone[1].file);
+  snprintf(want, sizeof(want), "%s/b_distal.stl", dir);
+  CHECK(f.bone[0].nmore == 0 && f.bone[1].nmore == 1 && !strcmp(f.bone[1].more[0], want),
+        "bone b of two files: %d more, '%s'", f.bone[1].nmore, f.bone[1].nmore ? f.bone[1].more[0] : "");
   CHECK(f.bone[0].scale == 1000 && f.bone[0].has_transform && f.bone[0].transform[3] == 5 && !f.bone[1].has_transform,
         "scale / transform");
   CHECK(f.nart == 1 && f.art[0] == 0 && f.art[1] == 1, "articulation");

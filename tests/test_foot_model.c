@@ -15,6 +15,10 @@
  *    about 4 mm): the points land nearer where that warp takes them than the affine maps alone
  *    (--affine) put them, under 0.4 times as far on average and 0.6 times at most (the
  *    deformable registration, ff_surface_register);
+ *  - the toes as their phalanges (each default toe cut into two pieces 2.5 mm apart, the third
+ *    into three, under the names segmentations use): 17 bones, the toes' points within 0.5 mm
+ *    of where the whole toes have them, and at h = 2 every toe meshed as one body (its pieces
+ *    bridged);
  * each written model read back and passing footfe check with no error, and the larger left foot's
  * model meshed with a standing step (600 N, h = 4) and solved to convergence.
  * ctest-label: unit
@@ -349,6 +353,92 @@ int main(void) {
            "with the warp, %.3f (at most %.3f) mm by the affine maps alone\n",
            npt, mean[0], worst[0], mean[1], worst[1]);
     free(bi);
+  }
+  /* 6. the toes as their phalanges: each default toe cut across its long axis into a proximal
+   * and a distal piece 2.5 mm apart (the third toe into three), under the names segmentations
+   * use; the model makes each toe one bone of its files, maps its points as onto the whole toe,
+   * and the mesher joins the pieces into one body */
+  {
+    char d6[512];
+    snprintf(d6, sizeof(d6), "%s/phalanges", tmp);
+    snprintf(cmd, sizeof(cmd), "mkdir -p '%s'", d6);
+    tu_run(cmd);
+    static const char *const prox[5] = {"prox_phalanx1_rvs", "Proximal_Phalanx_2", "phalanx3-proximal", "prox phalanx 4",
+                                        "PROXPHALANX5_R"};
+    static const char *const dist[5] = {"hallux_distal", "distal_phalanx2", "phalanx_3_distal", "Distal_Phalanx_4_L",
+                                        "dist_phalanx5"};
+    int nwritten = 0;
+    for (int b = 0; b < t.nbone; b++) {
+      if (strncmp(t.bone[b].name, "toe_", 4)) {
+        snprintf(path, sizeof(path), "%s/%s.obj", d6, t.bone[b].name);
+        write_obj(path, &s[b], I, zero, 1000.0);
+        continue;
+      }
+      const int ray = t.bone[b].name[4] - '1';
+      bend_info ax;
+      bend_setup(&s[b], &ax);
+      double n[3] = {ax.e[0][0], ax.e[0][1], ax.e[0][2]};
+      if (n[0] < 0) n[0] = -n[0], n[1] = -n[1], n[2] = -n[2]; /* towards the tip */
+      const double nc = n[0] * ax.c[0] + n[1] * ax.c[1] + n[2] * ax.c[2], mn[3] = {-n[0], -n[1], -n[2]};
+      /* cuts (along n from the centroid): two pieces at 0; the third toe three, at -3 and +3 mm */
+      const double cuts[2] = {ray == 2 ? -3.0 : 0.0, 3.0};
+      const int ncut = ray == 2 ? 2 : 1;
+      for (int p = 0; p <= ncut; p++) {
+        ff_surface a, piece;
+        int st1 = 1, st2 = 1, ok = 1;
+        ff_surface_init(&a);
+        ff_surface_init(&piece);
+        /* the part between cut p-1 (+1.25 mm) and cut p (-1.25 mm) */
+        if (p < ncut) ok = !ff_surface_clip(&s[b], n, nc + cuts[p] - 1.25, &a, &st1, &ctx);
+        else ok = !ff_surface_copy(&s[b], &a, &ctx);
+        if (ok && p > 0) ok = !ff_surface_clip(&a, mn, -(nc + cuts[p - 1] + 1.25), &piece, &st2, &ctx);
+        else if (ok) ok = !ff_surface_copy(&a, &piece, &ctx);
+        CHECK(ok && st1 == 1 && st2 == 1, "cutting %s into phalanges: %s", t.bone[b].name, ctx.err_msg);
+        const char *nm = p == 0 ? prox[ray] : p == ncut ? dist[ray] : "mid_phalanx3";
+        snprintf(path, sizeof(path), "%s/%s.obj", d6, nm);
+        if (ok) nwritten += !write_obj(path, &piece, I, zero, 1000.0);
+        ff_surface_free(&a);
+        ff_surface_free(&piece);
+      }
+    }
+    snprintf(path, sizeof(path), "%s/phalanges.yaml", tmp);
+    rc = model(exe, d6, path, "", &m, log, sizeof(log));
+    CHECK(nwritten == 11 && rc == 0 && strstr(log, "0 errors") && strstr(log, "5 toes made of their phalanges") &&
+              !strstr(log, "not used"),
+          "footfe model on the toes as %d phalanges: exit %d\n%s", nwritten, rc, log);
+    if (rc == 0) {
+      int files = 0;
+      for (int b = 0; b < m.nbone; b++) files += !strncmp(m.bone[b].name, "toe_", 4) ? 1 + m.bone[b].nmore : 0;
+      /* the toes' points where the template has them on its whole toes (the aligned frame) */
+      double worst = 0, mean = 0;
+      int npt = 0;
+      const int np = part_pairs(&t, &m, tp, mp);
+      for (int j = 0; j < np; j++) {
+        if (strncmp(t.bone[tp[j]->bone].name, "toe_", 4)) continue;
+        double q[3];
+        ff_foot_xform_point(At, tp[j]->at, q);
+        const double *g = mp[j]->at;
+        const double d = sqrt((q[0] - g[0]) * (q[0] - g[0]) + (q[1] - g[1]) * (q[1] - g[1]) + (q[2] - g[2]) * (q[2] - g[2]));
+        worst = fmax(worst, d), mean += d, npt++;
+      }
+      if (npt) mean /= npt;
+      CHECK(m.nbone == 17 && files == 11 && npt > 20 && worst < 0.5,
+            "the toes as phalanges: %d bones, %d toe files, %d toe points off the whole toes' by %.3f mm at most", m.nbone,
+            files, npt, worst);
+      printf("the toes as 11 phalanges: %d toe attachment points %.3f mm from the whole toes' on average (at most %.3f mm)\n",
+             npt, mean, worst);
+      ff_foot_free(&m);
+      /* meshed at the default resolution: each toe one body, joined by bridges */
+      snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' mesh phalanges.yaml -o phal_out --h 2 --tissues '%s/materials/tissues.yaml' "
+               "> phal_mesh.log 2>&1", tmp, exe, FF_SOURCE_DIR);
+      rc = tu_run(cmd);
+      snprintf(path, sizeof(path), "%s/phal_mesh.log", tmp);
+      tu_read_text(path, log, sizeof(log));
+      int joined = 0;
+      for (const char *p = log; (p = strstr(p, "surfaces joined by")); p++) joined++;
+      CHECK(rc == 0 && joined == 5 && !strstr(log, "pieces in the mesh") && !strstr(log, "voxel fragments"),
+            "the toes as phalanges meshed at h = 2: exit %d, %d toes joined\n%s", rc, joined, log);
+    }
   }
   for (int b = 0; b < t.nbone; b++) ff_surface_free(&s[b]);
   free(s);

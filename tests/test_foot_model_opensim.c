@@ -2,13 +2,15 @@
  * ../shared/anatomy (26 coarse surfaces under their own names, in OpenSim's frame: y up, z
  * lateral; the toes as separate phalanges). footfe model, pointed at the folder as it is:
  *  - finds the 12 tarsals and metatarsals by their names (calcaneous_rv, first_cuneiform_rv,
- *    metatarsal1_rv, ...), lists the 14 phalanges as not used, takes the toes out with their
- *    insertions moved to the metatarsal heads (16 points);
+ *    metatarsal1_rv, ...) and the 14 phalanges (prox_phalanx1_rvs, mid_phalanx2_rvs, ...), makes
+ *    each toe one bone of its phalanges' files, and leaves out the one phalanx whose surface
+ *    cannot be meshed (distal_phalanx2: not manifold, in 3 pieces), saying so;
  *  - aligns the foot (a calcaneal pitch and first metatarsal declination between 0 and 30 deg,
  *    the foot within 20 % of the template's size) and moves every attachment point onto the bones
  *    (the largest move under 15 mm);
- *  - stops with exit code 1 on the real defect of the set, the cuboid crossing itself, at the
- *    cuboid's line; with --tolerate-self-crossing the model is written and footfe check passes.
+ *  - stops with exit code 1 on the real defects of the set, the cuboid and the fourth toe's
+ *    proximal phalanx crossing themselves, at their lines; with --tolerate-self-crossing the model
+ *    is written and footfe check passes.
  * The slow variant (test_foot_model_opensim_stand.c) adds: meshed at h = 3 with a standing step
  * and solved, the supports carrying the 600 N to 1e-6 of it. Skips (77) without ../shared.
  * ctest-label: unit
@@ -55,8 +57,10 @@ int main(void) {
   snprintf(cmd, sizeof(cmd), "'%s' model '%s' -o '%s/a/foot.yaml' > '%s' 2>&1", exe, bones, tmp, path);
   int rc = tu_run(cmd);
   tu_read_text(path, log, sizeof(log));
-  CHECK(rc == 1 && strstr(log, "foot.yaml:14: error: bone 'cuboid': crosses itself") && strstr(log, "1 error"),
-        "the OpenSim bones as they are: exit %d, expected 1 with the cuboid's self-crossing at its line\n%s", rc, log);
+  CHECK(rc == 1 && strstr(log, "foot.yaml:14: error: bone 'cuboid': crosses itself") &&
+            strstr(log, "foot.yaml:26: error: bone 'toe_4': crosses itself") && strstr(log, "2 errors"),
+        "the OpenSim bones as they are: exit %d, expected 1 with the cuboid's and toe_4's self-crossings at their lines\n%s",
+        rc, log);
 
   /* with the self-crossing tolerated */
   snprintf(cmd, sizeof(cmd), "'%s' model '%s' -o '%s/b/foot.yaml' --tolerate-self-crossing > '%s' 2>&1", exe, bones, tmp,
@@ -65,12 +69,11 @@ int main(void) {
   tu_read_text(path, log, sizeof(log));
   printf("%s", log);
   CHECK(rc == 0 && strstr(log, "0 errors"), "the OpenSim bones, self-crossing tolerated: exit %d\n%s", rc, log);
-  CHECK(strstr(log, ": 12 bones (no file for toe_1, toe_2, toe_3, toe_4, toe_5)") != NULL, "not the 12 tarsals and metatarsals:\n%s", log);
-  CHECK(strstr(log, "model: 16 fascia ends and load-region parts moved from the missing toes") != NULL, "toe insertions not moved:\n%s",
-        log);
-  int nphal = 0;
-  for (const char *p = strstr(log, "not used"); p && (p = strstr(p, "phalanx")); p++) nphal++;
-  CHECK(nphal == 14, "%d phalanges listed as not used, expected 14", nphal);
+  CHECK(strstr(log, ": 17 bones, ") != NULL && strstr(log, "model: 5 toes made of their phalanges") != NULL,
+        "not the 17 bones, the toes of their phalanges:\n%s", log);
+  CHECK(strstr(log, "1 phalanx file left out: distal_phalanx2_rvs.obj (toe_2)") != NULL && !strstr(log, "not used") &&
+            !strstr(log, "moved from the missing toes"),
+        "the defective phalanx not named, or files not used, or toes missing:\n%s", log);
   const double pitch = number_after(log, "calcaneus "), decl = number_after(log, "first metatarsal declination "),
                size = number_after(log, "foot "), most = number_after(log, "at most ");
   CHECK(pitch > 0 && pitch < 30 && decl > 0 && decl < 30, "calcaneal pitch %.1f, MT1 declination %.1f deg", pitch, decl);

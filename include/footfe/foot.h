@@ -37,6 +37,9 @@ typedef struct ff_foot_region {
 typedef struct ff_foot_bone {
   char *name;
   char *file;            /* resolved path (relative paths are taken from the yaml's directory) */
+  int nmore;             /* a bone of several surfaces (a toe as its phalanges, `file: [a, b, ...]`):
+                            the files after the first, resolved; meshed as one body */
+  char **more;
   double scale;          /* file units to mm, default 1 */
   int has_transform;
   double transform[12];  /* {A | t} row-major 3x4 as in ff_surface_import */
@@ -333,6 +336,10 @@ int ff_foot_align(const ff_foot *f, const ff_surface *surf, double T[12], ff_foo
  * here) and move them by the scan's transform or alignment, which T receives (the identity
  * without one); info (may be NULL) gets the alignment's figures. */
 int ff_foot_import(const ff_foot *f, ff_surface *surf, double T[12], ff_foot_alignment *info, ff_ctx *ctx);
+/* Bone b's surface as its file(s) give it, times its scale and the scan's, moved by its own
+ * transform (not by the scan's): a bone of several files is their surfaces in one (out is
+ * initialised here). */
+int ff_foot_bone_import(const ff_foot *f, int b, ff_surface *out, ff_ctx *ctx);
 
 /* Write f as a model file (footfe-foot-1) that ff_foot_read reads back to it; comment (may be
  * NULL) goes first, as given (lines starting with '#'). */
@@ -341,6 +348,9 @@ int ff_foot_write(const ff_foot *f, const char *path, const char *comment, ff_ct
 /* What ff_foot_map did. */
 typedef struct ff_foot_map_report {
   int nbone, nmissing;       /* the template's bones found in the folder, and not */
+  int nphalanx_toes;         /* of those found, toes made of their phalanges' files */
+  int ndropped;              /* phalanx files left out of their toes: their surfaces cannot be meshed */
+  char dropped[1024];        /* their file names (and toes) */
   char missing[1024];        /* the names of those not found */
   int nrerouted;             /* fascia ends and load-region parts moved from missing toes to their
                                 metatarsal heads */

@@ -33,6 +33,8 @@ void ff_surface_init(ff_surface *s);
 void ff_surface_free(ff_surface *s);
 /* Deep copy of src into dst (dst need not be initialised; it is overwritten). */
 int ff_surface_copy(const ff_surface *src, ff_surface *dst, ff_ctx *ctx);
+/* Add src's vertices and triangles to dst (a surface of several closed pieces; dst keeps its name). */
+int ff_surface_append(ff_surface *dst, const ff_surface *src, ff_ctx *ctx);
 /* Build from arrays (copied). name may be NULL. */
 int ff_surface_set(ff_surface *s, const char *name, int nvert, const double *x, int ntri, const int *tri,
                    ff_ctx *ctx);
@@ -199,7 +201,9 @@ enum {
   FF_NODE_GROUND = 8u,       /* fat-pad node on the flat sole: on the ground plane z = z_ground
                                 where the skin is that plane (kept there); the nodes of the
                                 rounded edges that leave the ground are not flagged */
-  FF_NODE_MOVED = 16u        /* moved by the smoothing */
+  FF_NODE_MOVED = 16u,       /* moved by the smoothing */
+  FF_NODE_BRIDGE = 32u       /* on a bridge between the pieces of one bone: not projected onto
+                                the bone's surfaces, between which it lies */
 };
 
 /* Kinds of soft-tissue part (docs/mesher.md 3.4). */
@@ -236,6 +240,11 @@ typedef struct ff_mesh_input {
                                     options' */
   int nfat;
   const ff_fatpad_part *fat;     /* fat-pad parts (nfat = 0: no fat pad) */
+  const int *bone_pieces;        /* nbone: the closed surfaces each bone is made of (a toe given as
+                                    its phalanges), or NULL (one each). A bone of several is meshed
+                                    as one body: its pieces bridged by bone across the spaces
+                                    between them (as an arthrodesis), where the cartilage of an
+                                    articulation would lie; docs/mesher.md */
 } ff_mesh_input;
 
 /* A plane cutting the body (virtual surgery), in the mesh's frame. Beyond it is n.x > d. With
@@ -281,6 +290,7 @@ typedef struct ff_mesh_opts {
 } ff_mesh_opts;
 
 #define FF_MESH_DEFAULT_H 2.0
+#define FF_CARTILAGE_MAX_GAP 8.0 /* mm: ff_mesh_opts.cartilage_max_gap's default */
 void ff_mesh_opts_default(ff_mesh_opts *o);
 
 /* Statistics of one meshing run (arrays owned by the ff_hexmesh). */
@@ -292,7 +302,9 @@ typedef struct ff_hexmesh_stats {
   double *bone_volume_voxel;   /* nbone: voxel volume nhex*h^3 before separation/cleanup */
   double *bone_volume_mesh;    /* nbone: volume of the bone's final (smoothed) elements */
   int *bone_demoted;         /* nbone: voxels removed to keep bones apart (no shared node) */
-  int *bone_fragments;       /* nbone: components of the bone's voxels before cleanup */
+  int *bone_fragments;       /* nbone: components of the bone's voxels before cleanup (after the
+                                bridges of a bone of several pieces) */
+  int *bone_bridge;          /* nbone: voxels bridging a bone's pieces (bone_pieces > 1) */
   int *bone_components;      /* nbone: face-connected components in the final mesh (1 = ok) */
   int *art_gap_vox;          /* nart: narrowest joint space found, in voxels between the bones */
   int *art_components;       /* nart: cartilage components in the final mesh (1 = ok) */

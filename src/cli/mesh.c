@@ -55,6 +55,8 @@ static int write_report(const char *path, const ff_foot *f, const ff_foot_build_
     cJSON_AddNumberToObject(e, "volume_surface", q->bone_volume_surface[b]);
     cJSON_AddNumberToObject(e, "volume_mesh", q->bone_volume_mesh[b]);
     cJSON_AddNumberToObject(e, "components", q->bone_components[b]);
+    cJSON_AddNumberToObject(e, "surfaces", 1 + f->bone[b].nmore);
+    cJSON_AddNumberToObject(e, "bridge_hex8", q->bone_bridge[b]);
     cJSON_AddItemToArray(bones, e);
   }
   cJSON *arts = cJSON_AddArrayToObject(root, "articulations");

@@ -172,6 +172,14 @@ int ff_cli_model(int argc, char **argv) {
            "their bones\n",
            rep.reg_before_mean, rep.reg_after_mean, rep.reg_after_max, rep.reg_worst[0] ? rep.reg_worst : "-",
            rep.affine_mean_move);
+  if (!err && rep.nphalanx_toes && !quiet)
+    printf("model: %d toe%s made of %s phalanges' files (one bone each: the spaces between them meshed as bone, as the seed's "
+           "toes)\n",
+           rep.nphalanx_toes, rep.nphalanx_toes > 1 ? "s" : "", rep.nphalanx_toes > 1 ? "their" : "its");
+  if (!err && rep.ndropped && !quiet)
+    printf("model: warning: %d phalanx file%s left out: %s: the surface is open, not manifold, not consistently oriented or "
+           "has degenerate triangles (footfe check on a model naming it shows where)\n",
+           rep.ndropped, rep.ndropped > 1 ? "s" : "", rep.dropped);
   if (!err && rep.nrerouted && !quiet)
     printf("model: %d fascia ends and load-region parts moved from the missing toes to their metatarsal heads\n",
            rep.nrerouted);

@@ -160,13 +160,31 @@ cleanup:
   return err;
 }
 
+int ff_foot_bone_import(const ff_foot *f, int b, ff_surface *out, ff_ctx *ctx) {
+  int err = FF_OK;
+  const ff_foot_bone *B = &f->bone[b];
+  const double s = B->scale * f->scan.scale, *T = B->has_transform ? B->transform : NULL;
+  ff_surface piece;
+  ff_surface_init(&piece);
+  FF_TRY(ff_surface_import(B->file, s, T, out, ctx));
+  const double v0 = ff_surface_volume(out);
+  for (int k = 0; k < B->nmore; k++) {
+    FF_TRY(ff_surface_import(B->more[k], s, T, &piece, ctx));
+    /* each piece turned the way the first one is, so that the whole is outward or inward alike */
+    if ((ff_surface_volume(&piece) < 0) != (v0 < 0)) ff_surface_flip(&piece);
+    FF_TRY(ff_surface_append(out, &piece, ctx));
+    ff_surface_free(&piece);
+  }
+cleanup:
+  ff_surface_free(&piece);
+  if (err) ff_surface_free(out);
+  return err;
+}
+
 int ff_foot_import(const ff_foot *f, ff_surface *surf, double T[12], ff_foot_alignment *info, ff_ctx *ctx) {
   int err = FF_OK;
   for (int b = 0; b < f->nbone; b++) ff_surface_init(&surf[b]);
-  for (int b = 0; b < f->nbone; b++) {
-    const ff_foot_bone *B = &f->bone[b];
-    FF_TRY(ff_surface_import(B->file, B->scale * f->scan.scale, B->has_transform ? B->transform : NULL, &surf[b], ctx));
-  }
+  for (int b = 0; b < f->nbone; b++) FF_TRY(ff_foot_bone_import(f, b, &surf[b], ctx));
   double I[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
   if (info) memset(info, 0, sizeof(*info));
   if (f->scan.automatic) FF_TRY(ff_foot_align(f, surf, T, info, ctx));

@@ -116,8 +116,8 @@ static int validate_tolerant(const ff_foot *f, ff_surface *surf, ff_ctx *ctx) {
     if (topo) FF_TRY(ff_surface_validate(&surf[b], NULL, ctx));
     if (rep.reversed) ff_surface_flip(&surf[b]);
     if (rep.nself_intersections)
-      ff_log(ctx, FF_LOG_WARN, "bone '%s' (%s) crosses itself (%d triangle pairs, the first at (%.3f, %.3f, %.3f)); tolerated",
-             f->bone[b].name, f->bone[b].file, rep.nself_intersections, rep.self_intersection_at[0],
+      ff_log(ctx, FF_LOG_WARN, "bone '%s' (%s%s) crosses itself (%d triangle pairs, the first at (%.3f, %.3f, %.3f)); tolerated",
+             f->bone[b].name, f->bone[b].file, f->bone[b].nmore ? " and the others of its files" : "", rep.nself_intersections, rep.self_intersection_at[0],
              rep.self_intersection_at[1], rep.self_intersection_at[2]);
   }
   for (int a = 0; a < f->nbone; a++)
@@ -728,6 +728,7 @@ static int stage_mesh(build *B) {
   const char **art_where = NULL;
   char *where_text = NULL;
   const char **names = NULL;
+  int *pieces = NULL;
   FF_CALLOC(B->ctx, names, f->nbone);
   for (int b = 0; b < f->nbone; b++) names[b] = f->bone[b].name;
   FF_CALLOC(B->ctx, fat, f->fat.ncover);
@@ -757,6 +758,9 @@ static int stage_mesh(build *B) {
   ff_mesh_input in = {.nbone = f->nbone, .bone = B->surf, .bone_name = names, .nart = f->nart, .art = f->art,
                       .art_where = f->art_line ? (const char *const *)art_where : NULL, .art_max_gap = f->art_max_gap,
                       .art_slack = f->art_slack, .nfat = f->fat.ncover, .fat = fat};
+  FF_CALLOC(B->ctx, pieces, f->nbone + 1);
+  for (int b = 0; b < f->nbone; b++) pieces[b] = 1 + f->bone[b].nmore;
+  in.bone_pieces = pieces;
   const ff_surgery *sg = B->o->surgery;
   if (sg && sg->ncut) {
     /* the planes and the parts they take are the model file's: turned with the whole foot, as the
@@ -829,6 +833,7 @@ cleanup:
   free(fat);
   free(cut);
   free(art_where);
+  free(pieces);
   free(where_text);
   for (int k = 0; k < nremoved; k++) ff_surface_free(&removed[k]);
   free(removed);

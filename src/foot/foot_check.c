@@ -46,7 +46,7 @@ static void stage_done(checker *C, const char *what) {
 void ff_foot_check_opts_default(ff_foot_check_opts *o) {
   memset(o, 0, sizeof(*o));
   o->h = FF_MESH_DEFAULT_H;
-  o->max_gap = 8.0;
+  o->max_gap = FF_CARTILAGE_MAX_GAP;
   o->contact_gap = 2.5;
 }
 
@@ -67,17 +67,20 @@ int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *opts, ff_foot_chec
 
   /* 1. the files, all of them, before any is read */
   for (int b = 0; b < nb; b++) {
-    struct stat sb;
-    if (stat(f->bone[b].file, &sb) != 0) say(&C, 1, f->bone[b].line, "bone '%s': no file '%s'", f->bone[b].name, f->bone[b].file);
-    else if (!S_ISREG(sb.st_mode)) say(&C, 1, f->bone[b].line, "bone '%s': '%s' is not a file", f->bone[b].name, f->bone[b].file);
-    else ok[b] = 1;
+    ok[b] = 1;
+    for (int k = 0; k <= f->bone[b].nmore; k++) {
+      const char *file = k ? f->bone[b].more[k - 1] : f->bone[b].file;
+      struct stat sb;
+      if (stat(file, &sb) != 0) say(&C, 1, f->bone[b].line, "bone '%s': no file '%s'", f->bone[b].name, file), ok[b] = 0;
+      else if (!S_ISREG(sb.st_mode)) say(&C, 1, f->bone[b].line, "bone '%s': '%s' is not a file", f->bone[b].name, file), ok[b] = 0;
+    }
   }
   /* 2. each surface read and checked on its own */
   long ntri = 0;
   for (int b = 0; b < nb; b++) {
     if (!ok[b]) continue;
     const ff_foot_bone *B = &f->bone[b];
-    if (ff_surface_import(B->file, B->scale * f->scan.scale, B->has_transform ? B->transform : NULL, &surf[b], ctx) != FF_OK) {
+    if (ff_foot_bone_import(f, b, &surf[b], ctx) != FF_OK) {
       if (ctx->err_code == FF_ERR_MEMORY) FF_RAISE(ctx, FF_ERR_MEMORY, "%s", ctx->err_msg);
       say(&C, 1, B->line, "bone '%s': %s", B->name, ctx->err_msg);
       ff_error_clear(ctx);
@@ -113,8 +116,11 @@ int ff_foot_check(const ff_foot *f, const ff_foot_check_opts *opts, ff_foot_chec
           "accepts it, here and in footfe mesh)",
           n, r.nself_intersections, r.self_intersection_at[0], r.self_intersection_at[1], r.self_intersection_at[2]);
     if (r.reversed) say(&C, 0, B->line, "bone '%s': inside out (its normals point inwards); footfe turns it", n);
-    if (r.ncomponents > 1)
+    if (r.ncomponents > 1 + B->nmore && !B->nmore)
       say(&C, 0, B->line, "bone '%s': %d separate pieces; the mesher keeps the largest", n, r.ncomponents);
+    else if (r.ncomponents > 1 + B->nmore)
+      say(&C, 0, B->line, "bone '%s': %d separate pieces in its %d files; the mesher joins those within %g mm of the rest",
+          n, r.ncomponents, 1 + B->nmore, FF_CARTILAGE_MAX_GAP);
     if (r.nboundary_edges || r.nnonmanifold_edges || r.ninconsistent_edges) ok[b] = 0;
     else if (r.reversed) ff_surface_flip(&surf[b]);
     ff_surface_bbox(&surf[b], bbox + 6 * b);

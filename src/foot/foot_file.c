@@ -32,6 +32,8 @@ void ff_foot_free(ff_foot *f) {
   for (int i = 0; i < f->nbone; i++) {
     free(f->bone[i].name);
     free(f->bone[i].file);
+    for (int k = 0; k < f->bone[i].nmore; k++) free(f->bone[i].more[k]);
+    free(f->bone[i].more);
   }
   free(f->bone);
   free(f->art);
@@ -93,11 +95,22 @@ static int read_bone(ff_yaml *y, ff_foot *f, const yaml_node_t *e, ff_foot_bone 
   FF_TRY(ff_yaml_required(y, e, v[1], "file", "a bone"));
   FF_TRY(ff_yaml_string(y, v[0], "the bone name", &name));
   if (ff_foot_find_bone(f, name) >= 0) FF_YAML_FAIL(y, v[0], "duplicate bone name '%s'", name);
-  FF_TRY(ff_yaml_string(y, v[1], "the bone's file name", &file));
+  /* one surface, or a list of them for a bone made of several (a toe as its phalanges) */
+  const int nfile = v[1]->type == YAML_SEQUENCE_NODE ? ff_yaml_len(v[1]) : 1;
+  if (nfile < 1) FF_YAML_FAIL(y, v[1], "expected the bone's file name or a list of them, found an empty list");
+  FF_TRY(ff_yaml_string(y, v[1]->type == YAML_SEQUENCE_NODE ? ff_yaml_at(y, v[1], 0) : v[1], "the bone's file name", &file));
   f->nbone++; /* counted from here on, so that ff_foot_free releases what follows on an error */
   b->line = (int)e->start_mark.line + 1;
   FF_TRY(ff_strdup(name, &b->name, y->ctx));
   FF_TRY(ff_yaml_resolve(y, file, &b->file));
+  if (nfile > 1) {
+    FF_CALLOC(y->ctx, b->more, nfile - 1);
+    for (int k = 1; k < nfile; k++) {
+      FF_TRY(ff_yaml_string(y, ff_yaml_at(y, v[1], k), "the bone's file name", &file));
+      FF_TRY(ff_yaml_resolve(y, file, &b->more[k - 1]));
+      b->nmore = k;
+    }
+  }
   b->scale = 1.0;
   if (v[2]) {
     FF_TRY(ff_yaml_double(y, v[2], "the bone's scale", &b->scale));

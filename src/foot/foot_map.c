@@ -119,6 +119,106 @@ static int find_file(const char *dir, const char *name, char *out, size_t n) {
   return found == 1 ? 0 : found ? -2 : -1;
 }
 
+/* A phalanx's file (issue 10: segmentations and models often give a toe as its phalanges):
+ * its ray 1-5 (*ray) and its place in the toe (*part: 0 proximal, 1 middle, 2 distal), or 0 if
+ * the name names no phalanx. The stem (side suffix taken off, letters and digits) holds "phalan"
+ * (phalanx, phalange) or "hallux", one of prox, mid/middle/intermed or dist, and the ray's digit
+ * (hallux: ray 1 without one): prox_phalanx1_rvs.obj, distal_phalanx_3.stl, Phalanx2Middle.ply,
+ * hallux_distal.stl. */
+static int phalanx_of(const char *fname, int *ray, int *part) {
+  if (!is_surface_file(fname)) return 0;
+  char k[256];
+  name_key(fname, (size_t)(strrchr(fname, '.') - fname), 1, k, sizeof(k));
+  const int hallux = strstr(k, "hallux") != NULL;
+  if (!strstr(k, "phalan") && !hallux) return 0;
+  *part = strstr(k, "prox") ? 0 : (strstr(k, "mid") || strstr(k, "intermed")) ? 1 : strstr(k, "dist") ? 2 : -1;
+  if (*part < 0) return 0;
+  int ndigit = 0;
+  *ray = hallux ? 1 : 0;
+  for (const char *c = k; *c; c++)
+    if (*c >= '0' && *c <= '9') ndigit++, *ray = *c - '0';
+  return (ndigit <= 1 && *ray >= 1 && *ray <= 5 && !(hallux && *ray != 1)) ? 1 : 0;
+}
+
+/* The phalanges of ray `ray` in dir by their place (found[part], file names; "" where none): the
+ * number found, or -1 if two files name one phalanx (msg: both). */
+static int find_phalanges(const char *dir, int ray, char found[3][256], char *msg, size_t nmsg) {
+  int n = 0, twice = 0;
+  for (int part = 0; part < 3; part++) found[part][0] = '\0';
+  DIR *d = opendir(dir);
+  if (!d) return 0;
+  struct dirent *e;
+  while ((e = readdir(d))) {
+    int r, part;
+    if (!phalanx_of(e->d_name, &r, &part) || r != ray) continue;
+    if (found[part][0]) {
+      snprintf(msg, nmsg, "%s and %s", found[part], e->d_name);
+      twice = 1;
+    }
+    snprintf(found[part], sizeof(found[part]), "%s", e->d_name);
+    n++;
+  }
+  closedir(d);
+  return twice ? -1 : n;
+}
+
+/* Bone b's files: the phalanges found, proximal to distal (the first is b->file). */
+static int set_phalanges(ff_foot_bone *b, const char *dir, char found[3][256], ff_ctx *ctx) {
+  int err = FF_OK;
+  char path[4096];
+  free(b->file);
+  b->file = NULL;
+  for (int k = 0; k < b->nmore; k++) free(b->more[k]);
+  free(b->more);
+  b->nmore = 0;
+  FF_CALLOC(ctx, b->more, 3);
+  for (int part = 0; part < 3; part++) {
+    if (!found[part][0]) continue;
+    snprintf(path, sizeof(path), "%s/%s", dir, found[part]);
+    FF_TRY(ff_strdup(path, b->file ? &b->more[b->nmore++] : &b->file, ctx));
+  }
+cleanup:
+  return err;
+}
+
+/* Phalanges whose surface cannot be meshed (open, not manifold, not consistently oriented or
+ * with degenerate triangles: a segmentation's defects) are left out of their toe, each named in
+ * rep->dropped; the toe keeps the others. The number kept. */
+static int drop_bad_phalanges(ff_foot_bone *b, double scale, ff_foot_map_report *rep, ff_ctx *ctx) {
+  int n = 0;
+  for (int k = 0; k <= b->nmore; k++) {
+    char *file = k ? b->more[k - 1] : b->file;
+    ff_surface s;
+    ff_surface_report r;
+    ff_surface_init(&s);
+    int bad = ff_surface_import(file, scale, NULL, &s, ctx) != FF_OK;
+    if (bad) {
+      if (ctx->err_code == FF_ERR_MEMORY) return -1;
+      ff_error_clear(ctx);
+    } else if (ff_surface_check(&s, &r, ctx) != FF_OK) {
+      ff_surface_free(&s);
+      return -1;
+    } else {
+      bad = r.nboundary_edges || r.nnonmanifold_edges || r.nnonmanifold_verts || r.ninconsistent_edges || r.ndegenerate;
+    }
+    ff_surface_free(&s);
+    if (!bad) {
+      if (n == 0) b->file = file;
+      else b->more[n - 1] = file;
+      n++;
+      continue;
+    }
+    const char *sl = strrchr(file, '/');
+    size_t len = strlen(rep->dropped);
+    snprintf(rep->dropped + len, sizeof(rep->dropped) - len, "%s%s (%s)", len ? ", " : "", sl ? sl + 1 : file, b->name);
+    rep->ndropped++;
+    free(file);
+  }
+  if (n == 0) b->file = NULL;
+  b->nmore = n > 0 ? n - 1 : 0;
+  return n;
+}
+
 /* A toe without a file: what inserts on it moves to its metatarsal's head before the toe goes,
  * so that the plantar fascia and the toe muscles keep an insertion (issue 10): the fascia's bands
  * and the parts of load regions below the toe's centroid to the plantar end of the joint's plantar
@@ -216,6 +316,31 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, const ff_foot_map_opts *op
   for (int b = 0; b < nb0; b++) {
     const int ff = find_file(dir, tmpl->bone[b].name, path, sizeof(path));
     FF_CHECK(ctx, ff != -2, FF_ERR_INPUT, "%s: two files name bone '%s': %s (keep one)", dir, tmpl->bone[b].name, path);
+    /* a toe may come as its phalanges: one bone of their surfaces */
+    const char *nm = tmpl->bone[b].name;
+    const int ray = !strncmp(nm, "toe_", 4) && nm[4] >= '1' && nm[4] <= '5' && !nm[5] ? nm[4] - '0' : 0;
+    if (ray) {
+      char msg[600] = "", found[3][256];
+      const int nph = find_phalanges(dir, ray, found, msg, sizeof(msg));
+      FF_CHECK(ctx, nph != -1, FF_ERR_INPUT, "%s: two files name one phalanx of bone '%s': %s (keep one)", dir, nm, msg);
+      FF_CHECK(ctx, !(nph > 0 && ff == 0), FF_ERR_INPUT,
+               "%s: bone '%s' has a file of its own (%s) and %d phalanx file%s: keep the one or the others", dir, nm,
+               path, nph, nph > 1 ? "s" : "");
+      if (nph > 0) {
+        FF_TRY(set_phalanges(&out->bone[b], dir, found, ctx));
+        out->bone[b].scale = scale;
+        out->bone[b].has_transform = 0;
+        const int nkept = drop_bad_phalanges(&out->bone[b], scale, rep, ctx);
+        FF_CHECK(ctx, nkept >= 0, ctx->err_code ? ctx->err_code : FF_ERR_MEMORY, "%s", ctx->err_msg);
+        if (nkept > 0) {
+          keep[b] = 1;
+          rep->nbone++;
+          rep->nphalanx_toes++;
+          continue;
+        }
+        FF_TRY(ff_strdup(tmpl->bone[b].file, &out->bone[b].file, ctx)); /* the template's, until it goes */
+      }
+    }
     if (ff == 0) {
       keep[b] = 1;
       free(out->bone[b].file);
@@ -242,6 +367,15 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, const ff_foot_map_opts *op
       const char *name = list[k]->d_name;
       int used = !is_surface_file(name);
       for (int b = 0; b < nb0 && !used; b++) used = names_bone(name, tmpl->bone[b].name);
+      for (int b = 0; b < nb0 && !used; b++)
+        for (int k = 0; k <= out->bone[b].nmore && !used; k++) {
+          const char *fb = k ? out->bone[b].more[k - 1] : out->bone[b].file, *sl = fb ? strrchr(fb, '/') : NULL;
+          used = keep[b] && sl && !strcmp(sl + 1, name);
+        }
+      int ray, part; /* a phalanx left out of its toe is named with the reason */
+      for (int b = 0; b < nb0 && !used && phalanx_of(name, &ray, &part); b++)
+        used = keep[b] && !strncmp(tmpl->bone[b].name, "toe_", 4) && tmpl->bone[b].name[4] - '0' == ray &&
+               out->bone[b].nmore + 1 < 3 && strstr(rep->dropped, name);
       if (!used) {
         size_t len = strlen(rep->ignored);
         snprintf(rep->ignored + len, sizeof(rep->ignored) - len, "%s%s", len ? ", " : "", name);

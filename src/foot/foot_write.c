@@ -55,7 +55,10 @@ int ff_foot_write(const ff_foot *f, const char *path, const char *comment, ff_ct
   fprintf(fp, "bones:\n");
   for (int b = 0; b < f->nbone; b++) {
     const ff_foot_bone *B = &f->bone[b];
-    fprintf(fp, "  - {name: %s, file: \"%s\", scale: %.9g", B->name, B->file, B->scale);
+    fprintf(fp, "  - {name: %s, file: ", B->name);
+    fprintf(fp, B->nmore ? "[\"%s\"" : "\"%s\"", B->file);
+    for (int k = 0; k < B->nmore; k++) fprintf(fp, ", \"%s\"", B->more[k]);
+    fprintf(fp, "%s, scale: %.9g", B->nmore ? "]" : "", B->scale);
     if (B->has_transform) {
       const double *T = B->transform;
       fprintf(fp, ", transform: [[%.9f, %.9f, %.9f, %.6f], [%.9f, %.9f, %.9f, %.6f], [%.9f, %.9f, %.9f, %.6f]]", T[0], T[1],

@@ -292,8 +292,8 @@ static int classify_cut(const ff_surgery *s, int k, const ff_foot *f, plan *P, r
   }
   for (int b = 0; b < f->nbone; b++) {
     if (P->bone_gone[b] || !cut_takes(op, b)) continue;
-    const ff_foot_bone *B = &f->bone[b];
-    FF_TRY(ff_surface_import(B->file, B->scale, B->has_transform ? B->transform : NULL, &surf, ctx));
+    FF_TRY(ff_foot_bone_import(f, b, &surf, ctx));
+    if (f->scan.has_transform) ff_surface_transform(&surf, 1.0, f->scan.transform);
     int nb = 0;
     for (int v = 0; v < surf.nvert; v++) nb += beyond(op, surf.x + 3 * v) > 0;
     if (nb == surf.nvert) gone_now[b] = 1, nbeyond++;
@@ -574,6 +574,8 @@ static int rebuild(ff_surgery *s, ff_foot *f, plan *P, int *map, int *lig_map, f
     if (P->bone_gone[b]) {
       free(f->bone[b].name);
       free(f->bone[b].file);
+      for (int k = 0; k < f->bone[b].nmore; k++) free(f->bone[b].more[k]);
+      free(f->bone[b].more);
       continue;
     }
     map[b] = n;

@@ -11,7 +11,8 @@
  * Displacements of one half-step are computed from the same positions (Jacobi) and then applied
  * node by node in index order, so the result does not depend on threads.
  *
- * Then (ffm_project) every node on a bone's boundary is moved onto that bone's triangle
+ * Then (ffm_project) every node on a bone's boundary (but a bridge's between the pieces of a bone
+ * of several surfaces) is moved onto that bone's triangle
  * surface, at its closest point, so that bone volume and the articular gaps come from the
  * geometry rather than from the voxel staircase; again a move that would degrade an element
  * below the threshold is halved, twice, and then undone. ffm_skin_project does the same for the
@@ -192,7 +193,8 @@ int ffm_project(ff_hexmesh *m, const ff_mesh_input *in, const ff_mesh_opts *o, f
   for (int b = 0; b < in->nbone; b++) {
     int nnod = 0;
     for (int n = 0; n < m->nnode; n++)
-      if (m->node_bone[n] == b && (m->node_flags[n] & FF_NODE_BONE_SURFACE)) nodes[nnod++] = n;
+      if (m->node_bone[n] == b && (m->node_flags[n] & (FF_NODE_BONE_SURFACE | FF_NODE_BRIDGE)) == FF_NODE_BONE_SURFACE)
+        nodes[nnod++] = n;
     if (nnod == 0) continue;
     ffm_trigrid_free(&tg);
     FF_TRY(ffm_trigrid_build(&tg, &in->bone[b], r, ctx));

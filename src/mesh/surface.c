@@ -42,6 +42,22 @@ int ff_surface_copy(const ff_surface *src, ff_surface *dst, ff_ctx *ctx) {
   return ff_surface_set(dst, src->name, src->nvert, src->x, src->ntri, src->tri, ctx);
 }
 
+int ff_surface_append(ff_surface *dst, const ff_surface *src, ff_ctx *ctx) {
+  int err = FF_OK;
+  double *x = realloc(dst->x, 3 * ((size_t)dst->nvert + src->nvert) * sizeof(double));
+  FF_CHECK(ctx, x != NULL, FF_ERR_MEMORY, "out of memory (surface of %d + %d vertices)", dst->nvert, src->nvert);
+  dst->x = x;
+  int *t = realloc(dst->tri, 3 * ((size_t)dst->ntri + src->ntri) * sizeof(int));
+  FF_CHECK(ctx, t != NULL, FF_ERR_MEMORY, "out of memory (surface of %d + %d triangles)", dst->ntri, src->ntri);
+  dst->tri = t;
+  memcpy(dst->x + 3 * (size_t)dst->nvert, src->x, 3 * (size_t)src->nvert * sizeof(double));
+  for (size_t k = 0; k < 3 * (size_t)src->ntri; k++) dst->tri[3 * (size_t)dst->ntri + k] = src->tri[k] + dst->nvert;
+  dst->nvert += src->nvert;
+  dst->ntri += src->ntri;
+cleanup:
+  return err;
+}
+
 void ff_surface_transform(ff_surface *s, double scale, const double *T) {
   for (int v = 0; v < s->nvert; v++) {
     double *p = s->x + 3 * v, q[3] = {scale * p[0], scale * p[1], scale * p[2]};

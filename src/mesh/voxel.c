@@ -20,7 +20,7 @@ void ff_mesh_opts_default(ff_mesh_opts *o) {
   o->h = FF_MESH_DEFAULT_H;
   o->z_ground = 0.0;
   o->cartilage_slack = -1.0; /* = h */
-  o->cartilage_max_gap = 8.0;
+  o->cartilage_max_gap = FF_CARTILAGE_MAX_GAP;
   o->fatpad_margin = 4.0;
   o->fatpad_xrange[0] = -HUGE_VAL;
   o->fatpad_xrange[1] = HUGE_VAL;
@@ -57,6 +57,7 @@ void ff_hexmesh_free(ff_hexmesh *m) {
   free(s->bone_volume_mesh);
   free(s->bone_demoted);
   free(s->bone_fragments);
+  free(s->bone_bridge);
   free(s->bone_components);
   free(s->art_gap_vox);
   free(s->art_components);
@@ -212,8 +213,9 @@ cleanup:
 }
 
 /* Face-connected pieces of each bone: fragments[b] = their number; all but the largest are
- * emptied unless keep; *missing = the first bone left without any voxel, or -1. */
-static int keep_largest_pieces(grid *g, int nb, int keep, int *fragments, int *missing, ff_ctx *ctx) {
+ * emptied unless keep; *missing = the first bone left without any voxel, or -1. Bones with
+ * skip[b] (skip may be NULL) are left as they are (fragments[b] untouched). */
+static int keep_largest_pieces(grid *g, int nb, int keep, const int *skip, int *fragments, int *missing, ff_ctx *ctx) {
   int err = FF_OK;
   int *comp = NULL, *csize = NULL, *best = NULL, *cbone = NULL, ncomp = 0;
   FF_CALLOC(ctx, comp, g->nvox);
@@ -226,6 +228,10 @@ static int keep_largest_pieces(grid *g, int nb, int keep, int *fragments, int *m
     if (comp[v] >= 0 && cbone[comp[v]] < 0) cbone[comp[v]] = g->lab[v];
   for (int c = 0; c < ncomp; c++) { /* ties: the first in scan order */
     int b = cbone[c];
+    if (skip && skip[b]) {
+      best[b] = c; /* kept whole: not missing */
+      continue;
+    }
     fragments[b]++;
     if (best[b] < 0 || csize[c] > csize[best[b]]) best[b] = c;
   }
@@ -234,7 +240,7 @@ static int keep_largest_pieces(grid *g, int nb, int keep, int *fragments, int *m
     if (best[b] < 0) *missing = b;
   if (!keep)
     for (size_t v = 0; v < g->nvox; v++)
-      if (comp[v] >= 0 && comp[v] != best[g->lab[v]]) g->lab[v] = FFM_EMPTY;
+      if (comp[v] >= 0 && comp[v] != best[g->lab[v]] && !(skip && skip[g->lab[v]])) g->lab[v] = FFM_EMPTY;
 cleanup:
   free(comp);
   free(csize);
@@ -384,22 +390,26 @@ static void true_gap(const ff_mesh_input *in, int p, int q, char *buf, size_t n,
            0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2]), d > 0 && d < 8.0 ? "; a smaller h keeps such a joint open (about h <= the joint space)" : "");
 }
 
-static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int a, const int (*blo)[3],
-                     const int (*bhi)[3], int *gap_out, ff_ctx *ctx) {
+/* The lens of free voxels between the voxels labelled p and those labelled q: the empty voxels
+ * within max_gap of both (EDTs over the two boxes widened by max_gap) that touch no third bone,
+ * with d_p + d_q <= the narrowest gap + slack, the largest face-connected piece of them that
+ * touches both by a face (the slack widened a voxel at a time until one does). Those voxels get
+ * `label` (and mark[v] = 1 where mark is given). *status: 0 the lens was made (*gap_out: the
+ * narrowest space in voxels), 1 no free voxel lies within max_gap of both, 2 none of the pieces
+ * touches both. Used for the cartilage of an articulation and for the bridges between the pieces
+ * of one bone. */
+static int lens(grid *g, int p, int q, int nb, double max_gap, double slack_mm, const int plo[3], const int phi[3],
+                const int qlo[3], const int qhi[3], int label, unsigned char *mark, int *status, int *gap_out,
+                ff_ctx *ctx) {
   int err = FF_OK;
   double *da = NULL, *db = NULL;
   int *cand = NULL, *queue = NULL;
-  int p = in->art[2 * a], q = in->art[2 * a + 1], nb = in->nbone;
-  /* the joint's own cartilage options, where the input gives them */
-  const double max_gap = in->art_max_gap && in->art_max_gap[a] > 0 ? in->art_max_gap[a] : o->cartilage_max_gap;
-  const double slack_mm = in->art_slack && in->art_slack[a] >= 0 ? in->art_slack[a]
-                          : o->cartilage_slack >= 0.0         ? o->cartilage_slack
-                                                              : g->h;
   int R = (int)ceil(max_gap / g->h) + 1;
   int lo[3], hi[3], n[3];
+  *status = 0;
   for (int d = 0; d < 3; d++) {
-    lo[d] = (blo[p][d] < blo[q][d] ? blo[p][d] : blo[q][d]) - R;
-    hi[d] = (bhi[p][d] > bhi[q][d] ? bhi[p][d] : bhi[q][d]) + R;
+    lo[d] = (plo[d] < qlo[d] ? plo[d] : qlo[d]) - R;
+    hi[d] = (phi[d] > qhi[d] ? phi[d] : qhi[d]) + R;
     if (lo[d] < 0) lo[d] = 0;
     if (hi[d] > g->n[d] - 1) hi[d] = g->n[d] - 1;
     n[d] = hi[d] - lo[d] + 1;
@@ -419,7 +429,7 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
       }
   FF_TRY(ffm_edt_3d(da, n, g->par_min, ctx));
   FF_TRY(ffm_edt_3d(db, n, g->par_min, ctx));
-  /* Candidates: empty voxels within max_gap of both bones and not touching a third bone. */
+  /* Candidates: empty voxels within max_gap of both and not touching a third bone. */
   double maxg = max_gap / g->h, gmin = EDT_INF;
   for (int k = 0; k < n[2]; k++)
     for (int j = 0; j < n[1]; j++)
@@ -446,18 +456,14 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
         if (sa + sb < gmin) gmin = sa + sb;
       }
   if (!(gmin < EDT_INF)) {
-    char gap[256];
-    true_gap(in, p, q, gap, sizeof(gap), ctx);
-    FF_RAISE(ctx, FF_ERR_INPUT,
-             "%s%sarticulation %d [%s, %s]: no free voxel lies within max_gap = %g mm of both bones at h = %g mm; %s",
-             in->art_where ? in->art_where[a] : "", in->art_where ? ": " : "", a + 1, bone_name(in, p), bone_name(in, q),
-             max_gap, g->h, gap);
+    *status = 1;
+    goto cleanup;
   }
   *gap_out = (int)lround(gmin) - 1;
   double slack = slack_mm / g->h;
-  /* The layer: candidates with d_a + d_b <= narrowest gap + slack, i.e. the lens of the joint
-   * space around its narrowest part. Keep the largest face-connected piece that touches both
-   * bones by a face; widen the slack a voxel at a time if none does. */
+  /* The layer: candidates with d_p + d_q <= narrowest gap + slack, i.e. the lens of the space
+   * around its narrowest part. Keep the largest face-connected piece that touches both by a
+   * face; widen the slack a voxel at a time if none does. */
   int best_seed = -1;
   for (double T = gmin + slack; T <= 2.0 * maxg + 1e-9 && best_seed < 0; T += 1.0) {
     for (size_t b = 0; b < nb_box; b++)
@@ -499,24 +505,94 @@ static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, in
         if (cand[b]) cand[b] = 1;
   }
   if (best_seed < 0) {
-    char gap[256];
-    true_gap(in, p, q, gap, sizeof(gap), ctx);
-    FF_RAISE(ctx, FF_ERR_INPUT,
-             "%s%sarticulation %d [%s, %s]: no connected cartilage layer touches both bones at h = %g mm (the voxels of "
-             "the two bones meet, or another bone's lie between them); %s",
-             in->art_where ? in->art_where[a] : "", in->art_where ? ": " : "", a + 1, bone_name(in, p), bone_name(in, q),
-             g->h, gap);
+    *status = 2;
+    goto cleanup;
   }
   for (int k = 0; k < n[2]; k++)
     for (int j = 0; j < n[1]; j++)
       for (int i = 0; i < n[0]; i++)
-        if (cand[BID(i, j, k)] == best_seed) g->lab[vid(g, lo[0] + i, lo[1] + j, lo[2] + k)] = nb + a;
+        if (cand[BID(i, j, k)] == best_seed) {
+          size_t v = vid(g, lo[0] + i, lo[1] + j, lo[2] + k);
+          g->lab[v] = label;
+          if (mark) mark[v] = 1;
+        }
 #undef BID
 cleanup:
   free(da);
   free(db);
   free(cand);
   free(queue);
+  return err;
+}
+
+static int cartilage(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int a, const int (*blo)[3],
+                     const int (*bhi)[3], int *gap_out, ff_ctx *ctx) {
+  int err = FF_OK, status = 0;
+  int p = in->art[2 * a], q = in->art[2 * a + 1], nb = in->nbone;
+  /* the joint's own cartilage options, where the input gives them */
+  const double max_gap = in->art_max_gap && in->art_max_gap[a] > 0 ? in->art_max_gap[a] : o->cartilage_max_gap;
+  const double slack_mm = in->art_slack && in->art_slack[a] >= 0 ? in->art_slack[a]
+                          : o->cartilage_slack >= 0.0         ? o->cartilage_slack
+                                                              : g->h;
+  FF_TRY(lens(g, p, q, nb, max_gap, slack_mm, blo[p], bhi[p], blo[q], bhi[q], nb + a, NULL, &status, gap_out, ctx));
+  if (status) {
+    char gap[256];
+    true_gap(in, p, q, gap, sizeof(gap), ctx);
+    if (status == 1)
+      FF_RAISE(ctx, FF_ERR_INPUT,
+               "%s%sarticulation %d [%s, %s]: no free voxel lies within max_gap = %g mm of both bones at h = %g mm; %s",
+               in->art_where ? in->art_where[a] : "", in->art_where ? ": " : "", a + 1, bone_name(in, p),
+               bone_name(in, q), max_gap, g->h, gap);
+    FF_RAISE(ctx, FF_ERR_INPUT,
+             "%s%sarticulation %d [%s, %s]: no connected cartilage layer touches both bones at h = %g mm (the voxels of "
+             "the two bones meet, or another bone's lie between them); %s",
+             in->art_where ? in->art_where[a] : "", in->art_where ? ": " : "", a + 1, bone_name(in, p), bone_name(in, q),
+             g->h, gap);
+  }
+cleanup:
+  return err;
+}
+
+/* A bone given as several surfaces (a toe as its phalanges, ff_mesh_input.bone_pieces): its
+ * pieces joined into one body, the way an arthrodesis fuses a joint. While the bone's voxels
+ * are in more than one face-connected piece, the largest is bridged to the nearest of the
+ * others by the lens of the space between them (as cartilage would fill it, slack h), meshed
+ * as bone and marked in bridge[] (its nodes are not projected onto the surfaces: they lie
+ * between them). Pieces farther than the cartilage's max_gap from the rest stay apart (and
+ * keep_largest_pieces drops them with its warning). *nvox_out: the bridges' voxels. */
+static int bridge_pieces(grid *g, const ff_mesh_input *in, const ff_mesh_opts *o, int b, unsigned char *bridge,
+                         int *nvox_out, ff_ctx *ctx) {
+  int err = FF_OK, nb = in->nbone, tmp = nb + in->nart + 1; /* a label no voxel has (the pad's is nb + nart) */
+  int *comp = NULL, *csize = NULL, ncomp = 0;
+  FF_CALLOC(ctx, comp, g->nvox);
+  for (int round = 0; round < 64; round++) {
+    free(csize);
+    csize = NULL;
+    FF_TRY(label_components(g, g->lab, b, b, comp, &csize, &ncomp, ctx));
+    if (ncomp <= 1) break;
+    int big = 0;
+    for (int c = 1; c < ncomp; c++)
+      if (csize[c] > csize[big]) big = c;
+    for (size_t v = 0; v < g->nvox; v++)
+      if (comp[v] >= 0 && comp[v] != big) g->lab[v] = tmp;
+    int plo[3], phi[3], qlo[3], qhi[3], status = 0, gap = 0, after = 0;
+    label_box(g, b, plo, phi);
+    label_box(g, tmp, qlo, qhi);
+    FF_TRY(lens(g, b, tmp, nb, o->cartilage_max_gap, g->h, plo, phi, qlo, qhi, b, bridge, &status, &gap, ctx));
+    for (size_t v = 0; v < g->nvox; v++) {
+      if (g->lab[v] == tmp) g->lab[v] = b;
+      else if (g->lab[v] == b && comp[v] < 0) after++;
+    }
+    if (status) {
+      ff_log(ctx, FF_LOG_WARN, "bone %s: %d of its pieces lie farther than %g mm from the rest at h = %g mm and are not joined",
+             bone_name(in, b), ncomp - 1, o->cartilage_max_gap, g->h);
+      break;
+    }
+    *nvox_out += after;
+  }
+cleanup:
+  free(comp);
+  free(csize);
   return err;
 }
 
@@ -571,6 +647,7 @@ static int alloc_stats(ff_hexmesh *m, ff_ctx *ctx) {
   FF_CALLOC(ctx, s->bone_volume_mesh, m->nbone);
   FF_CALLOC(ctx, s->bone_demoted, m->nbone);
   FF_CALLOC(ctx, s->bone_fragments, m->nbone);
+  FF_CALLOC(ctx, s->bone_bridge, m->nbone);
   FF_CALLOC(ctx, s->bone_components, m->nbone);
   FF_CALLOC(ctx, s->art_gap_vox, m->nart);
   FF_CALLOC(ctx, s->art_components, m->nart);
@@ -637,6 +714,8 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   memset(&g, 0, sizeof(g));
   int *node_of = NULL, (*blo)[3] = NULL, (*bhi)[3] = NULL;
   uint32_t *zone = NULL;
+  unsigned char *bridge = NULL;
+  int *several = NULL;
   ffm_skin sk = {0};
   ff_hexmesh m;
   ff_hexmesh_init(&m);
@@ -731,9 +810,15 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   for (size_t v = 0; v < g.nvox; v++)
     if (g.lab[v] >= 0) m.stats.bone_volume_voxel[g.lab[v]] += o.h * o.h * o.h;
   FF_TRY(separate_bones(&g, nb, m.stats.bone_demoted, ctx));
-  /* every bone one piece: drop what is not in its largest component */
+  /* every bone one piece: drop what is not in its largest component (a bone of several surfaces
+   * after its bridges, below) */
   int missing = -1;
-  FF_TRY(keep_largest_pieces(&g, nb, o.keep_fragments, m.stats.bone_fragments, &missing, ctx));
+  for (int b = 0; b < nb; b++)
+    if (in->bone_pieces && in->bone_pieces[b] > 1) {
+      if (!several) FF_CALLOC(ctx, several, nb);
+      several[b] = 1;
+    }
+  FF_TRY(keep_largest_pieces(&g, nb, o.keep_fragments, several, m.stats.bone_fragments, &missing, ctx));
   FF_CHECK(ctx, missing < 0, FF_ERR_INPUT,
            "bone %d (%s): no voxel centre lies inside it at h = %g mm (thinner than the resolution, or hidden by "
            "overlapping bones); use a smaller h",
@@ -747,6 +832,20 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
   for (int b = 0; b < nb; b++) label_box(&g, b, blo[b], bhi[b]);
   for (int a = 0; a < na; a++) FF_TRY(cartilage(&g, in, &o, a, (const int(*)[3])blo, (const int(*)[3])bhi,
                                                 &m.stats.art_gap_vox[a], ctx));
+  /* a bone of several surfaces: its pieces joined where no cartilage lies, then only what the
+   * bridges reached kept */
+  if (several) {
+    for (int b = 0; b < nb; b++) {
+      if (!several[b]) continue;
+      if (!bridge) FF_CALLOC(ctx, bridge, g.nvox);
+      FF_TRY(bridge_pieces(&g, in, &o, b, bridge, &m.stats.bone_bridge[b], ctx));
+      ff_log(ctx, FF_LOG_INFO, "bone %s: %d surfaces joined by %d bridging hex8", bone_name(in, b), in->bone_pieces[b],
+             m.stats.bone_bridge[b]);
+      several[b] = 0; /* the pass below treats it as any bone */
+    }
+    for (int b = 0; b < nb; b++) several[b] = !(in->bone_pieces && in->bone_pieces[b] > 1);
+    FF_TRY(keep_largest_pieces(&g, nb, o.keep_fragments, several, m.stats.bone_fragments, &missing, ctx));
+  }
   /* the cut planes of a virtual surgery: what they take (cut_zones), the cartilage now, the pad
    * by its skin (skin.c), the bones by their cut surfaces (the caller) */
   if (o.ncut > 0) {
@@ -805,11 +904,12 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
         m.x0[3 * n + 2] = g.o[2] + k * o.h;
         m.node_bone[n] = -1;
         /* flags from the labels of the 8 voxels around the corner */
-        int labs[8], nl = 0, empty = 0, bone = 0, fat = 0;
+        int labs[8], nl = 0, empty = 0, bone = 0, fat = 0, bridged = 0;
         for (int c = 0; c < 8; c++) {
           int x = i - 1 + (c & 1), y = j - 1 + ((c >> 1) & 1), z = k - 1 + (c >> 2);
-          int l = (x < 0 || y < 0 || z < 0 || x >= g.n[0] || y >= g.n[1] || z >= g.n[2]) ? FFM_EMPTY
-                                                                                           : g.lab[vid(&g, x, y, z)];
+          const int out = x < 0 || y < 0 || z < 0 || x >= g.n[0] || y >= g.n[1] || z >= g.n[2];
+          int l = out ? FFM_EMPTY : g.lab[vid(&g, x, y, z)];
+          if (!out && bridge && bridge[vid(&g, x, y, z)] && l >= 0 && l < nb) bridged = 1;
           if (l == FFM_EMPTY) empty = 1;
           else if (l < nb) bone = 1;
           else if (l == nb + na) fat = 1;
@@ -822,6 +922,7 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
         if (empty) fl |= FF_NODE_SKIN;
         if (nsolid >= 2) fl |= FF_NODE_INTERFACE;
         if (bone && nl >= 2) fl |= FF_NODE_BONE_SURFACE;
+        if (bridged) fl |= FF_NODE_BRIDGE;
         if (fat && k == kground && ffm_skin_eval(&sk, m.x0 + 3 * n, NULL) <= FLAT_SOLE_TOL * o.h) fl |= FF_NODE_GROUND;
         m.node_flags[n] = fl;
       }
@@ -885,6 +986,8 @@ cleanup:
   free(blo);
   free(bhi);
   free(zone);
+  free(bridge);
+  free(several);
   return err;
 }
 

@@ -3,7 +3,7 @@ format: footfe-foot-1
 units: {length: mm, force: N, stress: MPa, time: s}
 bones:
   - {name: a, file: sub/a.obj, scale: 1000, transform: [[1, 0, 0, 5], [0, 1, 0, 0], [0, 0, 1, 0]]}
-  - {name: b, file: /abs/b.stl}
+  - {name: b, file: [/abs/b.stl, b_distal.stl]}
 articulations:
   - [a, b]
 fat_pad:
