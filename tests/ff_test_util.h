@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 /* A check that reports file and line and counts the failure in `counter` instead of stopping,
@@ -123,6 +124,31 @@ static inline int tu_find_shared(const char *src, const char *probe, char *share
 static inline int tu_mkdtemp(char *dir, size_t n, const char *prefix) {
   if ((size_t)snprintf(dir, n, "/tmp/%s_XXXXXX", prefix) >= n) return -1;
   return mkdtemp(dir) ? 0 : -1;
+}
+
+/* Wall-clock seconds (monotonic). */
+static inline double tu_wtime(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* The supports' reaction of a standing solve: the sum of the RF columns (8-10) of footfe solve's
+ * nodes.csv over its fixed nodes; their number (0 if the file cannot be read). */
+static inline int tu_support_reaction(const char *nodes_csv, double r[3]) {
+  FILE *f = fopen(nodes_csv, "r");
+  char line[1024];
+  int n = 0;
+  r[0] = r[1] = r[2] = 0;
+  while (f && fgets(line, sizeof(line), f)) {
+    if (line[0] == '#' || !strncmp(line, "id,", 3)) continue;
+    double v[10];
+    if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7],
+               &v[8], &v[9]) == 10)
+      r[0] += v[7], r[1] += v[8], r[2] += v[9], n++;
+  }
+  if (f) fclose(f);
+  return n;
 }
 
 /* rm -rf dir; 0 on success. */

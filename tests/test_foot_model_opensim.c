@@ -95,18 +95,9 @@ int main(void) {
     tu_read_text(path, log, sizeof(log));
     CHECK(rc == 0 && strstr(log, "converged:"), "the OpenSim model meshed at h = 3 and stood on 600 N: exit %d\n%s", rc, log);
     snprintf(path, sizeof(path), "%s/b/solve/nodes.csv", tmp);
-    FILE *f = fopen(path, "r");
-    double rz = 0, rx = 0, ry = 0;
-    char line[1024];
-    int n = 0;
-    while (f && fgets(line, sizeof(line), f)) {
-      if (line[0] == '#' || !strncmp(line, "id,", 3)) continue;
-      double v[10];
-      if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7],
-                 &v[8], &v[9]) == 10)
-        rx += v[7], ry += v[8], rz += v[9], n++;
-    }
-    if (f) fclose(f);
+    double r[3];
+    const int n = tu_support_reaction(path, r);
+    const double rx = r[0], ry = r[1], rz = r[2];
     CHECK(n > 0 && fabs(rz - 600) < 6e-4 && fabs(rx) < 6e-4 && fabs(ry) < 6e-4,
           "the supports carry (%.6g, %.6g, %.6g) N over %d nodes, expected (0, 0, 600)", rx, ry, rz, n);
     printf("stood on 600 N: supports (%.3g, %.3g, %.9g) N\n", rx, ry, rz);

@@ -514,22 +514,38 @@ static double orient3d(const double *a, const double *b, const double *c, const 
   return ffm_dot(ad, n);
 }
 
-/* Does segment pq cross triangle abc properly (strict signs)? Then *at = the crossing point. */
-static int seg_tri(const double *p, const double *q, const double *a, const double *b, const double *c, double *at) {
+/* Does segment pq cross triangle abc properly? Each orientation must be clear of zero by tol
+ * (a volume, mm^3): a point within about tol / L^2 of a plane counts as on it, so that the
+ * rounding of nearly coplanar triangles (a finely split scan in single precision far from the
+ * origin) makes no crossing. Then *at = the crossing point. */
+static int seg_tri(const double *p, const double *q, const double *a, const double *b, const double *c, double tol,
+                   double *at) {
   double o1 = orient3d(a, b, c, p), o2 = orient3d(a, b, c, q);
-  if (!((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0))) return 0;
+  if (!((o1 > tol && o2 < -tol) || (o1 < -tol && o2 > tol))) return 0;
   double s1 = orient3d(p, q, a, b), s2 = orient3d(p, q, b, c), s3 = orient3d(p, q, c, a);
-  if (!((s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0))) return 0;
+  if (!((s1 > tol && s2 > tol && s3 > tol) || (s1 < -tol && s2 < -tol && s3 < -tol))) return 0;
   double f = o1 / (o1 - o2);
   for (int i = 0; i < 3; i++) at[i] = p[i] + f * (q[i] - p[i]);
   return 1;
 }
 
-/* Non-coplanar triangles cross iff an edge of one crosses the other. */
+/* Non-coplanar triangles cross iff an edge of one crosses the other. The orientations' zero
+ * band: 1e-3 L^3 for the longest edge L of the two (a point within about L / 1000 of a plane is
+ * on it), and never below the rounding of the coordinates' magnitude X (1e-12 X L^2). */
 static int tri_tri(const trirec *A, const trirec *B, double *at) {
+  double L2 = 0, X = 0;
+  const trirec *T[2] = {A, B};
+  for (int t = 0; t < 2; t++)
+    for (int e = 0; e < 3; e++) {
+      const double *u = T[t]->p[e], *w = T[t]->p[(e + 1) % 3];
+      const double d[3] = {w[0] - u[0], w[1] - u[1], w[2] - u[2]};
+      L2 = fmax(L2, ffm_dot(d, d));
+      X = fmax(X, fmax(fabs(u[0]), fmax(fabs(u[1]), fabs(u[2]))));
+    }
+  const double tol = fmax(1e-3 * L2 * sqrt(L2), 1e-12 * X * L2);
   for (int e = 0; e < 3; e++) {
-    if (seg_tri(A->p[e], A->p[(e + 1) % 3], B->p[0], B->p[1], B->p[2], at)) return 1;
-    if (seg_tri(B->p[e], B->p[(e + 1) % 3], A->p[0], A->p[1], A->p[2], at)) return 1;
+    if (seg_tri(A->p[e], A->p[(e + 1) % 3], B->p[0], B->p[1], B->p[2], tol, at)) return 1;
+    if (seg_tri(B->p[e], B->p[(e + 1) % 3], A->p[0], A->p[1], A->p[2], tol, at)) return 1;
   }
   return 0;
 }
