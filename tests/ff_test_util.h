@@ -133,6 +133,21 @@ static inline double tu_wtime(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* Run "cmd > logpath 2>&1", read the log into log (n bytes); the exit status as tu_run gives it;
+ * *secs (may be NULL) the wall time it took. */
+static inline int tu_run_log(const char *cmd, const char *logpath, char *log, size_t n, double *secs) {
+  size_t len = strlen(cmd) + strlen(logpath) + 16;
+  char *full = malloc(len);
+  if (!full) return -1;
+  snprintf(full, len, "%s > '%s' 2>&1", cmd, logpath);
+  const double t0 = tu_wtime();
+  int rc = tu_run(full);
+  if (secs) *secs = tu_wtime() - t0;
+  free(full);
+  tu_read_text(logpath, log, n);
+  return rc;
+}
+
 /* The supports' reaction of a standing solve: the sum of the RF columns (8-10) of footfe solve's
  * nodes.csv over its fixed nodes; their number (0 if the file cannot be read). */
 static inline int tu_support_reaction(const char *nodes_csv, double r[3]) {

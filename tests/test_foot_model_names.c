@@ -50,9 +50,8 @@ int main(void) {
   /* a toe's file and a phalanx of the same toe */
   snprintf(cmd, sizeof(cmd), "ln -s '%s/meshes/toe_1.obj' '%s/bones/prox_phalanx1_rvs.obj'", FF_SOURCE_DIR, tmp);
   tu_run(cmd);
-  snprintf(cmd, sizeof(cmd), "'%s' model '%s/bones' -o '%s/out1/foot.yaml' > '%s' 2>&1", exe, tmp, tmp, path);
-  rc = tu_run(cmd);
-  tu_read_text(path, log, sizeof(log));
+  snprintf(cmd, sizeof(cmd), "'%s' model '%s/bones' -o '%s/out1/foot.yaml'", exe, tmp, tmp);
+  rc = tu_run_log(cmd, path, log, sizeof(log), NULL);
   CHECK(rc == 1 && strstr(log, "bone 'toe_1' has a file of its own") && strstr(log, "hallux.obj") &&
             strstr(log, "1 phalanx file"),
         "the hallux and a phalanx of it: exit %d, expected 1 naming both\n%s", rc, log);
@@ -65,9 +64,8 @@ int main(void) {
            "'%s/bones/hallux_distal.stl'", FF_SOURCE_DIR, tmp, FF_SOURCE_DIR, tmp);
   tu_run(cmd);
   snprintf(path, sizeof(path), "%s/model.log", tmp);
-  snprintf(cmd, sizeof(cmd), "'%s' model '%s/bones' -o '%s/out1/foot.yaml' > '%s' 2>&1", exe, tmp, tmp, path);
-  rc = tu_run(cmd);
-  tu_read_text(path, log, sizeof(log));
+  snprintf(cmd, sizeof(cmd), "'%s' model '%s/bones' -o '%s/out1/foot.yaml'", exe, tmp, tmp);
+  rc = tu_run_log(cmd, path, log, sizeof(log), NULL);
   CHECK(rc == 1 && strstr(log, "two files name one phalanx of bone 'toe_1'") && strstr(log, "Distal_Phalanx_1.obj") &&
             strstr(log, "hallux_distal.stl"),
         "two files for the hallux's distal phalanx: exit %d, expected 1 naming both\n%s", rc, log);

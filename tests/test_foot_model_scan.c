@@ -182,12 +182,10 @@ int main(void) {
   CHECK(ntri > 250000, "only %ld triangles", ntri);
 
   /* footfe model */
+  double t_model, t_check, t_mesh;
   snprintf(path, sizeof(path), "%s/model.log", tmp);
-  snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' model scan -o scan.yaml --scale 1000 > '%s' 2>&1", tmp, exe, path);
-  double t0 = tu_wtime();
-  int rc = tu_run(cmd);
-  const double t_model = tu_wtime() - t0;
-  tu_read_text(path, log, sizeof(log));
+  snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' model scan -o scan.yaml --scale 1000", tmp, exe);
+  int rc = tu_run_log(cmd, path, log, sizeof(log), &t_model);
   printf("%s", log);
   CHECK(rc == 0 && strstr(log, "0 errors") && strstr(log, ": 12 bones (no file for toe_1, toe_2, toe_3, toe_4, toe_5)") &&
             strstr(log, "not used (no bone of the template has their names): Fibula.stl, Tibia.stl"),
@@ -197,22 +195,16 @@ int main(void) {
 
   /* footfe check */
   snprintf(path, sizeof(path), "%s/check.log", tmp);
-  snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' check scan.yaml > '%s' 2>&1", tmp, exe, path);
-  t0 = tu_wtime();
-  rc = tu_run(cmd);
-  const double t_check = tu_wtime() - t0;
-  tu_read_text(path, log, sizeof(log));
+  snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' check scan.yaml", tmp, exe);
+  rc = tu_run_log(cmd, path, log, sizeof(log), &t_check);
   const double narrowest = number_after(log, "(narrowest ");
   CHECK(rc == 0 && strstr(log, " 0 errors") && narrowest > 0.5 && narrowest < 1.0,
         "footfe check on the scan model: exit %d, narrowest joint space %.2f mm\n%s", rc, narrowest, log);
 
   /* footfe mesh at the default h */
   snprintf(path, sizeof(path), "%s/mesh.log", tmp);
-  snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' mesh scan.yaml -o mesh2 --h 2 > '%s' 2>&1", tmp, exe, path);
-  t0 = tu_wtime();
-  rc = tu_run(cmd);
-  const double t_mesh = tu_wtime() - t0;
-  tu_read_text(path, log, sizeof(log));
+  snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' mesh scan.yaml -o mesh2 --h 2", tmp, exe);
+  rc = tu_run_log(cmd, path, log, sizeof(log), &t_mesh);
   ff_foot m;
   ff_foot_init(&m);
   snprintf(path, sizeof(path), "%s/scan.yaml", tmp);

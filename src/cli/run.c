@@ -312,6 +312,12 @@ static int write_summary(const char *path, const ff_run_job *job, const ff_run_p
   cJSON_AddNumberToObject(s, "max_penetration_mm", st->max_penetration);
   cJSON_AddNumberToObject(s, "wall_time_s", t_wall);
   cJSON_AddNumberToObject(s, "solve_time_s", st->t_total);
+  cJSON *ts = cJSON_AddObjectToObject(s, "solve_time_split_s"); /* of solve_time_s */
+  cJSON_AddNumberToObject(ts, "setup", st->t_setup);
+  cJSON_AddNumberToObject(ts, "assembly", st->t_assembly);
+  cJSON_AddNumberToObject(ts, "factorisation", st->t_factor);
+  cJSON_AddNumberToObject(ts, "solution", st->t_solve);
+  cJSON_AddNumberToObject(s, "factor_nonzeros", st->nnz_factor);
   cJSON_AddNumberToObject(s, "peak_memory_bytes", (double)ff_peak_rss());
   cJSON_AddNumberToObject(s, "dofs", st->ndof);
   cJSON_AddNumberToObject(root, "nodes", m->nnode);
