@@ -276,10 +276,20 @@ static attempt_result newton_direction(solver_state *s, int step, int incr, int 
 
 /* ---- line search -------------------------------------------------------------------------- */
 
+#define LS_BRACKET_TOL 0.25 /* once bracketed: accept |s(eta)| <= this |s(0)| */
+#define LS_BRACKET_TRIES 8  /* residual evaluations at most */
+#define LS_ETA_MIN 1e-3
+
 /* Line search on s(eta) = du . R(u + eta du), the derivative of the potential along du, as a
  * safeguard: from the second iteration on, a full step that increases the residual norm with
- * |s(1)| > ls_tol |s(0)| moves eta to the zero of the linear interpolant of s (at most three
- * times, eta in [0.1, 1]). The first iteration keeps the full step: it carries the load
+ * |s(1)| > ls_tol |s(0)| and s(1) > 0 (it overshot the minimum along du) is followed by the root
+ * of s in [0, 1], by Illinois regula falsi until |s| <= LS_BRACKET_TOL |s(0)| (at most
+ * LS_BRACKET_TRIES residuals, eta >= LS_ETA_MIN). Accepting the first shorter step whose residual
+ * is below the last one, with eta held at 0.1 or more, as before, made a stiffening direction (a
+ * skin node of the pad pressed into the ground, the chord's root well short of the minimum)
+ * crawl: 10 % of the way per full Newton iteration for fifteen iterations (midstance at h = 4:
+ * 597 iterations, 287 factorisations, 122 s on one core; with the root found: 527, 215, 94 s,
+ * the same state). The first iteration keeps the full step: it carries the load
  * increment, and shortening it (a bending-dominated body has its energy minimum along the first
  * direction at a small eta) only costs iterations. A trial state that inverts an element halves
  * eta. Under full Newton only the full step is assembled with the tangent (a shortened one gets
@@ -292,6 +302,9 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
   const int n = s->n;
   double eta = 1.0;
   int tries = 0;
+  /* the bracket of the root of s(eta) once the full step has overshot it: [a, b], s(a) < 0 < s(b) */
+  double a = 0, sa = s0, b = 1, sb = 0;
+  int bracket = 0, kept = 0;
   *ok = 0;
   *have_K = 0;
   for (;;) {
@@ -300,7 +313,8 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
     *rc = ff_solver_assemble(s, s->utrial, I->nlgeom, *have_K, NULL, NULL, &I->energy);
     if (*rc != FF_OK) {
       if (++tries > 8) break;
-      eta *= 0.5;
+      if (bracket) b = eta, sb = INFINITY;
+      eta = bracket ? 0.5 * (a + eta) : 0.5 * eta;
       continue;
     }
     I->rnorm = residual(s, &I->fref);
@@ -308,16 +322,39 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
     double s1 = dot_free(s, s->du, s->R);
     /* Contact and the rods keep their active sets through a round of iterations, so the residual
      * of a round is smooth and, but for friction's slip, the gradient of a potential. */
-    const int accept = !o->line_search || it == 1 || I->rnorm <= rprev || s0 >= 0 ||
-                       fabs(s1) <= o->ls_tol * fabs(s0) || tries >= 3 ||
-                       (s1 * s0 > 0 && fabs(s1) > fabs(s0)); /* still descending faster: no extrapolation past 1 */
+    int accept;
+    if (!bracket)
+      accept = !o->line_search || it == 1 || I->rnorm <= rprev || s0 >= 0 || fabs(s1) <= o->ls_tol * fabs(s0) ||
+               tries >= 3 || (s1 * s0 > 0 && fabs(s1) > fabs(s0)); /* still descending faster: no extrapolation past 1 */
+    else
+      accept = fabs(s1) <= LS_BRACKET_TOL * fabs(s0) || tries >= LS_BRACKET_TRIES;
     if (accept) {
       *ok = 1;
       break;
     }
-    double next = eta * s0 / (s0 - s1);
-    if (!(next >= 0.1)) next = 0.1;
-    if (next > 1.0) next = 1.0;
+    /* The full step overshot the minimum along du (s changed sign) or left s negative with the
+     * residual grown: the root of s in the bracket by regula falsi, the Illinois way (the end
+     * kept twice has its value halved), down to eta = LS_ETA_MIN. */
+    if (!bracket) {
+      if (!(s1 > 0)) { /* no sign change: the full step it is */
+        *ok = 1;
+        break;
+      }
+      bracket = 1;
+      b = 1, sb = s1;
+    } else if (s1 > 0) {
+      b = eta, sb = s1;
+      if (kept == -1) sa *= 0.5;
+      kept = -1;
+    } else {
+      a = eta, sa = s1;
+      if (kept == 1) sb *= 0.5;
+      kept = 1;
+    }
+    double next = isfinite(sb) ? (a * sb - b * sa) / (sb - sa) : 0.5 * (a + b);
+    if (!(next > a + 0.01 * (b - a))) next = a + 0.01 * (b - a);
+    if (next > b - 0.01 * (b - a)) next = b - 0.01 * (b - a);
+    if (next < LS_ETA_MIN) next = LS_ETA_MIN;
     eta = next;
     tries++;
   }
