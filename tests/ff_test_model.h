@@ -167,4 +167,25 @@ static inline double tm_rel(double a, double b, double floor) {
   return fabs(a - b) / s;
 }
 
+/* One 10 mm cube element of the given law on the symmetry planes x = 0, y = 0 and z = 0, in a
+ * large-deformation step of one fixed increment: the step's index; *mat the material. The four
+ * nodes of the face x = 10 are tm_node(1, 1, 1, j, k), j, k in {0, 1}, for the caller to load. */
+static inline int tm_sym_cube(ff_model *m, const char *law, const char *spec, int *mat) {
+  tm_box(m, 1, 1, 1, 10, 10, 10);
+  *mat = tm_material(m, law, law, spec, NULL, NULL);
+  m->hex_mat[0] = *mat;
+  int s = tm_step(m, 1, 1.0, 1e-6);
+  m->step[s].direct = 1;
+  m->step[s].max_inc = 1;
+  for (int k = 0; k <= 1; k++)
+    for (int j = 0; j <= 1; j++)
+      for (int i = 0; i <= 1; i++) {
+        int n = tm_node(1, 1, i, j, k);
+        if (i == 0) tm_fix(m, s, n, 0, 0.0);
+        if (j == 0) tm_fix(m, s, n, 1, 0.0);
+        if (k == 0) tm_fix(m, s, n, 2, 0.0);
+      }
+  return s;
+}
+
 #endif

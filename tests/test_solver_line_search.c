@@ -24,21 +24,10 @@ int main(void) {
   const double forces[4] = {2.0, 8.0, 50.0, 300.0}; /* N on the 10 x 10 mm face */
   for (int c = 0; c < 4; c++) {
     ff_model m;
-    tm_box(&m, 1, 1, 1, 10, 10, 10);
-    int mat = tm_material(&m, "fat_pad", "fat_pad", "a=0.006, b=10.1, nu=0.49", NULL, NULL);
-    m.hex_mat[0] = mat;
-    int s = tm_step(&m, 1, 1.0, 1e-6);
-    m.step[s].direct = 1;
-    m.step[s].max_inc = 1;
+    int mat;
+    int s = tm_sym_cube(&m, "fat_pad", "a=0.006, b=10.1, nu=0.49", &mat);
     for (int k = 0; k <= 1; k++)
-      for (int j = 0; j <= 1; j++)
-        for (int i = 0; i <= 1; i++) {
-          int n = tm_node(1, 1, i, j, k);
-          if (i == 0) tm_fix(&m, s, n, 0, 0.0);
-          if (j == 0) tm_fix(&m, s, n, 1, 0.0);
-          if (k == 0) tm_fix(&m, s, n, 2, 0.0);
-          if (i == 1) tm_load(&m, s, n, 0, -forces[c] / 4);
-        }
+      for (int j = 0; j <= 1; j++) tm_load(&m, s, tm_node(1, 1, 1, j, k), 0, -forces[c] / 4);
     ff_ctx ctx;
     ff_ctx_init(&ctx);
     ff_result r;
@@ -61,21 +50,10 @@ int main(void) {
     if (!(ux < -1.0)) TM_FAIL("%g N: compressed by only %.3f mm", forces[c], -ux);
     /* the same element driven by that displacement: its reaction is the force */
     ff_model d;
-    tm_box(&d, 1, 1, 1, 10, 10, 10);
-    int md = tm_material(&d, "fat_pad", "fat_pad", "a=0.006, b=10.1, nu=0.49", NULL, NULL);
-    d.hex_mat[0] = md;
-    int sd = tm_step(&d, 1, 1.0, 1e-6);
-    d.step[sd].direct = 1;
-    d.step[sd].max_inc = 1;
+    int md;
+    int sd = tm_sym_cube(&d, "fat_pad", "a=0.006, b=10.1, nu=0.49", &md);
     for (int k = 0; k <= 1; k++)
-      for (int j = 0; j <= 1; j++)
-        for (int i = 0; i <= 1; i++) {
-          int n = tm_node(1, 1, i, j, k);
-          if (i == 0) tm_fix(&d, sd, n, 0, 0.0);
-          if (j == 0) tm_fix(&d, sd, n, 1, 0.0);
-          if (k == 0) tm_fix(&d, sd, n, 2, 0.0);
-          if (i == 1) tm_fix(&d, sd, n, 0, ux);
-        }
+      for (int j = 0; j <= 1; j++) tm_fix(&d, sd, tm_node(1, 1, 1, j, k), 0, ux);
     ff_result rd;
     ff_solve_stats std;
     ff_solver_options od;

@@ -19,22 +19,11 @@ static void record(void *data, const ff_progress *p) {
 
 static void run(const char *law, const char *spec, double stretch) {
   ff_model m;
-  tm_box(&m, 1, 1, 1, 10, 10, 10);
-  int mat = tm_material(&m, law, law, spec, NULL, NULL);
-  m.hex_mat[0] = mat;
-  int s = tm_step(&m, 1, 1.0, 1e-6);
-  m.step[s].direct = 1;
-  m.step[s].max_inc = 1;
-  /* Symmetry planes x = 0, y = 0, z = 0; the face x = 10 moves to 10 * stretch. */
+  int mat;
+  int s = tm_sym_cube(&m, law, spec, &mat);
+  /* the face x = 10 moves to 10 * stretch */
   for (int k = 0; k <= 1; k++)
-    for (int j = 0; j <= 1; j++)
-      for (int i = 0; i <= 1; i++) {
-        int n = tm_node(1, 1, i, j, k);
-        if (i == 0) tm_fix(&m, s, n, 0, 0.0);
-        if (j == 0) tm_fix(&m, s, n, 1, 0.0);
-        if (k == 0) tm_fix(&m, s, n, 2, 0.0);
-        if (i == 1) tm_fix(&m, s, n, 0, 10.0 * (stretch - 1));
-      }
+    for (int j = 0; j <= 1; j++) tm_fix(&m, s, tm_node(1, 1, 1, j, k), 0, 10.0 * (stretch - 1));
   ff_ctx ctx;
   ff_ctx_init(&ctx);
   ff_result r;
