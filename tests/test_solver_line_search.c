@@ -69,6 +69,8 @@ int main(void) {
       TM_FAIL("%g N: the displacement-driven element reacts with %.9g N", forces[c], -rf);
     ff_result_free(&r);
     ff_result_free(&rd);
+    ff_solve_stats_free(&st);
+    ff_solve_stats_free(&std);
     ff_model_free(&m);
     ff_model_free(&d);
   }
