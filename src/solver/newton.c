@@ -144,6 +144,7 @@ typedef struct iterate {
   int K_current;     /* S.val holds the tangent at the current iterate */
   int pair_ok;       /* R is a true residual of the current iterate (the predictor's R + K du_presc is not) */
   double rnorm, fref, energy;
+  int short_run;     /* consecutive iterations whose line search shortened the step */
 } iterate;
 
 /* ---- predictor ---------------------------------------------------------------------------- */
@@ -279,17 +280,22 @@ static attempt_result newton_direction(solver_state *s, int step, int incr, int 
 #define LS_BRACKET_TOL 0.25 /* once bracketed: accept |s(eta)| <= this |s(0)| */
 #define LS_BRACKET_TRIES 8  /* residual evaluations at most */
 #define LS_ETA_MIN 1e-3
+#define LS_CRAWL 2          /* shortened steps in a row before the root is searched for */
 
 /* Line search on s(eta) = du . R(u + eta du), the derivative of the potential along du, as a
  * safeguard: from the second iteration on, a full step that increases the residual norm with
- * |s(1)| > ls_tol |s(0)| and s(1) > 0 (it overshot the minimum along du) is followed by the root
- * of s in [0, 1], by Illinois regula falsi until |s| <= LS_BRACKET_TOL |s(0)| (at most
- * LS_BRACKET_TRIES residuals, eta >= LS_ETA_MIN). Accepting the first shorter step whose residual
- * is below the last one, with eta held at 0.1 or more, as before, made a stiffening direction (a
- * skin node of the pad pressed into the ground, the chord's root well short of the minimum)
- * crawl: 10 % of the way per full Newton iteration for fifteen iterations (midstance at h = 4:
- * 597 iterations, 287 factorisations, 122 s on one core; with the root found: 527, 215, 94 s,
- * the same state). The first iteration keeps the full step: it carries the load
+ * |s(1)| > ls_tol |s(0)| moves eta to the zero of the linear interpolant of s (at most three
+ * times, eta in [0.1, 1]), the first that lowers the residual taken. Where that has shortened
+ * the last LS_CRAWL steps in a row (a stiffening direction, such as a skin node of the pad pressed
+ * into the ground, where the chord's root falls well short of the minimum along du and the
+ * iterate crawls: 10 % of the way per full Newton iteration for fifteen iterations), a full
+ * step that overshoots the minimum (s(1) > 0) is followed instead by the root of s in [0, 1], by
+ * Illinois regula falsi until |s| <= LS_BRACKET_TOL |s(0)| (at most LS_BRACKET_TRIES residuals,
+ * eta >= LS_ETA_MIN), taken if it lowers the residual norm, else the trial of the search that
+ * lowered it most (with friction's slip the residual is not the gradient of a potential, so its
+ * minimum along du need not be the root), else the last one. Searching for the root at every
+ * shortened step stalled heel strike at h = 4 at 49 % of its load, where the first rule
+ * converges. The first iteration keeps the full step: it carries the load
  * increment, and shortening it (a bending-dominated body has its energy minimum along the first
  * direction at a small eta) only costs iterations. A trial state that inverts an element halves
  * eta. Under full Newton only the full step is assembled with the tangent (a shortened one gets
@@ -305,6 +311,7 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
   /* the bracket of the root of s(eta) once the full step has overshot it: [a, b], s(a) < 0 < s(b) */
   double a = 0, sa = s0, b = 1, sb = 0;
   int bracket = 0, kept = 0;
+  double best_eta = -1, best_r = rprev; /* the trial of the bracket with the lowest residual below rprev */
   *ok = 0;
   *have_K = 0;
   for (;;) {
@@ -326,8 +333,25 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
     if (!bracket)
       accept = !o->line_search || it == 1 || I->rnorm <= rprev || s0 >= 0 || fabs(s1) <= o->ls_tol * fabs(s0) ||
                tries >= 3 || (s1 * s0 > 0 && fabs(s1) > fabs(s0)); /* still descending faster: no extrapolation past 1 */
-    else
-      accept = fabs(s1) <= LS_BRACKET_TOL * fabs(s0) || tries >= LS_BRACKET_TRIES;
+    else {
+      /* the root, where it also lowers the residual (with friction's slip the residual is not a
+       * gradient, and the minimum along du need not lower it) */
+      const int root = fabs(s1) <= LS_BRACKET_TOL * fabs(s0);
+      accept = root && I->rnorm <= rprev;
+      if (!accept && I->rnorm < best_r) best_r = I->rnorm, best_eta = eta;
+      if (!accept && (root || tries >= LS_BRACKET_TRIES)) {
+        /* no root that lowers the residual: the trial that lowered it most, if any, else this */
+        if (best_eta >= 0 && best_eta != eta) {
+          eta = best_eta;
+          for (int d = 0; d < n; d++) s->utrial[d] = s->u[d] + eta * s->du[d];
+          *have_K = 0;
+          *rc = ff_solver_assemble(s, s->utrial, I->nlgeom, 0, NULL, NULL, &I->energy);
+          if (*rc != FF_OK) break;
+          I->rnorm = residual(s, &I->fref);
+        }
+        accept = 1;
+      }
+    }
     if (accept) {
       *ok = 1;
       break;
@@ -335,6 +359,15 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
     /* The full step overshot the minimum along du (s changed sign) or left s negative with the
      * residual grown: the root of s in the bracket by regula falsi, the Illinois way (the end
      * kept twice has its value halved), down to eta = LS_ETA_MIN. */
+    if (!bracket && (I->short_run < LS_CRAWL || tries > 0)) {
+      /* the chord's root, at least 0.1, taken if it lowers the residual */
+      double next = eta * s0 / (s0 - s1);
+      if (!(next >= 0.1)) next = 0.1;
+      if (next > 1.0) next = 1.0;
+      eta = next;
+      tries++;
+      continue;
+    }
     if (!bracket) {
       if (!(s1 > 0)) { /* no sign change: the full step it is */
         *ok = 1;
@@ -528,6 +561,7 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
 
     int ok, have_K, rc;
     double eta = line_search(s, it, s0, rprev, &I, &ok, &have_K, &rc);
+    I.short_run = eta < 1 ? I.short_run + 1 : 0;
     if (!fresh && (!ok || (!force_converged(o, I.rnorm, I.fref) &&
                            (I.rnorm > rprev ||
                             (it == 1 && !naug && (eta < 1 || I.rnorm > BFGS_REUSE_GAIN * rprev)))))) {
