@@ -4,9 +4,9 @@
  * length). From the undeformed state the tangent is the soft one and the full steps overshoot
  * into the stiff range, where the line search must shorten them: each load converges within 12
  * iterations to round-off, and to the right state: the same element driven by the displacement
- * found reacts with the force to 1e-6. (On the foot the bracketed root search of the line search
- * took midstance at h = 4 from 597 to 527 iterations; this element converges alike with the
- * earlier rule, so the test guards the convergence and the answer, not that gain.)
+ * found reacts with the force to 1e-6. (On the foot the root search where the chord rule crawls
+ * took toe-off at h = 4 from 2991 to 1708 iterations; this element converges alike either way,
+ * so the test guards the convergence and the answer, not that gain.)
  * ctest-label: verification */
 #include "ff_test_model.h"
 
