@@ -126,6 +126,12 @@ static inline int tu_mkdtemp(char *dir, size_t n, const char *prefix) {
   return mkdtemp(dir) ? 0 : -1;
 }
 
+/* The number printed right after key in text (NAN if key is not there). */
+static inline double tu_number_after(const char *text, const char *key) {
+  const char *p = text ? strstr(text, key) : NULL;
+  return p ? atof(p + strlen(key)) : 0.0 / 0.0;
+}
+
 /* Wall-clock seconds (monotonic). */
 static inline double tu_wtime(void) {
   struct timespec ts;

@@ -25,11 +25,6 @@
 static int fails = 0;
 #define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
 
-static double number_after(const char *text, const char *key) {
-  const char *p = text ? strstr(text, key) : NULL;
-  return p ? atof(p + strlen(key)) : NAN;
-}
-
 #ifndef FF_OSIM_STAND
 #define FF_OSIM_STAND 0
 #endif
@@ -74,8 +69,8 @@ int main(void) {
   CHECK(strstr(log, "1 phalanx file left out: distal_phalanx2_rvs.obj (toe_2)") != NULL && !strstr(log, "not used") &&
             !strstr(log, "moved from the missing toes"),
         "the defective phalanx not named, or files not used, or toes missing:\n%s", log);
-  const double pitch = number_after(log, "calcaneus "), decl = number_after(log, "first metatarsal declination "),
-               size = number_after(log, "foot "), most = number_after(log, "at most ");
+  const double pitch = tu_number_after(log, "calcaneus "), decl = tu_number_after(log, "first metatarsal declination "),
+               size = tu_number_after(log, "foot "), most = tu_number_after(log, "at most ");
   CHECK(pitch > 0 && pitch < 30 && decl > 0 && decl < 30, "calcaneal pitch %.1f, MT1 declination %.1f deg", pitch, decl);
   CHECK(size > 0.8 && size < 1.2, "the foot %.3f times the template", size);
   CHECK(most < 15, "an attachment point moved %.2f mm onto its bone", most);

@@ -121,11 +121,6 @@ static int write_stl(const char *path, const ff_surface *s, const double R[9], c
   return fclose(f);
 }
 
-static double number_after(const char *text, const char *key) {
-  const char *p = text ? strstr(text, key) : NULL;
-  return p ? atof(p + strlen(key)) : NAN;
-}
-
 int main(void) {
   const char *exe = getenv("FF_FOOTFE");
   if (!exe) return 1;
@@ -190,14 +185,14 @@ int main(void) {
   CHECK(rc == 0 && strstr(log, "0 errors") && strstr(log, ": 12 bones (no file for toe_1, toe_2, toe_3, toe_4, toe_5)") &&
             strstr(log, "not used (no bone of the template has their names): Fibula.stl, Tibia.stl"),
         "footfe model on the scan set: exit %d\n%s", rc, log);
-  const double most = number_after(log, "at most ");
+  const double most = tu_number_after(log, "at most ");
   CHECK(most < 1.0, "an attachment point stepped %.2f mm onto its bone", most);
 
   /* footfe check */
   snprintf(path, sizeof(path), "%s/check.log", tmp);
   snprintf(cmd, sizeof(cmd), "cd '%s' && '%s' check scan.yaml", tmp, exe);
   rc = tu_run_log(cmd, path, log, sizeof(log), &t_check);
-  const double narrowest = number_after(log, "(narrowest ");
+  const double narrowest = tu_number_after(log, "(narrowest ");
   CHECK(rc == 0 && strstr(log, " 0 errors") && narrowest > 0.5 && narrowest < 1.0,
         "footfe check on the scan model: exit %d, narrowest joint space %.2f mm\n%s", rc, narrowest, log);
 
