@@ -143,6 +143,11 @@ typedef struct ff_surface_report {
  * FF_ERR_MEMORY can be returned). Self-intersection tests use a uniform grid; coplanar
  * touching triangles are not counted. */
 int ff_surface_check(const ff_surface *s, ff_surface_report *rep, ff_ctx *ctx);
+/* Whether a report shows a defect of topology ff_surface_validate refuses: boundary edges,
+ * non-manifold edges or vertices, degenerate triangles, inconsistently oriented edges. */
+static inline int ff_surface_report_topology_bad(const ff_surface_report *r) {
+  return r->nboundary_edges || r->nnonmanifold_edges || r->nnonmanifold_verts || r->ndegenerate || r->ninconsistent_edges;
+}
 /* Check s and accept it as a closed solid, or return FF_ERR_INPUT for the first problem (in the
  * order: empty, boundary edges, non-manifold edges/vertices, degenerate faces, inconsistent
  * orientation, self-intersections) with a message naming s->name, the count and the first

@@ -111,8 +111,7 @@ static int validate_tolerant(const ff_foot *f, ff_surface *surf, ff_ctx *ctx) {
   for (int b = 0; b < f->nbone; b++) {
     ff_surface_report rep;
     FF_TRY(ff_surface_check(&surf[b], &rep, ctx));
-    int topo = rep.nboundary_edges || rep.nnonmanifold_edges || rep.nnonmanifold_verts || rep.ndegenerate ||
-               rep.ninconsistent_edges || rep.ntri == 0;
+    int topo = ff_surface_report_topology_bad(&rep) || rep.ntri == 0;
     if (topo) FF_TRY(ff_surface_validate(&surf[b], NULL, ctx));
     if (rep.reversed) ff_surface_flip(&surf[b]);
     if (rep.nself_intersections)

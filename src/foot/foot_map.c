@@ -199,7 +199,7 @@ static int drop_bad_phalanges(ff_foot_bone *b, double scale, ff_foot_map_report 
       ff_surface_free(&s);
       return -1;
     } else {
-      bad = r.nboundary_edges || r.nnonmanifold_edges || r.nnonmanifold_verts || r.ninconsistent_edges || r.ndegenerate;
+      bad = ff_surface_report_topology_bad(&r);
     }
     ff_surface_free(&s);
     if (!bad) {
@@ -312,6 +312,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, const ff_foot_map_opts *op
   for (int b = 0; b < nb0; b++) ff_surface_transform(&ts[b], 1.0, At);
   /* the user's bones, by name; the ones missing go as surgery takes a bone out */
   FF_CALLOC(ctx, keep, nb0 + 1);
+  int from_phalanges[6] = {0}; /* rays whose toe was looked for in phalanx files, and found */
   char path[4096];
   for (int b = 0; b < nb0; b++) {
     const int ff = find_file(dir, tmpl->bone[b].name, path, sizeof(path));
@@ -327,6 +328,7 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, const ff_foot_map_opts *op
                "%s: bone '%s' has a file of its own (%s) and %d phalanx file%s: keep the one or the others", dir, nm,
                path, nph, nph > 1 ? "s" : "");
       if (nph > 0) {
+        from_phalanges[ray] = 1;
         FF_TRY(set_phalanges(&out->bone[b], dir, found, ctx));
         out->bone[b].scale = scale;
         out->bone[b].has_transform = 0;
@@ -367,15 +369,9 @@ int ff_foot_map(const ff_foot *tmpl, const char *dir, const ff_foot_map_opts *op
       const char *name = list[k]->d_name;
       int used = !is_surface_file(name);
       for (int b = 0; b < nb0 && !used; b++) used = names_bone(name, tmpl->bone[b].name);
-      for (int b = 0; b < nb0 && !used; b++)
-        for (int k = 0; k <= out->bone[b].nmore && !used; k++) {
-          const char *fb = k ? out->bone[b].more[k - 1] : out->bone[b].file, *sl = fb ? strrchr(fb, '/') : NULL;
-          used = keep[b] && sl && !strcmp(sl + 1, name);
-        }
-      int ray, part; /* a phalanx left out of its toe is named with the reason */
-      for (int b = 0; b < nb0 && !used && phalanx_of(name, &ray, &part); b++)
-        used = keep[b] && !strncmp(tmpl->bone[b].name, "toe_", 4) && tmpl->bone[b].name[4] - '0' == ray &&
-               out->bone[b].nmore + 1 < 3 && strstr(rep->dropped, name);
+      /* a phalanx of a toe made of its phalanges: one of its files, or left out with the reason */
+      int ray, part;
+      if (!used && phalanx_of(name, &ray, &part)) used = from_phalanges[ray];
       if (!used) {
         size_t len = strlen(rep->ignored);
         snprintf(rep->ignored + len, sizeof(rep->ignored) - len, "%s%s", len ? ", " : "", name);

@@ -841,9 +841,8 @@ int ff_hexmesh_build(const ff_mesh_input *in, const ff_mesh_opts *opts, ff_hexme
       FF_TRY(bridge_pieces(&g, in, &o, b, bridge, &m.stats.bone_bridge[b], ctx));
       ff_log(ctx, FF_LOG_INFO, "bone %s: %d surfaces joined by %d bridging hex8", bone_name(in, b), in->bone_pieces[b],
              m.stats.bone_bridge[b]);
-      several[b] = 0; /* the pass below treats it as any bone */
     }
-    for (int b = 0; b < nb; b++) several[b] = !(in->bone_pieces && in->bone_pieces[b] > 1);
+    for (int b = 0; b < nb; b++) several[b] = !several[b]; /* now the others are left alone */
     FF_TRY(keep_largest_pieces(&g, nb, o.keep_fragments, several, m.stats.bone_fragments, &missing, ctx));
   }
   /* the cut planes of a virtual surgery: what they take (cut_zones), the cartilage now, the pad
