@@ -17,6 +17,10 @@
 
 
 enum { NX = 6, NY = 6, NZ = 3 };
+/* One round on the load path against the exact rounds: the largest displacement difference
+ * within this share of the largest displacement (friction's path differs by what the rounds
+ * left for the next increment). */
+#define PATH_ROUNDS_TOL 1e-2
 static const double L = 10.0, H = 5.0, E = 100.0, NU = 0.3, MU = 0.5, P = 0.1; /* N = P L^2 = 10 N */
 
 /* mode 0: push the top with T by force, 1: move the sole by 0.05 mm; path 0: a linear step (one
@@ -56,6 +60,17 @@ static void solve_tight(ff_model *m, ff_result *r, ff_solve_stats *ss) {
   ff_solver_options o;
   ff_solver_options_default(&o);
   o.tol_force = 1e-9;
+  tc_solve(m, r, ss, &o);
+}
+
+/* The same with one round of iterations at 1e-4 in the increments before the last (a case's
+ * default load path, docs/contact.md "Rounds on the load path"). */
+static void solve_path_rounds(ff_model *m, ff_result *r, ff_solve_stats *ss) {
+  ff_solver_options o;
+  ff_solver_options_default(&o);
+  o.tol_force = 1e-9;
+  o.path_rounds = 1;
+  o.tol_force_path = 1e-4;
   tc_solve(m, r, ss, &o);
 }
 
@@ -169,6 +184,33 @@ int main(void) {
       if (verbose)
         printf("friction %s, %s: friction %.9g N, normal %.9g N, %d of %d slipping, %d increments\n", how,
                mode ? "slide" : "stick", f[0], f[2], nslip, m.nset[sole].n, ss.nincrements);
+      {
+        /* One round on the load path: the answer of the exact rounds, and its balance. */
+        ff_result r1;
+        ff_solve_stats s1;
+        solve_path_rounds(&m, &r1, &s1);
+        CHECK(s1.converged, "friction %s, %s, one round on the path: not converged: %s", how, mode ? "slide" : "stick",
+              s1.message);
+        double f1[3], du = 0, umax = 0;
+        int ns1, no1;
+        sums(&m, &r1, sole, f1, &ns1, &no1);
+        for (int d = 0; d < 3 * m.nnode; d++) {
+          du = fmax(du, fabs(r1.u[d] - r.u[d]));
+          umax = fmax(umax, fabs(r.u[d]));
+        }
+        /* friction to the 1e-3 of mu N the rounds stop at (a sliding sole's slip directions fan
+         * out along a slightly different path), the normal force to the balance */
+        CHECK(du <= PATH_ROUNDS_TOL * umax && fabs(f1[0] - f[0]) <= 1e-3 * MU * N && fabs(f1[2] - f[2]) <= 1e-6 * N,
+              "friction %s, %s, one round on the path: displacements differ by %.3e mm (%.3e of the largest), "
+              "friction %.9g against %.9g N, normal %.9g against %.9g N",
+              how, mode ? "slide" : "stick", du, du / umax, f1[0], f[0], f1[2], f[2]);
+        if (verbose)
+          printf("  one round on the path: displacements within %.3e of the largest, %d rounds against %d, %d "
+                 "iterations against %d\n",
+                 du / umax, s1.naugment, ss.naugment, s1.niterations, ss.niterations);
+        ff_result_free(&r1);
+        ff_solve_stats_free(&s1);
+      }
       ff_result_free(&r);
       ff_solve_stats_free(&ss);
       ff_model_free(&m);

@@ -121,7 +121,17 @@ typedef struct ff_case {
   double tol_force, tol_energy;
   double dt0, dtmin, dtmax;
   int max_increments, max_iterations;
+  int path_rounds;           /* rounds of iterations at most in the increments before the last (0: all the
+                                boundary terms ask for); default FF_CASE_PATH_ROUNDS */
+  double tol_force_path;     /* force tolerance of those increments; default FF_CASE_TOL_FORCE_PATH */
 } ff_case;
+/* The load path of a case's solve (docs/contact.md, "Rounds on the load path"): the increments
+ * before the last stop after one round of iterations at a force tolerance of 1e-4, and go on from
+ * the multipliers and active sets that round's end has updated; the last increment converges
+ * every round to the case's tolerances. (On midstance at h = 4: 114 s to 60 s, the ground
+ * reaction within 0.2 N.) */
+#define FF_CASE_PATH_ROUNDS 1
+#define FF_CASE_TOL_FORCE_PATH 1e-4
 
 void ff_case_init(ff_case *c);
 void ff_case_free(ff_case *c);

@@ -62,6 +62,13 @@ typedef struct ff_solver_options {
                            factorised as K + beta diag(K) by Cholesky; 0: always LDL' */
   ff_method method;     /* FF_METHOD_BFGS (default) or FF_METHOD_NEWTON, see above */
   int max_updates;      /* BFGS: quasi-Newton updates before a fresh tangent (default 12) */
+  /* Increments before a step's last (the load path, not the answer): the force tolerance there
+   * (<= 0: tol_force; a looser one only where it is looser) and the rounds of iterations at most
+   * (<= 0: as many as the boundary terms ask for). An increment that reaches its last round
+   * updates the multipliers and active sets as for another round and is accepted: the next
+   * increment starts from them (docs/contact.md, "Rounds on the load path"). */
+  double tol_force_path;
+  int path_rounds;
   int nthreads;         /* assembly threads (<= 0: runtime default) */
   const char *linear_solver; /* sparse direct solver by name: "cholmod" (NULL, the default: supernodal
                            Cholesky, the damped and LDL' fallbacks above) or "umfpack" (LU: any

@@ -157,6 +157,8 @@ int ff_run_solve(ff_run_job *job, const ff_run_opts *o, ff_ctx *ctx) {
   opt.method = c->method;
   if (c->tol_force > 0) opt.tol_force = c->tol_force;
   if (c->tol_energy > 0) opt.tol_energy = c->tol_energy;
+  opt.path_rounds = c->path_rounds;
+  opt.tol_force_path = c->tol_force_path;
   opt.progress = solve_progress;
   opt.progress_data = (void *)&o->quiet;
   FF_TRY(ff_result_alloc(&job->r, &job->cm.fm.model, ctx));

@@ -15,7 +15,8 @@
  *   t_tr = t_n - k_t P (x - x_n);  stick if |t_tr| <= b (t = t_tr), else slip t = b t_tr/|t_tr|,
  * k_t = mu lam_bar / s_el at the increment's start, s_el the elastic slip allowed (0.005 of the
  * node's size, Abaqus' default), so that stick and slip part at about the same small slip whatever
- * the load; a node whose multiplier is still 0 sticks, with k_t = k. Within one round of Newton iterations the bound is fixed, so the
+ * the load; a node whose multiplier is still 0 sticks, with k_t = k, and one held closed whose
+ * multiplier pulls has no friction. Within one round of Newton iterations the bound is fixed, so the
  * friction law is Tresca's and its consistent tangent is symmetric: normal k n n; stick k_t P;
  * slip b k_t / |t_tr| (P - tau tau), tau = t_tr/|t_tr|. After Newton has
  * converged, lam_bar <- lam (augmentation) and a new round starts, until the largest penetration of
@@ -31,7 +32,14 @@
  * to the law max(0, ...) at every iteration instead, such a node makes Newton itself cycle
  * between two states); what the frozen nodes leave (a slight pull) footfe run counts and
  * reports (ff_run_ground_pull). The multipliers of the other nodes are augmented in
- * the same round as the set's changes (plane_augment). */
+ * the same round as the set's changes (plane_augment).
+ * Friction's active set: a node that stuck at the last accepted state is held sticking through
+ * the rounds (t = t_tr even beyond the bound) until a round's end finds its trial force beyond
+ * the bound; from then on in the increment it follows the return mapping above. The stick-to-slip
+ * kink at every iteration made full Newton crawl along shortened steps where hundreds of skin
+ * nodes cross it (midstance at h = 4: 542 iterations, 231 factorisations against 240 and 147 with
+ * the hold). A slipping node is not held slipping: a reversal of its slip by one elastic slip
+ * (about 0.02 mm) would take its trial force through zero, where the held slip force jumps. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -51,7 +59,7 @@ typedef struct plane {
   double *kt;         /* n: stick stiffness of the friction rounds (N/mm), 0: the normal penalty */
   int friction_rounds;/* the friction law is enforced in this increment (else the skin sticks) */
   double cap_factor;  /* the slip bounds' multiple of Coulomb's in this increment (1 at full release) */
-  int coulomb;        /* the rounds of this increment have begun: slip bounds from the multipliers */
+  int coulomb;        /* friction enforced in this increment: slip bounds from the multipliers */
   double *lam_bar;    /* n: multiplier of the current increment (N) */
   double *lam_c;      /* n: multiplier at the last accepted state */
   double *xt;         /* 3n: position at the last accepted state */
@@ -59,6 +67,8 @@ typedef struct plane {
   unsigned char *state_c; /* n: FF_CONTACT_* at the last accepted state */
   unsigned char *mode;    /* n: NODE_* in this round (the active set) */
   unsigned char *flips;   /* n: active-set changes in this increment */
+  unsigned char *fmode;   /* n: FRIC_* in this round (the friction active set) */
+  unsigned char *fflips;  /* n: its changes in this increment */
   int *face;          /* 4 per face: skin quads with every corner in the set, as set positions */
   int nface;
   int penalty_pending;/* size k at the next tangent assembly */
@@ -73,11 +83,14 @@ static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1]
  * before the first increment sets the holds, e.g. for a tangent assembled at set-up. */
 enum { NODE_FREE = 0, NODE_CLOSED = 1, NODE_OPEN = 2, NODE_FLIPPED = 4 /* within plane_augment only */ };
 enum { FLIPS_FREEZE = 3 };
+/* A closed node's friction hold in a round: the return mapping at every evaluation (before the
+ * holds are set), sticking or slipping. */
+enum { FRIC_FREE = 0, FRIC_STICK = 1, FRIC_SLIP = 2 };
 
 /* What node j of the set does at state u: gap, normal force, tangential force, state, and
  * (if K) the 3x3 tangent of the body force's negative. */
 typedef struct node_eval {
-  double g, lam, t[3], tr_norm;
+  double g, lam, t[3], tr_norm, cap;
   int state;
 } node_eval;
 
@@ -91,6 +104,7 @@ static void eval_node(const plane *P, int j, const double *u, node_eval *e, doub
   e->lam = P->lam_bar[j] - k * e->g;
   memset(e->t, 0, sizeof(e->t));
   e->tr_norm = 0;
+  e->cap = INFINITY;
   if (K) memset(K, 0, 9 * sizeof(double));
   /* Held open, or free and not pressed (a node exactly on the plane is in contact, with no force
    * yet); a node held closed keeps its (possibly negative) force. */
@@ -117,9 +131,16 @@ static void eval_node(const plane *P, int j, const double *u, node_eval *e, doub
    * the normal penalty). */
   const double kt = P->kt[j] > 0 ? P->kt[j] : k;
   for (int i = 0; i < 3; i++) tr[i] = P->tt[3 * j + i] - kt * (s[i] - sn * n[i]);
-  double trn = sqrt(dot3(tr, tr)), cap = P->coulomb && lb > 0 ? P->cap_factor * P->mu * lb : INFINITY;
+  /* The slip bound from the multiplier; a node that has none yet (it closed in this increment)
+   * sticks until its first round's end gives it one; a node held closed whose multiplier pulls
+   * (frozen after its changes) has no friction. */
+  double trn = sqrt(dot3(tr, tr)), cap = !P->coulomb || lb == 0 ? INFINITY : lb > 0 ? P->cap_factor * P->mu * lb : 0.0;
   e->tr_norm = trn;
-  if (trn <= cap) {
+  e->cap = cap;
+  /* Within a round a node is held sticking or slipping (fmode), whatever its trial force says,
+   * so that the iterations see a smooth problem; free, the return mapping decides. */
+  const int slip = trn > cap && P->fmode[j] != FRIC_STICK;
+  if (!slip) {
     memcpy(e->t, tr, sizeof(tr));
     if (K)
       for (int a = 0; a < 3; a++)
@@ -183,9 +204,9 @@ static int plane_eval(void *data, int b, const ff_term_state *s, double *fe, dou
 }
 
 /* The increment's multipliers are the accepted ones scaled with the loads (a prediction of where
- * the augmentation will take them under proportional loading), and so are the stick stiffnesses
- * k_t = mu lam_bar / s_el, which are then kept through the increment's rounds so that a round
- * moves only the slip bounds. */
+ * the augmentation will take them under proportional loading); with friction enforced, the slip
+ * bounds and the stick stiffnesses k_t = mu lam_bar / s_el follow from them at once and are kept
+ * through the increment's rounds, so that a round moves only the bounds. */
 static void plane_begin_increment(void *data, double load_ratio, double release) {
   plane *P = data;
   const double r = isfinite(load_ratio) && load_ratio > 0 ? load_ratio : 1.0;
@@ -198,11 +219,18 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
                      (P->xt[3 * j + 2] - P->p[2]) * P->nrm[2];
     P->mode[j] = P->state_c[j] != FF_CONTACT_OPEN || g <= 0.0 ? NODE_CLOSED : NODE_OPEN;
     P->flips[j] = 0;
+    P->fmode[j] = P->state_c[j] == FF_CONTACT_SLIP ? FRIC_SLIP : FRIC_STICK;
+    P->fflips[j] = 0;
   }
   P->friction_rounds = release > 0;
   P->cap_factor = release > 0 ? ff_release_bound(release) : 1.0;
   P->coulomb = 0;
   P->penalty_pending = 1;
+  if (P->friction_rounds && P->mu > 0) {
+    P->coulomb = 1;
+    for (int j = 0; j < P->n; j++)
+      P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
+  }
 }
 
 /* Converged round: no node on the wrong side of its hold, penetration within gap_tol, and (with
@@ -213,6 +241,7 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
  * friction release lets the skin relax) the set takes a round for every ring of nodes, and the
  * multipliers settle alongside instead of waiting for it. */
 #define FRICTION_TOL 1e-3
+#define FRICTION_HOLD_TOL 1e-3 /* a held stick or slip is wrong beyond this share of the bound */
 static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   plane *P = data;
   if (!P->have_k) return 0;
@@ -236,13 +265,22 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
         continue;
       }
     }
+    if ((P->mode[j] & NODE_CLOSED) && isfinite(e.cap) && P->fflips[j] < FLIPS_FREEZE) {
+      /* The friction hold: a sticking node whose trial force is beyond the bound slips, a
+       * slipping one whose trial force is within it sticks; the last change a node may make
+       * leaves it slipping (at its bound: no force beyond Coulomb's). */
+      if (P->fmode[j] == FRIC_STICK && e.tr_norm > (1 + FRICTION_HOLD_TOL) * e.cap) {
+        changed = 1;
+        P->fmode[j] = FRIC_SLIP;
+      }
+    }
     if (e.lam > 0 && fabs(e.g) > worst) worst = fabs(e.g);
     dlam += fabs(e.lam - P->lam_bar[j]);
     lsum += e.lam;
   }
   *measure = worst;
   const int friction = P->mu > 0 && P->friction_rounds;
-  if (!changed && worst <= P->gap_tol && (!friction || (P->coulomb && dlam <= FRICTION_TOL * lsum))) return 0;
+  if (!changed && worst <= P->gap_tol && (!friction || dlam <= FRICTION_TOL * lsum)) return 0;
   for (int j = 0; j < P->n; j++) {
     if (P->mode[j] & NODE_FLIPPED) {
       P->mode[j] &= (unsigned char)~NODE_FLIPPED;
@@ -251,14 +289,6 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
     node_eval e;
     eval_node(P, j, s->u, &e, NULL);
     P->lam_bar[j] = e.lam;
-  }
-  if (friction && !P->coulomb) {
-    /* The first friction round: bounds mu lam_bar, stick stiffness mu lam_bar / s_el, from the
-     * sticking state just converged; kept through the rounds. */
-    P->coulomb = 1;
-    for (int j = 0; j < P->n; j++)
-      P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
-    return FF_AUGMENT_TANGENT;
   }
   return changed ? FF_AUGMENT_TANGENT : FF_AUGMENT_FORCES;
 }
@@ -340,6 +370,8 @@ static void plane_destroy(void *data) {
   free(P->state_c);
   free(P->mode);
   free(P->flips);
+  free(P->fmode);
+  free(P->fflips);
   free(P->face);
   free(P);
 }
@@ -428,6 +460,8 @@ int ff_term_contact_plane(const ff_model *m, int kc, ff_term *t, ff_ctx *ctx) {
   FF_CALLOC(ctx, P->state_c, P->n);
   FF_CALLOC(ctx, P->mode, P->n);
   FF_CALLOC(ctx, P->flips, P->n);
+  FF_CALLOC(ctx, P->fmode, P->n);
+  FF_CALLOC(ctx, P->fflips, P->n);
   for (int j = 0; j < P->n; j++)
     for (int i = 0; i < 3; i++) P->xt[3 * j + i] = m->x[3 * P->node[j] + i];
   FF_TRY(plane_faces(m, P, ctx));

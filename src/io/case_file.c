@@ -17,6 +17,8 @@ void ff_case_init(ff_case *c) {
   c->pivot = FF_PIVOT_HEEL;
   c->hold_ankle = FF_HOLD_ROTATION | FF_HOLD_HORIZONTAL;
   c->method = FF_METHOD_BFGS;
+  c->path_rounds = FF_CASE_PATH_ROUNDS;
+  c->tol_force_path = FF_CASE_TOL_FORCE_PATH;
 }
 
 void ff_case_free(ff_case *c) {
@@ -148,9 +150,10 @@ static int read_ankle(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
 }
 
 static int read_solver(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
-  static const char *const keys[] = {"method",   "tol_force",      "tol_energy",    "dt0", "dtmin",
-                                     "dtmax",    "max_increments", "max_iterations", NULL};
-  yaml_node_t *v[8];
+  static const char *const keys[] = {"method",         "tol_force",      "tol_energy",  "dt0",
+                                     "dtmin",          "dtmax",          "max_increments", "max_iterations",
+                                     "path_rounds",    "tol_force_path", NULL};
+  yaml_node_t *v[10];
   int err;
   if ((err = ff_yaml_map(y, n, "the solver controls", keys, v))) return err;
   if (v[0]) {
@@ -165,6 +168,9 @@ static int read_solver(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
   if (v[5] && (err = number_in(y, v[5], "dtmax", 0, 1, 1, &c->dtmax))) return err;
   if (v[6] && (err = ff_yaml_int(y, v[6], "max_increments", 1, &c->max_increments))) return err;
   if (v[7] && (err = ff_yaml_int(y, v[7], "max_iterations", 1, &c->max_iterations))) return err;
+  if (v[8] && (err = ff_yaml_int(y, v[8], "path_rounds (0: every round the contact asks for)", 0, &c->path_rounds)))
+    return err;
+  if (v[9] && (err = number_in(y, v[9], "tol_force_path", 0, 1, 1, &c->tol_force_path))) return err;
   if (c->dtmin > 0 && c->dt0 > 0 && c->dtmin > c->dt0)
     return ff_yaml_error(y, v[4], "dtmin %g is larger than dt0 %g", c->dtmin, c->dt0);
   return FF_OK;

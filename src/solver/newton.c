@@ -130,9 +130,13 @@ static double residual(solver_state *s, double *fref) {
   return sqrt(rr);
 }
 
-/* The force criterion: ||R|| <= tol_force F_ref + atol_force. */
-static int force_converged(const ff_solver_options *o, double rnorm, double fref) {
-  return rnorm <= o->tol_force * fref + o->atol_force;
+/* The force criterion: ||R|| <= tol F_ref + atol_force, tol the step's last increment's
+ * tol_force, or on the load path before it tol_force_path where that is looser. */
+static int force_converged(const solver_state *s, double rnorm, double fref) {
+  const ff_solver_options *o = s->opt;
+  const double tol =
+      !s->last_increment && !s->path_hold && o->tol_force_path > o->tol_force ? o->tol_force_path : o->tol_force;
+  return rnorm <= tol * fref + o->atol_force;
 }
 
 /* The iteration within an increment: what the parts below read and update. */
@@ -455,6 +459,13 @@ static int augmented(solver_state *s, int step, int incr, int *naug, iterate *I)
   }
   (*naug)++;
   s->st->naugment++;
+  if (!s->last_increment && !s->path_hold && s->opt->path_rounds > 0 && *naug >= s->opt->path_rounds) {
+    /* On the load path the rounds stop here: the multipliers and sets just updated are where the
+     * next increment starts (committed with this state). */
+    ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d: %d rounds on the load path; the next increment goes on from "
+           "the updated multipliers and sets (largest penetration %.3g mm)", step + 1, incr, *naug, measure);
+    return 1;
+  }
   ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d: augmented (%s; largest penetration %.3g mm)", step + 1, incr,
          a == FF_AUGMENT_TANGENT ? "an active set changed: rods slack or taut, contact nodes open or closed" : "contact multipliers moved", measure);
   if (a == FF_AUGMENT_TANGENT) {
@@ -562,7 +573,7 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
     int ok, have_K, rc;
     double eta = line_search(s, it, s0, rprev, &I, &ok, &have_K, &rc);
     I.short_run = eta < 1 ? I.short_run + 1 : 0;
-    if (!fresh && (!ok || (!force_converged(o, I.rnorm, I.fref) &&
+    if (!fresh && (!ok || (!force_converged(s, I.rnorm, I.fref) &&
                            (I.rnorm > rprev ||
                             (it == 1 && !naug && (eta < 1 || I.rnorm > BFGS_REUSE_GAIN * rprev)))))) {
       /* A quasi-Newton step that raises the residual is not taken: the next iteration
@@ -593,7 +604,7 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
       o->progress(o->progress_data, &p);
     }
     if (!isfinite(I.rnorm)) return ATT_NAN;
-    if ((force_converged(o, I.rnorm, I.fref) && erel <= o->tol_energy) || I.rnorm <= o->atol_force) {
+    if ((force_converged(s, I.rnorm, I.fref) && erel <= o->tol_energy) || I.rnorm <= o->atol_force) {
       if (it > s->round_iter_max) s->round_iter_max = it;
       if (I.nfresh > s->round_fresh_max) s->round_fresh_max = I.nfresh;
       if (augmented(s, step, incr, &naug, &I)) {

@@ -271,6 +271,7 @@ static attempt_result attempt(solver_state *s, int step, int incr, double lam1, 
   return ar;
 }
 
+#define PATH_HOLD 4
 /* A rejected attempt: what the boundary terms make of the failed state added to the detail, the
  * last converged state restored, the cut-back counted and logged (`what`: the load factor or
  * the release tried). Returns the attempt's name. */
@@ -285,6 +286,10 @@ static const char *reject(solver_state *s, int step, int incr, const char *what,
   }
   memcpy(s->u, s->u_n, sizeof(double) * (size_t)s->n);
   s->st->ncutbacks++;
+  /* Where the load path is hard, the increments that follow converge every round (newton.c,
+   * `augmented`): a state left with its multipliers and sets one round behind can be what made
+   * the next increment fail. */
+  s->path_hold = PATH_HOLD;
   const char *why = attempt_name(ar);
   ff_log(s->ctx, FF_LOG_WARN, "step %d increment %d (%s): %s%s%s; cutting back", step + 1, incr, what, why,
          s->detail[0] ? ": " : "", s->detail);
@@ -323,6 +328,7 @@ static int release_friction(solver_state *s, int step, int ninc, ff_result *r, i
     const double r1 = fmin(1.0, rcur + dr);
     memcpy(s->u_n, s->u, sizeof(double) * (size_t)s->n);
     s->release = r1;
+    s->last_increment = r1 >= 1.0;
     int iters, aerr, nretry0 = st->nretries;
     *result_current = 0;
     attempt_result ar = attempt(s, step, ninc + 1, 1.0, 1, max_iter, NULL, &iters, &aerr);
@@ -330,6 +336,7 @@ static int release_friction(solver_state *s, int step, int ninc, ff_result *r, i
     if (ar == ATT_OK) {
       ff_system_commit(&s->S, m, s->u, 1);
       s->fnorm_committed = s->fnorm_trial;
+      if (s->path_hold > 0) s->path_hold--;
       s->release_committed = rcur = r1;
       ninc++;
       FF_TRY(log_increment(st, cap_inc, step, period, iters, cut_here, ctx));
@@ -410,11 +417,13 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
       for (int d = 0; d < s->n; d++) s->extrap[d] = (dt / dt_prev) * (s->u[d] - s->u_prev[d]);
     int iters, aerr, nretry0 = st->nretries;
     *result_current = 0;
+    s->last_increment = tcur + dt >= period * (1 - 1e-12) && !release;
     attempt_result ar = attempt(s, step, ninc + 1, lam1, nlgeom, max_iter, use_extrap ? s->extrap : NULL, &iters, &aerr);
     if (aerr && aerr != FF_ERR_NUMERIC) return aerr;
     if (ar == ATT_OK) {
       ff_system_commit(&s->S, m, s->u, nlgeom);
       s->fnorm_committed = s->fnorm_trial;
+      if (s->path_hold > 0) s->path_hold--;
       if (ramp) s->release = s->release_committed = 1.0;
       memcpy(s->u_prev, s->u_n, sizeof(double) * (size_t)s->n);
       dt_prev = dt;

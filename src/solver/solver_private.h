@@ -39,6 +39,8 @@ typedef struct solver_state {
   double lam_eval;        /* the load factor of the states assembled (cables scale with it) */
   double release;         /* friction release of the increment being tried (0 while the loads ramp; solve.c) */
   double release_committed; /* ... of the last accepted state */
+  int last_increment;     /* the increment being tried ends its step (the full tolerance and rounds) */
+  int path_hold;          /* increments left that take every round (after a cut-back; solve.c) */
   double fnorm_trial;     /* ||f_ext|| of the increment being tried */
   double fnorm_committed; /* ||f_ext|| of the last accepted state (0 before the first) */
   double t0;
