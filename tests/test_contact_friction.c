@@ -11,16 +11,13 @@
  *    bounds move by less than 1e-3 of the total normal force), opposing the motion (along x to
  *    1e-3: the slip directions fan out by the sole's lateral expansion);
  *  - the same stick and slide in a large-deformation step of four increments, with friction
- *    released after the load ramp and with friction along it (ff_step.friction_ramp). */
+ *    released after the load ramp and with friction along it (ff_step.friction_ramp), each with
+ *    the exact rounds in every increment and with one round on the load path. */
 /* ctest-label: verification */
 #include "test_contact_util.h"
 
 
 enum { NX = 6, NY = 6, NZ = 3 };
-/* One round on the load path against the exact rounds: the largest displacement difference
- * within this share of the largest displacement (friction's path differs by what the rounds
- * left for the next increment). */
-#define PATH_ROUNDS_TOL 1e-2
 static const double L = 10.0, H = 5.0, E = 100.0, NU = 0.3, MU = 0.5, P = 0.1; /* N = P L^2 = 10 N */
 
 /* mode 0: push the top with T by force, 1: move the sole by 0.05 mm; path 0: a linear step (one
@@ -152,69 +149,55 @@ int main(void) {
     ff_model_free(&m);
   }
   /* Loaded in increments (large deformation), friction released after the ramp or acting along
-   * it: the block sticks under T = 0.3 N either way, the friction balancing T, and slides when its
-   * sole is moved, the friction forces summing to mu N. */
-  for (int path = 1; path <= 2; path++) {
-    const char *how = path == 1 ? "released after the ramp" : "along the ramp";
-    for (int mode = 0; mode < 2; mode++) {
-      ff_model m;
-      int sole;
-      const double T = 0.3 * N;
-      build(&m, mode, mode ? 0 : T, &sole, path);
-      ff_result r;
-      ff_solve_stats ss;
-      solve_tight(&m, &r, &ss);
-      CHECK(ss.converged, "friction %s, %s: not converged: %s", how, mode ? "slide" : "stick", ss.message);
-      double f[3];
-      int nslip, nopen;
-      sums(&m, &r, sole, f, &nslip, &nopen);
-      if (mode == 0) {
-        CHECK(fabs(f[0] + T) < 1e-6 * T, "friction %s, stick: friction %.9g N, applied %.9g N", how, f[0], T);
-        CHECK(nslip <= 4 * NX, "friction %s, stick: %d sole nodes slip, more than the rim's %d", how, nslip, 4 * NX);
-      } else {
-        double tsum = 0;
-        for (int k = 0; k < m.nset[sole].n; k++) {
-          int v = m.nset[sole].item[k];
-          tsum += hypot(r.fc[3 * v], r.fc[3 * v + 1]);
+   * it, each with the exact rounds in every increment and with one round on the load path (a
+   * case's default): the block sticks under T = 0.3 N, the friction balancing T, at most the rim
+   * slipping and the sole moving sideways by less than twice the block's elastic shear; and slides
+   * when its sole is moved, the friction forces summing to mu N. (Friction is path-dependent:
+   * the two ways to the full load need not give the same sideways displacement within that.) */
+  for (int path = 1; path <= 2; path++)
+    for (int mode = 0; mode < 2; mode++)
+      for (int rounds = 0; rounds <= 1; rounds++) {
+        char how[96];
+        snprintf(how, sizeof(how), "friction %s, %s", path == 1 ? "released after the ramp" : "along the ramp",
+                 rounds ? "one round on the path" : "every round");
+        ff_model m;
+        int sole;
+        const double T = 0.3 * N;
+        build(&m, mode, mode ? 0 : T, &sole, path);
+        ff_result r;
+        ff_solve_stats ss;
+        if (rounds) solve_path_rounds(&m, &r, &ss);
+        else solve_tight(&m, &r, &ss);
+        CHECK(ss.converged, "%s, %s: not converged: %s", how, mode ? "slide" : "stick", ss.message);
+        double f[3];
+        int nslip, nopen;
+        sums(&m, &r, sole, f, &nslip, &nopen);
+        CHECK(fabs(f[2] - N) < 1e-6 * N, "%s: normal force %.9g N, applied %.9g N", how, f[2], N);
+        if (mode == 0) {
+          double ux = r.u[3 * tm_node(NX, NY, NX / 2, NY / 2, 0)], shear = T * H / (G * L * L);
+          CHECK(fabs(f[0] + T) < 1e-6 * T, "%s, stick: friction %.9g N, applied %.9g N", how, f[0], T);
+          CHECK(nslip <= 4 * NX, "%s, stick: %d sole nodes slip, more than the rim's %d", how, nslip, 4 * NX);
+          CHECK(fabs(ux) < 2 * shear, "%s, stick: the sole moved %.3e mm sideways (elastic shear %.3e mm)", how, ux,
+                shear);
+        } else {
+          double tsum = 0;
+          for (int k = 0; k < m.nset[sole].n; k++) {
+            int v = m.nset[sole].item[k];
+            tsum += hypot(r.fc[3 * v], r.fc[3 * v + 1]);
+          }
+          CHECK(fabs(tsum - MU * f[2]) < 1e-3 * MU * N && nslip == m.nset[sole].n,
+                "%s, slide: friction magnitudes sum to %.9g N, mu N = %.9g N; %d of %d slip", how, tsum, MU * f[2],
+                nslip, m.nset[sole].n);
+          CHECK(f[0] < 0 && fabs(f[0] + MU * N) < 1e-3 * MU * N, "%s, slide: friction along x %.9g N, mu N = %.9g N",
+                how, f[0], -MU * N);
         }
-        CHECK(fabs(tsum - MU * f[2]) < 1e-3 * MU * N && nslip == m.nset[sole].n,
-              "friction %s, slide: friction magnitudes sum to %.9g N, mu N = %.9g N; %d of %d slip", how, tsum,
-              MU * f[2], nslip, m.nset[sole].n);
-      }
-      if (verbose)
-        printf("friction %s, %s: friction %.9g N, normal %.9g N, %d of %d slipping, %d increments\n", how,
-               mode ? "slide" : "stick", f[0], f[2], nslip, m.nset[sole].n, ss.nincrements);
-      {
-        /* One round on the load path: the answer of the exact rounds, and its balance. */
-        ff_result r1;
-        ff_solve_stats s1;
-        solve_path_rounds(&m, &r1, &s1);
-        CHECK(s1.converged, "friction %s, %s, one round on the path: not converged: %s", how, mode ? "slide" : "stick",
-              s1.message);
-        double f1[3], du = 0, umax = 0;
-        int ns1, no1;
-        sums(&m, &r1, sole, f1, &ns1, &no1);
-        for (int d = 0; d < 3 * m.nnode; d++) {
-          du = fmax(du, fabs(r1.u[d] - r.u[d]));
-          umax = fmax(umax, fabs(r.u[d]));
-        }
-        /* friction to the 1e-3 of mu N the rounds stop at (a sliding sole's slip directions fan
-         * out along a slightly different path), the normal force to the balance */
-        CHECK(du <= PATH_ROUNDS_TOL * umax && fabs(f1[0] - f[0]) <= 1e-3 * MU * N && fabs(f1[2] - f[2]) <= 1e-6 * N,
-              "friction %s, %s, one round on the path: displacements differ by %.3e mm (%.3e of the largest), "
-              "friction %.9g against %.9g N, normal %.9g against %.9g N",
-              how, mode ? "slide" : "stick", du, du / umax, f1[0], f[0], f1[2], f[2]);
         if (verbose)
-          printf("  one round on the path: displacements within %.3e of the largest, %d rounds against %d, %d "
-                 "iterations against %d\n",
-                 du / umax, s1.naugment, ss.naugment, s1.niterations, ss.niterations);
-        ff_result_free(&r1);
-        ff_solve_stats_free(&s1);
+          printf("%s, %s: friction %.9g N, normal %.9g N, %d of %d slipping, %d increments, %d iterations, %d rounds\n",
+                 how, mode ? "slide" : "stick", f[0], f[2], nslip, m.nset[sole].n, ss.nincrements, ss.niterations,
+                 ss.naugment);
+        ff_result_free(&r);
+        ff_solve_stats_free(&ss);
+        ff_model_free(&m);
       }
-      ff_result_free(&r);
-      ff_solve_stats_free(&ss);
-      ff_model_free(&m);
-    }
-  }
   return fails ? 1 : 0;
 }

@@ -387,6 +387,14 @@ void ff_system_commit(ff_system *S, const ff_model *m, const double *u, int nlge
     if (S->term[q].t.ops->commit) S->term[q].t.ops->commit(S->term[q].t.data, &ts);
 }
 
+double ff_system_violation(ff_system *S, const ff_model *m, const double *u, int nlgeom) {
+  ff_term_state ts = {.m = m, .u = u, .nlgeom = nlgeom};
+  double v = 0;
+  for (int q = 0; q < S->nterm; q++)
+    if (S->term[q].t.ops->violation) v = fmax(v, S->term[q].t.ops->violation(S->term[q].t.data, &ts));
+  return v;
+}
+
 int ff_system_counter(const ff_system *S) {
   int c = 0;
   for (int q = 0; q < S->nterm; q++)

@@ -77,6 +77,8 @@ int ff_system_augment(ff_system *S, const ff_model *m, const double *u, int nlge
 void ff_system_commit(ff_system *S, const ff_model *m, const double *u, int nlgeom);
 /* Sum of the terms' counters (contact active-set changes). */
 int ff_system_counter(const ff_system *S);
+/* The largest of the terms' violations at u (term.h). */
+double ff_system_violation(ff_system *S, const ff_model *m, const double *u, int nlgeom);
 /* The terms' notes on the last evaluated state (see term.h diagnose), joined by "; " into buf. */
 void ff_system_diagnose(const ff_system *S, char *buf, size_t n);
 

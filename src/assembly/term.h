@@ -64,6 +64,12 @@ typedef struct ff_term_ops {
    * go slack); *measure gets the term's violation (the largest penetration in mm) for the
    * progress report. */
   int (*augment)(void *data, const ff_term_state *s, double *measure);
+  /* At a converged state u, without changing anything: how far the term's active sets are from
+   * right, as the force their wrong holds misplace over the term's total force (a contact node
+   * held open inside the plane, one held closed that pulls, a stick beyond its bound); 0 if
+   * they are right. The load path's single rounds (newton.c) go on while this is large. May be
+   * NULL (0). */
+  double (*violation)(void *data, const ff_term_state *s);
   void (*commit)(void *data, const ff_term_state *s); /* the converged state is accepted */
   /* Term-level results at state s (contact forces, coupling moments) into r. */
   void (*post)(void *data, const ff_term_state *s, ff_result *r);

@@ -293,6 +293,24 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   return changed ? FF_AUGMENT_TANGENT : FF_AUGMENT_FORCES;
 }
 
+/* The force the wrong holds misplace: |lam_bar - k g| of a node held open inside the plane or
+ * held closed pulling, and the excess |t_tr| - b of a stick held beyond its bound, over the
+ * total normal force. */
+static double plane_violation(void *data, const ff_term_state *s) {
+  plane *P = data;
+  if (!P->have_k) return 0;
+  double wrong = 0, lsum = 0;
+  for (int j = 0; j < P->n; j++) {
+    node_eval e;
+    eval_node(P, j, s->u, &e, NULL);
+    const double lt = P->lam_bar[j] - P->k[j] * e.g;
+    if ((P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0)) wrong += fabs(lt);
+    if (P->mode[j] == NODE_CLOSED && P->fmode[j] == FRIC_STICK && e.tr_norm > e.cap) wrong += e.tr_norm - e.cap;
+    if (e.lam > 0) lsum += e.lam;
+  }
+  return wrong > 0 ? (lsum > 0 ? wrong / lsum : INFINITY) : 0.0;
+}
+
 static void plane_commit(void *data, const ff_term_state *s) {
   plane *P = data;
   for (int j = 0; j < P->n; j++) {
@@ -383,6 +401,7 @@ static const ff_term_ops plane_ops = {.name = "contact plane",
                                       .eval = plane_eval,
                                       .begin_increment = plane_begin_increment,
                                       .augment = plane_augment,
+                                      .violation = plane_violation,
                                       .commit = plane_commit,
                                       .post = plane_post,
                                       .counter = plane_counter,

@@ -32,6 +32,11 @@
 /* Augmentation rounds (contact multipliers, the rods' slack/taut set) within one increment before it counts as not
  * converged (each round divides the penetration by about the penalty factor, 100 by default). */
 #define MAX_AUGMENT 20
+/* The load path's rounds stop (path_rounds) only where the active sets misplace at most this share
+ * of the contact's force (ff_system_violation): a node left open deep inside the ground would
+ * otherwise be committed there, and the next increment's update close it with a force no
+ * cut-back of that increment could make smaller. */
+#define PATH_VIOLATION 0.02
 
 static double dot_free(const solver_state *s, const double *a, const double *b) {
   double sum = 0;
@@ -452,6 +457,17 @@ static attempt_result inverted_or_nan(solver_state *s, int rc) {
  * done. */
 static int augmented(solver_state *s, int step, int incr, int *naug, iterate *I) {
   double measure;
+  if (!s->last_increment && !s->path_hold && s->opt->path_rounds > 0 && *naug + 1 >= s->opt->path_rounds &&
+      ff_system_violation(&s->S, s->m, s->u, I->nlgeom) <= PATH_VIOLATION) {
+    /* On the load path the rounds stop here: the state is accepted as this round converged it,
+     * and the update of the multipliers and sets that another round would start from is carried
+     * to the next increment's start (ff_newton_increment), so that what is committed (and
+     * reported, should the solve stop there) is a state in balance with its own forces. */
+    s->carry_next = 1;
+    ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d: %d round(s) on the load path; the multipliers and sets are "
+           "updated at the next increment's start", step + 1, incr, *naug + 1);
+    return 1;
+  }
   const int a = ff_system_augment(&s->S, s->m, s->u, I->nlgeom, &measure);
   if (a == 0) {
     if (s->m->ncontact) s->st->max_penetration = measure;
@@ -459,13 +475,6 @@ static int augmented(solver_state *s, int step, int incr, int *naug, iterate *I)
   }
   (*naug)++;
   s->st->naugment++;
-  if (!s->last_increment && !s->path_hold && s->opt->path_rounds > 0 && *naug >= s->opt->path_rounds) {
-    /* On the load path the rounds stop here: the multipliers and sets just updated are where the
-     * next increment starts (committed with this state). */
-    ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d: %d rounds on the load path; the next increment goes on from "
-           "the updated multipliers and sets (largest penetration %.3g mm)", step + 1, incr, *naug, measure);
-    return 1;
-  }
   ff_log(s->ctx, FF_LOG_DEBUG, "step %d increment %d: augmented (%s; largest penetration %.3g mm)", step + 1, incr,
          a == FF_AUGMENT_TANGENT ? "an active set changed: rods slack or taut, contact nodes open or closed" : "contact multipliers moved", measure);
   if (a == FF_AUGMENT_TANGENT) {
@@ -520,7 +529,14 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
     s->fnorm_trial = sqrt(fn);
     ff_system_begin_increment(&s->S, s->fnorm_committed > 0 ? s->fnorm_trial / s->fnorm_committed : 1.0,
                               s->release);
+    /* The last increment stopped after its rounds on the load path: the update of multipliers
+     * and active sets its state asks for starts this one (every attempt of it). */
+    if (s->carry_augment) {
+      double measure;
+      if (ff_system_augment(&s->S, s->m, s->u, nlgeom, &measure)) s->st->naugment++;
+    }
   }
+  s->carry_next = 0;
   iterate I = {.nlgeom = nlgeom, .k_varies = nlgeom || s->m->ncontact > 0};
   I.bfgs = I.k_varies && method == FF_METHOD_BFGS;
   /* BFGS from an extrapolated start keeps the last factorisation of the previous (converged)

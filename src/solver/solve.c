@@ -337,6 +337,7 @@ static int release_friction(solver_state *s, int step, int ninc, ff_result *r, i
       ff_system_commit(&s->S, m, s->u, 1);
       s->fnorm_committed = s->fnorm_trial;
       if (s->path_hold > 0) s->path_hold--;
+      s->carry_augment = s->carry_next;
       s->release_committed = rcur = r1;
       ninc++;
       FF_TRY(log_increment(st, cap_inc, step, period, iters, cut_here, ctx));
@@ -424,6 +425,7 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
       ff_system_commit(&s->S, m, s->u, nlgeom);
       s->fnorm_committed = s->fnorm_trial;
       if (s->path_hold > 0) s->path_hold--;
+      s->carry_augment = s->carry_next;
       if (ramp) s->release = s->release_committed = 1.0;
       memcpy(s->u_prev, s->u_n, sizeof(double) * (size_t)s->n);
       dt_prev = dt;

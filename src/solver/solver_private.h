@@ -41,6 +41,8 @@ typedef struct solver_state {
   double release_committed; /* ... of the last accepted state */
   int last_increment;     /* the increment being tried ends its step (the full tolerance and rounds) */
   int path_hold;          /* increments left that take every round (after a cut-back; solve.c) */
+  int carry_next;         /* the increment being tried stopped after its rounds on the load path */
+  int carry_augment;      /* ... and was accepted: the next increment starts with the update (newton.c) */
   double fnorm_trial;     /* ||f_ext|| of the increment being tried */
   double fnorm_committed; /* ||f_ext|| of the last accepted state (0 before the first) */
   double t0;
