@@ -58,6 +58,13 @@ int ff_runtime_tune(const ff_runtime_opts *o, ff_ctx *ctx);
  * (they are freed with free()). Safe to call when not tuned. */
 void ff_runtime_restore(void);
 
+/* At most n OpenBLAS threads in the factorisations from now on (n >= 1), where ff_runtime_tune
+ * manages the count: a host that runs several solves side by side (footfe stance --jobs, one
+ * process each) or was asked for fewer threads gives each its share, instead of two processes of
+ * two BLAS threads each sharing two cores. No effect when not tuned or when OPENBLAS_NUM_THREADS
+ * is set. */
+void ff_runtime_blas_threads(int n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "cli/cli.h"
+#include "footfe/runtime.h"
 #include "footfe/io.h"
 
 void ff_cli_log(void *data, ff_log_level level, const char *msg) {
@@ -93,7 +94,10 @@ void ff_cli_ctx_init(ff_ctx *ctx, int *quiet, int nthreads) {
   ctx->log = ff_cli_log;
   ctx->log_data = quiet;
   ctx->nthreads = nthreads;
-  if (nthreads > 0) omp_set_num_threads(nthreads);
+  if (nthreads > 0) {
+    omp_set_num_threads(nthreads);
+    ff_runtime_blas_threads(nthreads); /* --threads N holds for the factorisations too */
+  }
   /* FOOTFE_LOG=debug: the solver's debugging messages too (augmentation rounds, where each
    * Newton correction is largest). */
   const char *lv = getenv("FOOTFE_LOG");

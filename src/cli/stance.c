@@ -16,6 +16,7 @@
 #include "cli/cli.h"
 #include "cli/run_job.h"
 #include "cli/run_post.h"
+#include "footfe/runtime.h"
 #include "footfe/io.h"
 #include "footfe/plantar.h"
 #include "footfe/plot.h"
@@ -147,6 +148,7 @@ static int run_parallel(const char *cases, const char *outdir, const ff_run_opts
         ff_run_opts oc = *o;
         oc.nthreads = threads / jobs > 1 ? threads / jobs : 1;
         omp_set_num_threads(oc.nthreads);
+        ff_runtime_blas_threads(oc.nthreads); /* its share for the factorisations too */
         ctx->nthreads = oc.nthreads;
         phase q;
         memset(&q, 0, sizeof(q));

@@ -38,7 +38,9 @@ static struct {
   atomic_int tuned;          /* 1 between ff_runtime_tune and ff_runtime_restore */
   int park;                  /* stop OpenBLAS's pool after each solver call */
   double serial_flops;       /* one BLAS thread below this many flops; 0: count left alone */
-  int blas_threads;          /* OpenBLAS's thread count when tuned */
+  int blas_threads;          /* OpenBLAS's thread count in the factorisations (its count when tuned, or
+                                fewer: ff_runtime_blas_threads) */
+  int blas_limit;            /* its count when tuned, once ff_runtime_blas_threads has lowered it (0: not) */
   int blas_changed;          /* the count was set by a hook since */
   int serial_regions;        /* OpenMP max-active-levels 0 during solver calls */
   int alloc_swapped;         /* SuiteSparse's allocators are footfe's */
@@ -123,9 +125,16 @@ int ff_runtime_tune(const ff_runtime_opts *o, ff_ctx *ctx) {
 void ff_runtime_restore(void) {
   if (!atomic_exchange_explicit(&rt.tuned, 0, memory_order_acq_rel)) return;
   if (rt.alloc_swapped) suitesparse_unswap();
+  if (rt.blas_limit) rt.blas_threads = rt.blas_limit;
   if (rt.blas_changed && openblas.get_threads() != rt.blas_threads) openblas.set_threads(rt.blas_threads);
-  rt.alloc_swapped = rt.park = rt.blas_changed = rt.serial_regions = 0;
+  rt.alloc_swapped = rt.park = rt.blas_changed = rt.serial_regions = rt.blas_limit = 0;
   rt.serial_flops = 0;
+}
+
+void ff_runtime_blas_threads(int n) {
+  if (n < 1 || !atomic_load_explicit(&rt.tuned, memory_order_acquire) || !(rt.serial_flops > 0)) return;
+  if (rt.blas_limit == 0) rt.blas_limit = rt.blas_threads;
+  rt.blas_threads = n < rt.blas_limit ? n : rt.blas_limit;
 }
 
 void ff_runtime_solver_enter(double flops, ff_runtime_section *s) {
