@@ -37,8 +37,8 @@
  * the rounds (t = t_tr even beyond the bound) until a round's end finds its trial force beyond
  * the bound; from then on in the increment it follows the return mapping above. The stick-to-slip
  * kink at every iteration made full Newton crawl along shortened steps where hundreds of skin
- * nodes cross it (midstance at h = 4: 542 iterations, 231 factorisations against 240 and 147 with
- * the hold). A slipping node is not held slipping: a reversal of its slip by one elastic slip
+ * nodes cross it (midstance at h = 4 with the load path's rounds: the early increments took 10 to 17
+ * factorisations each without the hold, 2 to 9 with it; docs/contact.md). A slipping node is not held slipping: a reversal of its slip by one elastic slip
  * (about 0.02 mm) would take its trial force through zero, where the held slip force jumps. */
 #include <math.h>
 #include <stdio.h>
@@ -67,8 +67,7 @@ typedef struct plane {
   unsigned char *state_c; /* n: FF_CONTACT_* at the last accepted state */
   unsigned char *mode;    /* n: NODE_* in this round (the active set) */
   unsigned char *flips;   /* n: active-set changes in this increment */
-  unsigned char *fmode;   /* n: FRIC_* in this round (the friction active set) */
-  unsigned char *fflips;  /* n: its changes in this increment */
+  unsigned char *fmode;   /* n: FRIC_* in this increment (the friction active set) */
   int *face;          /* 4 per face: skin quads with every corner in the set, as set positions */
   int nface;
   int penalty_pending;/* size k at the next tangent assembly */
@@ -83,9 +82,8 @@ static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1]
  * before the first increment sets the holds, e.g. for a tangent assembled at set-up. */
 enum { NODE_FREE = 0, NODE_CLOSED = 1, NODE_OPEN = 2, NODE_FLIPPED = 4 /* within plane_augment only */ };
 enum { FLIPS_FREEZE = 3 };
-/* A closed node's friction hold in a round: the return mapping at every evaluation (before the
- * holds are set), sticking or slipping. */
-enum { FRIC_FREE = 0, FRIC_STICK = 1, FRIC_SLIP = 2 };
+/* A closed node's friction hold: the return mapping at every evaluation, or held sticking. */
+enum { FRIC_FREE = 0, FRIC_STICK = 1 };
 
 /* What node j of the set does at state u: gap, normal force, tangential force, state, and
  * (if K) the 3x3 tangent of the body force's negative. */
@@ -137,8 +135,8 @@ static void eval_node(const plane *P, int j, const double *u, node_eval *e, doub
   double trn = sqrt(dot3(tr, tr)), cap = !P->coulomb || lb == 0 ? INFINITY : lb > 0 ? P->cap_factor * P->mu * lb : 0.0;
   e->tr_norm = trn;
   e->cap = cap;
-  /* Within a round a node is held sticking or slipping (fmode), whatever its trial force says,
-   * so that the iterations see a smooth problem; free, the return mapping decides. */
+  /* A node held sticking (fmode) sticks whatever its trial force says, so that the iterations
+   * see a smooth problem; a free one follows the return mapping. */
   const int slip = trn > cap && P->fmode[j] != FRIC_STICK;
   if (!slip) {
     memcpy(e->t, tr, sizeof(tr));
@@ -219,8 +217,7 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
                      (P->xt[3 * j + 2] - P->p[2]) * P->nrm[2];
     P->mode[j] = P->state_c[j] != FF_CONTACT_OPEN || g <= 0.0 ? NODE_CLOSED : NODE_OPEN;
     P->flips[j] = 0;
-    P->fmode[j] = P->state_c[j] == FF_CONTACT_SLIP ? FRIC_SLIP : FRIC_STICK;
-    P->fflips[j] = 0;
+    P->fmode[j] = P->state_c[j] == FF_CONTACT_SLIP ? FRIC_FREE : FRIC_STICK;
   }
   P->friction_rounds = release > 0;
   P->cap_factor = release > 0 ? ff_release_bound(release) : 1.0;
@@ -241,7 +238,7 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
  * friction release lets the skin relax) the set takes a round for every ring of nodes, and the
  * multipliers settle alongside instead of waiting for it. */
 #define FRICTION_TOL 1e-3
-#define FRICTION_HOLD_TOL 1e-3 /* a held stick or slip is wrong beyond this share of the bound */
+#define FRICTION_HOLD_TOL 1e-3 /* a held stick is wrong beyond this share of the bound */
 static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   plane *P = data;
   if (!P->have_k) return 0;
@@ -265,14 +262,11 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
         continue;
       }
     }
-    if ((P->mode[j] & NODE_CLOSED) && isfinite(e.cap) && P->fflips[j] < FLIPS_FREEZE) {
-      /* The friction hold: a sticking node whose trial force is beyond the bound slips, a
-       * slipping one whose trial force is within it sticks; the last change a node may make
-       * leaves it slipping (at its bound: no force beyond Coulomb's). */
-      if (P->fmode[j] == FRIC_STICK && e.tr_norm > (1 + FRICTION_HOLD_TOL) * e.cap) {
-        changed = 1;
-        P->fmode[j] = FRIC_SLIP;
-      }
+    if ((P->mode[j] & NODE_CLOSED) && P->fmode[j] == FRIC_STICK && e.tr_norm > (1 + FRICTION_HOLD_TOL) * e.cap) {
+      /* The friction hold: a node held sticking whose trial force is beyond the bound follows
+       * the return mapping for the rest of the increment (so it changes at most once). */
+      changed = 1;
+      P->fmode[j] = FRIC_FREE;
     }
     if (e.lam > 0 && fabs(e.g) > worst) worst = fabs(e.g);
     dlam += fabs(e.lam - P->lam_bar[j]);
@@ -389,7 +383,6 @@ static void plane_destroy(void *data) {
   free(P->mode);
   free(P->flips);
   free(P->fmode);
-  free(P->fflips);
   free(P->face);
   free(P);
 }
@@ -480,7 +473,6 @@ int ff_term_contact_plane(const ff_model *m, int kc, ff_term *t, ff_ctx *ctx) {
   FF_CALLOC(ctx, P->mode, P->n);
   FF_CALLOC(ctx, P->flips, P->n);
   FF_CALLOC(ctx, P->fmode, P->n);
-  FF_CALLOC(ctx, P->fflips, P->n);
   for (int j = 0; j < P->n; j++)
     for (int i = 0; i < 3; i++) P->xt[3 * j + i] = m->x[3 * P->node[j] + i];
   FF_TRY(plane_faces(m, P, ctx));
