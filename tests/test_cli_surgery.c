@@ -60,6 +60,8 @@ int main(void) {
   expect_fail("sweep with a missing case", a, "cases/nosuch.yaml");
   snprintf(a, sizeof(a), "sweep cases/standing.yaml cases/standing.yaml --bogus -o %s/out", tmp);
   expect_fail("sweep with an unknown option", a, "unknown option '--bogus'");
+  snprintf(a, sizeof(a), "sweep cases/standing.yaml cases/standing.yaml --jobs 0 -o %s/out", tmp);
+  expect_fail("sweep with --jobs 0", a, "--jobs");
 
   /* a dry run with three operations: built, each reported */
   char cmd[4096], text[65536];

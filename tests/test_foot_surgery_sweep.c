@@ -3,7 +3,8 @@
  * carries the 600 N to 0.1 %; the unbalanced force of the reported forces below 0.6 N, the 1e-3
  * of the normal force within which the last increment's friction rounds settle the tangential
  * tractions, docs/contact.md; measured 2e-8 to 0.08 N), records its operations in
- * summary.json, and is compared and ranked (ranking.csv lists the four with a rank each).
+ * summary.json, and is compared and ranked (ranking.csv lists the four with a rank each). Run
+ * with --jobs 2: each case in a process of its own, the comparisons after them.
  * ctest-label: slow
  * ctest-timeout: 5400 */
 #include <cjson/cJSON.h>
@@ -31,7 +32,7 @@ int main(void) {
   snprintf(cmd, sizeof(cmd),
            "cd '%s' && '%s' sweep cases/standing.yaml cases/surgery/standing_fasciotomy_total.yaml "
            "cases/surgery/standing_fasciotomy_medial.yaml cases/surgery/standing_tma.yaml "
-           "cases/surgery/standing_mtp1_arthrodesis.yaml -o '%s/out' --h 4 --quiet",
+           "cases/surgery/standing_mtp1_arthrodesis.yaml -o '%s/out' --h 4 --jobs 2 --quiet",
            FF_SOURCE_DIR, exe, tmp);
   int rc = tu_run(cmd);
   CHECK(rc == 0, "footfe sweep: exit %d", rc);

@@ -2,6 +2,8 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -171,4 +173,49 @@ int ff_cli_positional(const char *cmd, const char *what, const char *arg, const 
   }
   *slot = arg;
   return 0;
+}
+
+int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void *data, ff_ctx *ctx) {
+  int err = FF_OK;
+  pid_t *pid = NULL;
+  double *t0 = NULL;
+  FF_CALLOC(ctx, pid, n);
+  FF_CALLOC(ctx, t0, n);
+  const int share = threads / jobs > 1 ? threads / jobs : 1;
+  int next = 0, running = 0, finished = 0;
+  while (finished < n) {
+    while (running < jobs && next < n) {
+      const int k = next++;
+      fflush(stdout);
+      fflush(stderr);
+      t0[k] = ff_wtime();
+      pid[k] = fork();
+      FF_CHECK(ctx, pid[k] >= 0, FF_ERR_IO, "cannot start a process (fork failed)");
+      if (pid[k] == 0) { /* the child: its job, its lines in its log, its share of the threads */
+        char path[4096];
+        ops->log(k, data, path, sizeof(path));
+        if (!freopen(path, "w", stdout) || dup2(fileno(stdout), fileno(stderr)) < 0) _exit(3);
+        omp_set_num_threads(share);
+        ff_runtime_blas_threads(share);
+        ctx->nthreads = share;
+        const int rc = ops->child(k, data, share, ctx);
+        fflush(stdout);
+        _exit(rc == 0 ? 0 : 3);
+      }
+      running++;
+      if (ops->started) ops->started(k, data);
+    }
+    int status = 0;
+    const pid_t w = waitpid(-1, &status, 0);
+    FF_CHECK(ctx, w > 0, FF_ERR_IO, "waiting for the processes failed");
+    int k = 0;
+    while (k < n && pid[k] != w) k++;
+    if (k == n) continue;
+    running--, finished++;
+    ops->done(k, data, WIFEXITED(status) && WEXITSTATUS(status) == 0, status, ff_wtime() - t0[k]);
+  }
+cleanup:
+  free(pid);
+  free(t0);
+  return err;
 }

@@ -53,7 +53,7 @@ static void usage(FILE *f) {
           "      Check a foot model file and its surfaces before meshing, every problem at its line: files,\n"
           "      closed and oriented surfaces, units, the ground, overlaps, joint spaces against h, contacts\n"
           "      that are not articulations, attachment points off their bones. Exit 1 on any error.\n"
-          "  footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--quiet]\n"
+          "  footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--jobs N] [--quiet]\n"
           "      Run a case and its variants (e.g. cases/standing.yaml cases/surgery/*.yaml) into DIR/<name>/,\n"
           "      compare each with the base (DIR/<name>/compare/) and rank them by the largest rise of a bone's\n"
           "      robust von Mises stress: ranking.md, ranking.csv (docs/surgery.md).\n"

@@ -127,64 +127,60 @@ static int phase_load(const char *path, const char *name, phase *P) {
   return 0;
 }
 
-static int run_parallel(const char *cases, const char *outdir, const ff_run_opts *o, int jobs, phase *P, ff_ctx *ctx) {
-  int err = FF_OK;
-  pid_t pid[6];
-  double t_start[6];
-  int next = 0, running = 0, done = 0;
-  const int threads = o->nthreads > 0 ? o->nthreads : omp_get_max_threads();
+typedef struct parallel {
+  const char *cases, *outdir;
+  const ff_run_opts *o;
+  phase *P;
+} parallel;
+
+static void par_log(int k, void *data, char *path, size_t n) {
+  const parallel *A = data;
+  snprintf(path, n, "%s/%s.log", A->outdir, subphases[k]);
+}
+
+/* In the child: subphase k, its summary for the parent in DIR/.<subphase>.phase. */
+static int par_child(int k, void *data, int nthreads, ff_ctx *ctx) {
+  const parallel *A = data;
+  ff_run_opts oc = *A->o;
+  oc.nthreads = nthreads;
+  phase q;
+  memset(&q, 0, sizeof(q));
+  int rc = run_phase(A->cases, subphases[k], A->outdir, &oc, &q, ctx);
   char path[4096];
-  while (done < 6) {
-    while (running < jobs && next < 6) {
-      const int k = next++;
-      fflush(stdout);
-      fflush(stderr);
-      t_start[k] = ff_wtime();
-      pid[k] = fork();
-      FF_CHECK(ctx, pid[k] >= 0, FF_ERR_IO, "stance: cannot start a process for %s", subphases[k]);
-      if (pid[k] == 0) { /* the child: one subphase, its lines in its log */
-        snprintf(path, sizeof(path), "%s/%s.log", outdir, subphases[k]);
-        if (!freopen(path, "w", stdout) || dup2(fileno(stdout), fileno(stderr)) < 0) _exit(3);
-        ff_run_opts oc = *o;
-        oc.nthreads = threads / jobs > 1 ? threads / jobs : 1;
-        omp_set_num_threads(oc.nthreads);
-        ff_runtime_blas_threads(oc.nthreads); /* its share for the factorisations too */
-        ctx->nthreads = oc.nthreads;
-        phase q;
-        memset(&q, 0, sizeof(q));
-        int rc = run_phase(cases, subphases[k], outdir, &oc, &q, ctx);
-        snprintf(path, sizeof(path), "%s/.%s.phase", outdir, subphases[k]);
-        if (phase_save(path, &q)) rc = FF_ERR_IO;
-        fflush(stdout);
-        _exit(rc == FF_OK ? 0 : 3);
-      }
-      running++;
-      if (!o->quiet) printf("stance: %s started (its lines in %s/%s.log)\n", subphases[k], outdir, subphases[k]);
-    }
-    int status = 0;
-    const pid_t w = waitpid(-1, &status, 0);
-    FF_CHECK(ctx, w > 0, FF_ERR_IO, "stance: waiting for the subphases' processes failed");
-    int k = 0;
-    while (k < 6 && pid[k] != w) k++;
-    if (k == 6) continue;
-    running--, done++;
-    snprintf(path, sizeof(path), "%s/.%s.phase", outdir, subphases[k]);
-    if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0 && phase_load(path, subphases[k], &P[k]) == 0)) {
-      memset(&P[k], 0, sizeof(P[k]));
-      P[k].name = subphases[k];
-      snprintf(P[k].message, sizeof(P[k].message), "its process ended abnormally (%s %d; see %s/%s.log)",
-               WIFSIGNALED(status) ? "signal" : "exit code", WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status),
-               outdir, subphases[k]);
-      fprintf(stderr, "footfe: %s: %s\n", subphases[k], P[k].message);
-    }
-    remove(path);
-    if (!o->quiet)
-      printf("stance: %s %s (%.0f s)\n", subphases[k],
-             P[k].converged ? "converged" : P[k].ran ? "did not converge" : "did not run", ff_wtime() - t_start[k]);
+  snprintf(path, sizeof(path), "%s/.%s.phase", A->outdir, subphases[k]);
+  if (phase_save(path, &q)) rc = FF_ERR_IO;
+  return rc;
+}
+
+static void par_started(int k, void *data) {
+  const parallel *A = data;
+  if (!A->o->quiet) printf("stance: %s started (its lines in %s/%s.log)\n", subphases[k], A->outdir, subphases[k]);
+}
+
+static void par_done(int k, void *data, int ok, int status, double wall) {
+  const parallel *A = data;
+  phase *P = A->P;
+  char path[4096];
+  snprintf(path, sizeof(path), "%s/.%s.phase", A->outdir, subphases[k]);
+  if (!(ok && phase_load(path, subphases[k], &P[k]) == 0)) {
+    memset(&P[k], 0, sizeof(P[k]));
+    P[k].name = subphases[k];
+    snprintf(P[k].message, sizeof(P[k].message), "its process ended abnormally (%s %d; see %s/%s.log)",
+             WIFSIGNALED(status) ? "signal" : "exit code", WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status),
+             A->outdir, subphases[k]);
+    fprintf(stderr, "footfe: %s: %s\n", subphases[k], P[k].message);
   }
-cleanup:
-  /* on an error, the children still running are left to finish; nothing is reported from them */
-  return err;
+  remove(path);
+  if (!A->o->quiet)
+    printf("stance: %s %s (%.0f s)\n", subphases[k],
+           P[k].converged ? "converged" : P[k].ran ? "did not converge" : "did not run", wall);
+}
+
+static int run_parallel(const char *cases, const char *outdir, const ff_run_opts *o, int jobs, phase *P, ff_ctx *ctx) {
+  parallel A = {cases, outdir, o, P};
+  const ff_cli_fork_ops ops = {.child = par_child, .log = par_log, .started = par_started, .done = par_done};
+  const int threads = o->nthreads > 0 ? o->nthreads : omp_get_max_threads();
+  return ff_cli_forked(6, jobs, threads, &ops, &A, ctx);
 }
 
 /* ---- reference data (cases/reference/, written by tools/make_cases.py) ----------------------- */

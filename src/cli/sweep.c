@@ -7,6 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+
+#include <omp.h>
 
 #include "cli/cli.h"
 #include "cli/run_job.h"
@@ -195,8 +198,79 @@ cleanup:
   return err;
 }
 
+/* ---- variants in parallel (--jobs N) -------------------------------------------------------
+ * Each case runs in a child process (ff_cli_forked) with its lines in DIR/<file stem>.log and
+ * hands its variant record to the parent through DIR/.<file stem>.variant (the struct holds no
+ * pointer the parent does not share: path is the parent's argv). The comparisons then run in
+ * the parent, on the results the children wrote, as after a run one after the other. */
+typedef struct sweep_par {
+  variant *V;
+  const ff_run_opts *o;
+  const char *outdir;
+} sweep_par;
+
+static void stem(const char *path, char *out, size_t n) {
+  const char *b = strrchr(path, '/');
+  b = b ? b + 1 : path;
+  size_t len = strcspn(b, ".");
+  snprintf(out, n, "%.*s", (int)(len < n ? len : n - 1), b);
+}
+
+/* DIR/<prefix><stem of case k><suffix>: its log (DIR/<stem>.log) or its record (DIR/.<stem>.variant). */
+static void sp_file(const sweep_par *A, int k, const char *prefix, const char *suffix, char *path, size_t n) {
+  char s[256];
+  stem(A->V[k].path, s, sizeof(s));
+  snprintf(path, n, "%s/%s%s%s", A->outdir, prefix, s, suffix);
+}
+
+static void sp_log(int k, void *data, char *path, size_t n) { sp_file(data, k, "", ".log", path, n); }
+
+static int sp_child(int k, void *data, int nthreads, ff_ctx *ctx) {
+  const sweep_par *A = data;
+  ff_run_opts oc = *A->o;
+  oc.nthreads = nthreads;
+  int rc = run_one(&A->V[k], &oc, ctx);
+  char path[4200];
+  sp_file(A, k, ".", ".variant", path, sizeof(path));
+  FILE *f = fopen(path, "wb");
+  if (!f || fwrite(&A->V[k], sizeof(variant), 1, f) != 1) rc = FF_ERR_IO;
+  if (f && fclose(f)) rc = FF_ERR_IO;
+  return rc;
+}
+
+static void sp_started(int k, void *data) {
+  const sweep_par *A = data;
+  char log[4200];
+  sp_log(k, data, log, sizeof(log));
+  if (!A->o->quiet) printf("sweep: %s started (its lines in %s)\n", A->V[k].path, log);
+}
+
+static void sp_done(int k, void *data, int ok, int status, double wall) {
+  const sweep_par *A = data;
+  variant *V = &A->V[k];
+  char path[4200], log[4200];
+  sp_file(A, k, ".", ".variant", path, sizeof(path));
+  sp_log(k, data, log, sizeof(log));
+  const char *keep = V->path;
+  FILE *f = ok ? fopen(path, "rb") : NULL;
+  ok = f && fread(V, sizeof(*V), 1, f) == 1;
+  if (f) fclose(f);
+  V->path = keep;
+  if (!ok) {
+    V->ran = V->converged = 0;
+    V->wall = wall;
+    snprintf(V->message, sizeof(V->message), "its process ended abnormally (%s %d; see %.900s)",
+             WIFSIGNALED(status) ? "signal" : "exit code", WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status), log);
+    fprintf(stderr, "footfe: %s: %s\n", V->path, V->message);
+  }
+  remove(path);
+  if (!A->o->quiet)
+    printf("sweep: %s %s (%.0f s)\n", V->path, V->converged ? "converged" : V->ran ? "did not converge" : "did not run",
+           V->wall);
+}
+
 static void usage_error(void) {
-  fprintf(stderr, "footfe: error: usage: footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--quiet]\n");
+  fprintf(stderr, "footfe: error: usage: footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--jobs N] [--quiet]\n");
 }
 
 int ff_cli_sweep(int argc, char **argv) {
@@ -215,6 +289,7 @@ int ff_cli_sweep(int argc, char **argv) {
     free(order);
     return FF_EXIT_INPUT;
   }
+  int jobs = 1;
   for (int i = 1; i < argc; i++) {
     int k = ff_run_option(argc, argv, &i, &cc, &o);
     if (k < 0) {
@@ -222,6 +297,14 @@ int ff_cli_sweep(int argc, char **argv) {
       goto done;
     }
     if (k > 0) continue;
+    if (!strcmp(argv[i], "--jobs")) {
+      const char *v = ff_cli_value(argc, argv, &i);
+      if (!v || ff_cli_parse_int("--jobs", v, 1, 64, &jobs)) {
+        code = FF_EXIT_INPUT;
+        goto done;
+      }
+      continue;
+    }
     if (argv[i][0] == '-') {
       fprintf(stderr, "footfe: error: sweep: unknown option '%s'\n", argv[i]);
       usage_error();
@@ -248,10 +331,13 @@ int ff_cli_sweep(int argc, char **argv) {
     FF_TRY(err);
   }
   FF_TRY(ff_cli_mkdirs(cc.outdir, &ctx));
-  for (int i = 0; i < n; i++) {
-    snprintf(V[i].dir, sizeof(V[i].dir), "%s", cc.outdir);
-    FF_TRY(run_one(&V[i], &o, &ctx));
-  }
+  for (int i = 0; i < n; i++) snprintf(V[i].dir, sizeof(V[i].dir), "%s", cc.outdir);
+  if (jobs > 1) {
+    sweep_par A = {V, &o, cc.outdir};
+    const ff_cli_fork_ops ops = {.child = sp_child, .log = sp_log, .started = sp_started, .done = sp_done};
+    FF_TRY(ff_cli_forked(n, jobs < n ? jobs : n, o.nthreads > 0 ? o.nthreads : omp_get_max_threads(), &ops, &A, &ctx));
+  } else
+    for (int i = 0; i < n; i++) FF_TRY(run_one(&V[i], &o, &ctx));
   if (V[0].converged) {
     FF_TRY(ff_result_dir_read(V[0].dir, &rb, &ctx));
     FF_TRY(ff_sites_compute(&rb, NULL, &sb, &ctx));
