@@ -12,7 +12,8 @@
  *    1e-3: the slip directions fan out by the sole's lateral expansion);
  *  - the same stick and slide in a large-deformation step of four increments, with friction
  *    released after the load ramp and with friction along it (ff_step.friction_ramp), each with
- *    the exact rounds in every increment and with one round on the load path. */
+ *    the exact rounds in every increment, with one round on the load path, and with that and
+ *    each increment's first round sticking (ff_contact_plane.stick_first). */
 /* ctest-label: verification */
 #include "test_contact_util.h"
 
@@ -23,6 +24,9 @@ static const double L = 10.0, H = 5.0, E = 100.0, NU = 0.3, MU = 0.5, P = 0.1; /
 /* mode 0: push the top with T by force, 1: move the sole by 0.05 mm; path 0: a linear step (one
  * increment, the law at once), 1: large deformation in increments of 0.25 with friction released
  * after the ramp, 2: the same with friction along the ramp. */
+/* Each increment's first round sticking, the bounds from the second (ff_contact_plane.stick_first). */
+static int stick_first = 0;
+
 static void build(ff_model *m, int mode, double T, int *sole, int path) {
   tm_box(m, NX, NY, NZ, L, L, H);
   char spec[64];
@@ -34,6 +38,7 @@ static void build(ff_model *m, int mode, double T, int *sole, int path) {
   m->step[st].friction_ramp = path == 2;
   *sole = tc_nset_plane(m, "SOLE", 2, 0.0);
   tc_plane(m, *sole, (double[3]){0, 0, 0}, (double[3]){0, 0, 1}, MU);
+  m->contact[m->ncontact - 1].stick_first = stick_first;
   tc_top_traction(m, st, NX, NY, NZ, L, L, 2, -P);
   if (mode == 0) tc_top_traction(m, st, NX, NY, NZ, L, L, 0, T / (L * L));
   else
@@ -156,10 +161,13 @@ int main(void) {
    * the two ways to the full load need not give the same sideways displacement within that.) */
   for (int path = 1; path <= 2; path++)
     for (int mode = 0; mode < 2; mode++)
-      for (int rounds = 0; rounds <= 1; rounds++) {
-        char how[96];
+      for (int rounds = 0; rounds <= 2; rounds++) {
+        char how[128];
+        stick_first = rounds == 2;
         snprintf(how, sizeof(how), "friction %s, %s", path == 1 ? "released after the ramp" : "along the ramp",
-                 rounds ? "one round on the path" : "every round");
+                 rounds == 2 ? "one round on the path, each increment starting to stick"
+                 : rounds    ? "one round on the path"
+                             : "every round");
         ff_model m;
         int sole;
         const double T = 0.3 * N;

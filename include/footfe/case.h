@@ -110,6 +110,7 @@ typedef struct ff_case {
   int friction_release;      /* ground: friction_path: release (1): stick through the load ramp, release at full
                                 load; ramp (0, the default): friction along the load ramp */
   double kappa, gap_tol;     /* contact controls (0: defaults) */
+  int friction_start_stick;  /* ground: friction_start: stick (1) | coulomb (0, the default); docs/contact.md */
   unsigned hold_ankle;       /* FF_HOLD_* bits: what the ankle reference point holds */
   double ankle_stiffness;    /* rotational hold, N mm/rad (0: default) */
   int nload;

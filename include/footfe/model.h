@@ -95,6 +95,9 @@ typedef struct ff_contact_plane {
                         stiffness at that node (the tangent's diagonal); <= 0: default (100) */
   double gap_tol;    /* augmented Lagrangian: largest penetration accepted at convergence (mm);
                         <= 0: default (1e-3 mm) */
+  int stick_first;   /* 1: each increment's first round has every node in contact sticking (the
+                        normal penalty as stick stiffness), Coulomb's bounds from the second;
+                        0 (default): the bounds from the first round (docs/contact.md) */
 } ff_contact_plane;
 
 /* A coupling of a node set to a reference point (src/contact/coupling.c): the reference point

@@ -54,6 +54,7 @@ typedef struct plane {
   const int *node;    /* the set's node indices */
   double p[3], nrm[3];
   double kappa, gap_tol, mu;
+  int stick_first;    /* each increment's first round sticks (ff_contact_plane.stick_first) */
   double *k;          /* n: penalty stiffness (N/mm) */
   double *slip;       /* n: elastic slip allowed before a node slides (mm): SLIP_FRACTION of its size */
   double *kt;         /* n: stick stiffness of the friction rounds (N/mm), 0: the normal penalty */
@@ -223,7 +224,7 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
   P->cap_factor = release > 0 ? ff_release_bound(release) : 1.0;
   P->coulomb = 0;
   P->penalty_pending = 1;
-  if (P->friction_rounds && P->mu > 0) {
+  if (P->friction_rounds && P->mu > 0 && !P->stick_first) {
     P->coulomb = 1;
     for (int j = 0; j < P->n; j++)
       P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
@@ -274,7 +275,7 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   }
   *measure = worst;
   const int friction = P->mu > 0 && P->friction_rounds;
-  if (!changed && worst <= P->gap_tol && (!friction || dlam <= FRICTION_TOL * lsum)) return 0;
+  if (!changed && worst <= P->gap_tol && (!friction || (P->coulomb && dlam <= FRICTION_TOL * lsum))) return 0;
   for (int j = 0; j < P->n; j++) {
     if (P->mode[j] & NODE_FLIPPED) {
       P->mode[j] &= (unsigned char)~NODE_FLIPPED;
@@ -283,6 +284,14 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
     node_eval e;
     eval_node(P, j, s->u, &e, NULL);
     P->lam_bar[j] = e.lam;
+  }
+  if (friction && !P->coulomb) {
+    /* stick_first: the first round has converged sticking; the bounds mu lam_bar and the stick
+     * stiffnesses mu lam_bar / s_el from its multipliers, kept through the rounds that follow. */
+    P->coulomb = 1;
+    for (int j = 0; j < P->n; j++)
+      P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
+    return FF_AUGMENT_TANGENT;
   }
   return changed ? FF_AUGMENT_TANGENT : FF_AUGMENT_FORCES;
 }
@@ -293,6 +302,8 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
 static double plane_violation(void *data, const ff_term_state *s) {
   plane *P = data;
   if (!P->have_k) return 0;
+  /* a sticking first round (stick_first) is not where the path may stop: friction has not acted */
+  if (P->mu > 0 && P->friction_rounds && !P->coulomb) return INFINITY;
   double wrong = 0, lsum = 0;
   for (int j = 0; j < P->n; j++) {
     node_eval e;
@@ -464,6 +475,7 @@ int ff_term_contact_plane(const ff_model *m, int kc, ff_term *t, ff_ctx *ctx) {
   P->kappa = cp->kappa > 0 ? cp->kappa : 100.0;
   P->gap_tol = cp->gap_tol > 0 ? cp->gap_tol : 1e-3;
   P->mu = cp->mu;
+  P->stick_first = cp->stick_first;
   FF_CALLOC(ctx, P->k, P->n);
   FF_CALLOC(ctx, P->lam_bar, P->n);
   FF_CALLOC(ctx, P->lam_c, P->n);

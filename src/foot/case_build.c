@@ -664,6 +664,7 @@ int ff_case_build(const ff_case *c, const ff_foot *f, const ff_tissues *tis, con
   g->mu = c->mu;
   g->kappa = c->kappa;
   g->gap_tol = c->gap_tol;
+  g->stick_first = c->friction_start_stick;
   FF_TRY(position(c, f, cm, ctx));
   sum_loads(cm);
 cleanup:

@@ -107,8 +107,8 @@ static int read_shank(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
 }
 
 static int read_ground(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
-  static const char *const keys[] = {"friction", "kappa", "gap_tol", "source", "friction_path", NULL};
-  yaml_node_t *v[5];
+  static const char *const keys[] = {"friction", "kappa", "gap_tol", "source", "friction_path", "friction_start", NULL};
+  yaml_node_t *v[6];
   int err;
   if ((err = ff_yaml_map(y, n, "the ground", keys, v))) return err;
   if ((err = ff_yaml_required(y, n, v[0], "friction", "the ground"))) return err;
@@ -119,6 +119,11 @@ static int read_ground(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
     if (ff_yaml_is(v[4], "ramp")) c->friction_release = 0;
     else if (ff_yaml_is(v[4], "release")) c->friction_release = 1;
     else return ff_yaml_error(y, v[4], "expected the friction path: ramp (friction along the load ramp) or release (the skin sticking through the ramp, friction released at the full load)");
+  }
+  if (v[5]) {
+    if (ff_yaml_is(v[5], "coulomb")) c->friction_start_stick = 0;
+    else if (ff_yaml_is(v[5], "stick")) c->friction_start_stick = 1;
+    else return ff_yaml_error(y, v[5], "expected how each increment's friction starts: coulomb (Coulomb's bounds from its first round) or stick (its first round sticking, the bounds from the second)");
   }
   return FF_OK;
 }
