@@ -24,9 +24,6 @@ static const double L = 10.0, H = 5.0, E = 100.0, NU = 0.3, MU = 0.5, P = 0.1; /
 /* mode 0: push the top with T by force, 1: move the sole by 0.05 mm; path 0: a linear step (one
  * increment, the law at once), 1: large deformation in increments of 0.25 with friction released
  * after the ramp, 2: the same with friction along the ramp. */
-/* Each increment's first round sticking, the bounds from the second (ff_contact_plane.stick_first). */
-static int stick_first = 0;
-
 static void build(ff_model *m, int mode, double T, int *sole, int path) {
   tm_box(m, NX, NY, NZ, L, L, H);
   char spec[64];
@@ -38,7 +35,6 @@ static void build(ff_model *m, int mode, double T, int *sole, int path) {
   m->step[st].friction_ramp = path == 2;
   *sole = tc_nset_plane(m, "SOLE", 2, 0.0);
   tc_plane(m, *sole, (double[3]){0, 0, 0}, (double[3]){0, 0, 1}, MU);
-  m->contact[m->ncontact - 1].stick_first = stick_first;
   tc_top_traction(m, st, NX, NY, NZ, L, L, 2, -P);
   if (mode == 0) tc_top_traction(m, st, NX, NY, NZ, L, L, 0, T / (L * L));
   else
@@ -57,24 +53,17 @@ static void sums(const ff_model *m, const ff_result *r, int sole, double f[3], i
   }
 }
 
-/* Solved to equilibrium well below the 1e-6 checked (the default force tolerance is 1e-4). */
-static void solve_tight(ff_model *m, ff_result *r, ff_solve_stats *ss) {
+/* Solved to equilibrium well below the 1e-6 checked (the default force tolerance is 1e-4); with
+ * path_rounds, one round of iterations at 1e-4 in the increments before the last (a case's
+ * default load path, docs/contact.md "Rounds on the load path"). */
+static void solve_tight_path(ff_model *m, ff_result *r, ff_solve_stats *ss, int path_rounds) {
   ff_solver_options o;
   ff_solver_options_default(&o);
   o.tol_force = 1e-9;
+  if (path_rounds) o.path_rounds = 1, o.tol_force_path = 1e-4;
   tc_solve(m, r, ss, &o);
 }
 
-/* The same with one round of iterations at 1e-4 in the increments before the last (a case's
- * default load path, docs/contact.md "Rounds on the load path"). */
-static void solve_path_rounds(ff_model *m, ff_result *r, ff_solve_stats *ss) {
-  ff_solver_options o;
-  ff_solver_options_default(&o);
-  o.tol_force = 1e-9;
-  o.path_rounds = 1;
-  o.tol_force_path = 1e-4;
-  tc_solve(m, r, ss, &o);
-}
 
 int main(void) {
   const double N = P * L * L, G = E / (2 * (1 + NU));
@@ -88,7 +77,7 @@ int main(void) {
     build(&m, 0, T, &sole, 0);
     ff_result r;
     ff_solve_stats ss;
-    solve_tight(&m, &r, &ss);
+    solve_tight_path(&m, &r, &ss, 0);
     CHECK(ss.converged, "stick: not converged: %s", ss.message);
     double f[3];
     int nslip, nopen;
@@ -163,7 +152,6 @@ int main(void) {
     for (int mode = 0; mode < 2; mode++)
       for (int rounds = 0; rounds <= 2; rounds++) {
         char how[128];
-        stick_first = rounds == 2;
         snprintf(how, sizeof(how), "friction %s, %s", path == 1 ? "released after the ramp" : "along the ramp",
                  rounds == 2 ? "one round on the path, each increment starting to stick"
                  : rounds    ? "one round on the path"
@@ -172,10 +160,10 @@ int main(void) {
         int sole;
         const double T = 0.3 * N;
         build(&m, mode, mode ? 0 : T, &sole, path);
+        m.contact[m.ncontact - 1].stick_first = rounds == 2; /* each increment's first round sticking */
         ff_result r;
         ff_solve_stats ss;
-        if (rounds) solve_path_rounds(&m, &r, &ss);
-        else solve_tight(&m, &r, &ss);
+        solve_tight_path(&m, &r, &ss, rounds > 0);
         CHECK(ss.converged, "%s, %s: not converged: %s", how, mode ? "slide" : "stick", ss.message);
         double f[3];
         int nslip, nopen;

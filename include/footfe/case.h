@@ -127,10 +127,10 @@ typedef struct ff_case {
   double tol_force_path;     /* force tolerance of those increments; default FF_CASE_TOL_FORCE_PATH */
 } ff_case;
 /* The load path of a case's solve (docs/contact.md, "Rounds on the load path"): the increments
- * before the last stop after one round of iterations at a force tolerance of 1e-4, and go on from
- * the multipliers and active sets that round's end has updated; the last increment converges
- * every round to the case's tolerances. (On midstance at h = 4: 114 s to 60 s, the ground
- * reaction within 0.2 N.) */
+ * before the last stop after one round of iterations at a force tolerance of 1e-4 (where their
+ * active sets are nearly right), the next increment starting with the update of multipliers and
+ * sets; the last increment converges every round to the case's tolerances. (On midstance at
+ * h = 4: 231 to 185 factorisations, 114 s to 91 s, the ground reaction within 0.1 N.) */
 #define FF_CASE_PATH_ROUNDS 1
 #define FF_CASE_TOL_FORCE_PATH 1e-4
 

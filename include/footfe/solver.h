@@ -64,9 +64,10 @@ typedef struct ff_solver_options {
   int max_updates;      /* BFGS: quasi-Newton updates before a fresh tangent (default 12) */
   /* Increments before a step's last (the load path, not the answer): the force tolerance there
    * (<= 0: tol_force; a looser one only where it is looser) and the rounds of iterations at most
-   * (<= 0: as many as the boundary terms ask for). An increment that reaches its last round
-   * updates the multipliers and active sets as for another round and is accepted: the next
-   * increment starts from them (docs/contact.md, "Rounds on the load path"). */
+   * (<= 0: as many as the boundary terms ask for). An increment that reaches its last round with
+   * its active sets misplacing at most 2 % of the contact force is accepted as that round left
+   * it, and the next increment starts with the update of multipliers and sets another round
+   * would have begun with (docs/contact.md, "Rounds on the load path"). */
   double tol_force_path;
   int path_rounds;
   int nthreads;         /* assembly threads (<= 0: runtime default) */

@@ -212,7 +212,10 @@ int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void
     while (k < n && pid[k] != w) k++;
     if (k == n) continue;
     running--, finished++;
-    ops->done(k, data, WIFEXITED(status) && WEXITSTATUS(status) == 0, status, ff_wtime() - t0[k]);
+    char how[64];
+    snprintf(how, sizeof(how), "%s %d", WIFSIGNALED(status) ? "signal" : "exit code",
+             WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
+    ops->done(k, data, WIFEXITED(status) && WEXITSTATUS(status) == 0, how, ff_wtime() - t0[k]);
   }
 cleanup:
   free(pid);

@@ -9,8 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <omp.h>
 
 #include "cli/cli.h"
@@ -157,7 +155,7 @@ static void par_started(int k, void *data) {
   if (!A->o->quiet) printf("stance: %s started (its lines in %s/%s.log)\n", subphases[k], A->outdir, subphases[k]);
 }
 
-static void par_done(int k, void *data, int ok, int status, double wall) {
+static void par_done(int k, void *data, int ok, const char *how, double wall) {
   const parallel *A = data;
   phase *P = A->P;
   char path[4096];
@@ -165,9 +163,8 @@ static void par_done(int k, void *data, int ok, int status, double wall) {
   if (!(ok && phase_load(path, subphases[k], &P[k]) == 0)) {
     memset(&P[k], 0, sizeof(P[k]));
     P[k].name = subphases[k];
-    snprintf(P[k].message, sizeof(P[k].message), "its process ended abnormally (%s %d; see %s/%s.log)",
-             WIFSIGNALED(status) ? "signal" : "exit code", WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status),
-             A->outdir, subphases[k]);
+    snprintf(P[k].message, sizeof(P[k].message), "its process ended abnormally (%s; see %s/%s.log)", how, A->outdir,
+             subphases[k]);
     fprintf(stderr, "footfe: %s: %s\n", subphases[k], P[k].message);
   }
   remove(path);

@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 
 #include <omp.h>
 
@@ -245,22 +244,23 @@ static void sp_started(int k, void *data) {
   if (!A->o->quiet) printf("sweep: %s started (its lines in %s)\n", A->V[k].path, log);
 }
 
-static void sp_done(int k, void *data, int ok, int status, double wall) {
+static void sp_done(int k, void *data, int ok, const char *how, double wall) {
   const sweep_par *A = data;
   variant *V = &A->V[k];
   char path[4200], log[4200];
   sp_file(A, k, ".", ".variant", path, sizeof(path));
   sp_log(k, data, log, sizeof(log));
-  const char *keep = V->path;
+  variant got; /* read aside: a short record must not overwrite what the parent holds */
   FILE *f = ok ? fopen(path, "rb") : NULL;
-  ok = f && fread(V, sizeof(*V), 1, f) == 1;
+  ok = f && fread(&got, sizeof(got), 1, f) == 1;
   if (f) fclose(f);
-  V->path = keep;
-  if (!ok) {
+  if (ok) {
+    got.path = V->path;
+    *V = got;
+  } else {
     V->ran = V->converged = 0;
     V->wall = wall;
-    snprintf(V->message, sizeof(V->message), "its process ended abnormally (%s %d; see %.900s)",
-             WIFSIGNALED(status) ? "signal" : "exit code", WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status), log);
+    snprintf(V->message, sizeof(V->message), "its process ended abnormally (%s; see %.900s)", how, log);
     fprintf(stderr, "footfe: %s: %s\n", V->path, V->message);
   }
   remove(path);

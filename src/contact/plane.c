@@ -37,9 +37,10 @@
  * the rounds (t = t_tr even beyond the bound) until a round's end finds its trial force beyond
  * the bound; from then on in the increment it follows the return mapping above. The stick-to-slip
  * kink at every iteration made full Newton crawl along shortened steps where hundreds of skin
- * nodes cross it (midstance at h = 4 with the load path's rounds: the early increments took 10 to 17
- * factorisations each without the hold, 2 to 9 with it; docs/contact.md). A slipping node is not held slipping: a reversal of its slip by one elastic slip
- * (about 0.02 mm) would take its trial force through zero, where the held slip force jumps. */
+ * nodes cross it (midstance at h = 4 with the load path's rounds: the early increments took 10 to
+ * 17 factorisations each without the hold, 2 to 9 with it; docs/contact.md). A slipping node is
+ * not held slipping: a reversal of its slip by one elastic slip (about 0.02 mm) would take its
+ * trial force through zero, where the held slip force jumps. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -202,6 +203,15 @@ static int plane_eval(void *data, int b, const ff_term_state *s, double *fe, dou
   return FF_OK;
 }
 
+/* Friction enforced from here on in the increment: the slip bounds mu lam_bar and the stick
+ * stiffnesses k_t = mu lam_bar / s_el from the current multipliers (the normal penalty where a
+ * node has none yet), kept through the rounds that follow. */
+static void coulomb_on(plane *P) {
+  P->coulomb = 1;
+  for (int j = 0; j < P->n; j++)
+    P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
+}
+
 /* The increment's multipliers are the accepted ones scaled with the loads (a prediction of where
  * the augmentation will take them under proportional loading); with friction enforced, the slip
  * bounds and the stick stiffnesses k_t = mu lam_bar / s_el follow from them at once and are kept
@@ -224,11 +234,7 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
   P->cap_factor = release > 0 ? ff_release_bound(release) : 1.0;
   P->coulomb = 0;
   P->penalty_pending = 1;
-  if (P->friction_rounds && P->mu > 0 && !P->stick_first) {
-    P->coulomb = 1;
-    for (int j = 0; j < P->n; j++)
-      P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
-  }
+  if (P->friction_rounds && P->mu > 0 && !P->stick_first) coulomb_on(P);
 }
 
 /* Converged round: no node on the wrong side of its hold, penetration within gap_tol, and (with
@@ -285,12 +291,8 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
     eval_node(P, j, s->u, &e, NULL);
     P->lam_bar[j] = e.lam;
   }
-  if (friction && !P->coulomb) {
-    /* stick_first: the first round has converged sticking; the bounds mu lam_bar and the stick
-     * stiffnesses mu lam_bar / s_el from its multipliers, kept through the rounds that follow. */
-    P->coulomb = 1;
-    for (int j = 0; j < P->n; j++)
-      P->kt[j] = P->lam_bar[j] > 0 ? P->cap_factor * P->mu * P->lam_bar[j] / P->slip[j] : 0.0;
+  if (friction && !P->coulomb) { /* stick_first: the first round has converged sticking */
+    coulomb_on(P);
     return FF_AUGMENT_TANGENT;
   }
   return changed ? FF_AUGMENT_TANGENT : FF_AUGMENT_FORCES;

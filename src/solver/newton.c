@@ -135,12 +135,15 @@ static double residual(solver_state *s, double *fref) {
   return sqrt(rr);
 }
 
+/* The increment being tried is on the load path (docs/contact.md, "Rounds on the load path"):
+ * not its step's last, and not one of those after a cut-back that take every round. */
+static int on_path(const solver_state *s) { return !s->last_increment && !s->path_hold; }
+
 /* The force criterion: ||R|| <= tol F_ref + atol_force, tol the step's last increment's
  * tol_force, or on the load path before it tol_force_path where that is looser. */
 static int force_converged(const solver_state *s, double rnorm, double fref) {
   const ff_solver_options *o = s->opt;
-  const double tol =
-      !s->last_increment && !s->path_hold && o->tol_force_path > o->tol_force ? o->tol_force_path : o->tol_force;
+  const double tol = on_path(s) && o->tol_force_path > o->tol_force ? o->tol_force_path : o->tol_force;
   return rnorm <= tol * fref + o->atol_force;
 }
 
@@ -457,7 +460,7 @@ static attempt_result inverted_or_nan(solver_state *s, int rc) {
  * done. */
 static int augmented(solver_state *s, int step, int incr, int *naug, iterate *I) {
   double measure;
-  if (!s->last_increment && !s->path_hold && s->opt->path_rounds > 0 && *naug + 1 >= s->opt->path_rounds &&
+  if (on_path(s) && s->opt->path_rounds > 0 && *naug + 1 >= s->opt->path_rounds &&
       ff_system_violation(&s->S, s->m, s->u, I->nlgeom) <= PATH_VIOLATION) {
     /* On the load path the rounds stop here: the state is accepted as this round converged it,
      * and the update of the multipliers and sets that another round would start from is carried

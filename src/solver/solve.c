@@ -272,6 +272,16 @@ static attempt_result attempt(solver_state *s, int step, int incr, double lam1, 
 }
 
 #define PATH_HOLD 4
+
+/* An attempt converged: its state is the accepted one (the boundary terms' history committed),
+ * and what the load path carries to the next increment follows it. */
+static void accept_state(solver_state *s, int nlgeom) {
+  ff_system_commit(&s->S, s->m, s->u, nlgeom);
+  s->fnorm_committed = s->fnorm_trial;
+  if (s->path_hold > 0) s->path_hold--;
+  s->carry_augment = s->carry_next;
+}
+
 /* A rejected attempt: what the boundary terms make of the failed state added to the detail, the
  * last converged state restored, the cut-back counted and logged (`what`: the load factor or
  * the release tried). Returns the attempt's name. */
@@ -334,10 +344,7 @@ static int release_friction(solver_state *s, int step, int ninc, ff_result *r, i
     attempt_result ar = attempt(s, step, ninc + 1, 1.0, 1, max_iter, NULL, &iters, &aerr);
     if (aerr && aerr != FF_ERR_NUMERIC) return aerr;
     if (ar == ATT_OK) {
-      ff_system_commit(&s->S, m, s->u, 1);
-      s->fnorm_committed = s->fnorm_trial;
-      if (s->path_hold > 0) s->path_hold--;
-      s->carry_augment = s->carry_next;
+      accept_state(s, 1);
       s->release_committed = rcur = r1;
       ninc++;
       FF_TRY(log_increment(st, cap_inc, step, period, iters, cut_here, ctx));
@@ -422,10 +429,7 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
     attempt_result ar = attempt(s, step, ninc + 1, lam1, nlgeom, max_iter, use_extrap ? s->extrap : NULL, &iters, &aerr);
     if (aerr && aerr != FF_ERR_NUMERIC) return aerr;
     if (ar == ATT_OK) {
-      ff_system_commit(&s->S, m, s->u, nlgeom);
-      s->fnorm_committed = s->fnorm_trial;
-      if (s->path_hold > 0) s->path_hold--;
-      s->carry_augment = s->carry_next;
+      accept_state(s, nlgeom);
       if (ramp) s->release = s->release_committed = 1.0;
       memcpy(s->u_prev, s->u_n, sizeof(double) * (size_t)s->n);
       dt_prev = dt;
