@@ -19,7 +19,7 @@ position:
 shank:
   ankle_deg: 14.24           # + dorsiflexion: the shank turned forward over the foot
   source: "OpenSim gait2392 subject01 walk1 inverse kinematics at 86.96 % of stance (meshes/tendons.yaml)"
-ground: {friction: 0.6, friction_start: stick, source: "barefoot skin on a floor: static friction about 0.4-0.7 (docs/cases.md)"}
+ground: {friction: 0.6, friction_start: stick, elastic_slip: 0.1, source: "barefoot skin on a floor: static friction about 0.4-0.7 (docs/cases.md)"}
 ankle: {hold: [rotation, horizontal]}   # the shank holds the talus: docs/cases.md
 loads:                     # seed 001 Table 2 [N]; directions and splits: docs/cases.md
   - {load: TS, force: 1100, region: TS, direction: tendon, split: {parts: 10}, source: "seed 001 Table 2"}

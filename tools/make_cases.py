@@ -92,7 +92,7 @@ def case_text(sub, kin, loads, ank):
     w('  ankle_deg: %s           # + dorsiflexion: the shank turned forward over the foot' % fmt(ank['ankle_deg']))
     w('  source: "OpenSim gait2392 subject01 walk1 inverse kinematics at %s %% of stance (meshes/tendons.yaml)"' % (
         fmt(ank['stance_pct'])))
-    w('ground: {friction: 0.6, friction_start: stick, source: "barefoot skin on a floor: static friction about 0.4-0.7 (docs/cases.md)"}')
+    w('ground: {friction: 0.6, friction_start: stick, elastic_slip: 0.1, source: "barefoot skin on a floor: static friction about 0.4-0.7 (docs/cases.md)"}')
     w('ankle: {hold: %s}   # the shank holds the talus: docs/cases.md' % (hold[0] if hold else '[rotation, horizontal]'))
     w('loads:                     # seed 001 Table 2 [N]; directions and splits: docs/cases.md')
     for row in loads:

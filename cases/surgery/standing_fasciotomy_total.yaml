@@ -14,7 +14,7 @@ position:
   inclination_deg: 0
   toes: aligned_with_metatarsals
   source: "the default foot's midstance posture (meshes/foot.yaml)"
-ground: {friction: 0.6, friction_start: stick, source: "barefoot skin on a floor: static friction about 0.4-0.7 (docs/cases.md)"}
+ground: {friction: 0.6, friction_start: stick, elastic_slip: 0.1, source: "barefoot skin on a floor: static friction about 0.4-0.7 (docs/cases.md)"}
 ankle: {hold: [rotation, horizontal]}   # the shank holds the talus: docs/cases.md
 loads:
   - {load: AJL, force: 600, region: AJL, direction: [0, 0, -1], split: area, source: "body weight on the tibial plafond"}

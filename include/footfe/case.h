@@ -110,6 +110,8 @@ typedef struct ff_case {
   int friction_release;      /* ground: friction_path: release (1): stick through the load ramp, release at full
                                 load; ramp (0, the default): friction along the load ramp */
   double kappa, gap_tol;     /* contact controls (0: defaults) */
+  double elastic_slip;       /* ground: elastic_slip (mm), friction's slip before sliding; default
+                                FF_CASE_ELASTIC_SLIP */
   int friction_start_stick;  /* ground: friction_start: stick (1) | coulomb (0, the default); docs/contact.md */
   unsigned hold_ankle;       /* FF_HOLD_* bits: what the ankle reference point holds */
   double ankle_stiffness;    /* rotational hold, N mm/rad (0: default) */
@@ -132,6 +134,10 @@ typedef struct ff_case {
  * sets; the last increment converges every round to the case's tolerances. (On midstance at
  * h = 4: 231 to 185 factorisations, 114 s to 91 s, the ground reaction within 0.1 N.) */
 #define FF_CASE_PATH_ROUNDS 1
+/* The ground's elastic slip (docs/contact.md, "Elastic slip"): 0.1 mm, where Abaqus' default of
+ * 0.005 of the node size (0.02 mm at h = 4) made friction's stick-slip kink cost midstance at
+ * h = 4 170 factorisations against 89, for 2 % more antero-posterior ground reaction. */
+#define FF_CASE_ELASTIC_SLIP 0.1
 #define FF_CASE_TOL_FORCE_PATH 1e-4
 
 void ff_case_init(ff_case *c);

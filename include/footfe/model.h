@@ -95,6 +95,9 @@ typedef struct ff_contact_plane {
                         stiffness at that node (the tangent's diagonal); <= 0: default (100) */
   double gap_tol;    /* augmented Lagrangian: largest penetration accepted at convergence (mm);
                         <= 0: default (1e-3 mm) */
+  double elastic_slip; /* friction: the tangential slip a node takes elastically before it slides
+                          (mm); <= 0: default, 0.005 of the square root of the node's tributary
+                          area on the skin (Abaqus' default) */
   int stick_first;   /* 1: each increment's first round has every node in contact sticking (the
                         normal penalty as stick stiffness), Coulomb's bounds from the second;
                         0 (default): the bounds from the first round (docs/contact.md) */

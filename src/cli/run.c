@@ -287,6 +287,7 @@ static int write_summary(const char *path, const ff_run_job *job, const ff_run_p
   cJSON_AddNumberToObject(pos, "ankle_deg", c->ankle_deg);
   cJSON_AddBoolToObject(pos, "toes_flat", c->toes_flat);
   cJSON_AddStringToObject(root, "friction_path", c->friction_release ? "release" : "ramp");
+  cJSON_AddNumberToObject(root, "elastic_slip_mm", c->elastic_slip);
   double grf[3], hf[3], hm[3], imb;
   ff_run_reactions(job, grf, hf, hm, &imb);
   cJSON *re = cJSON_AddObjectToObject(root, "reactions");

@@ -435,11 +435,15 @@ cleanup:
   return err;
 }
 
-/* The elastic slip of each node: SLIP_FRACTION of the square root of its tributary area on the
- * skin (the mean over the nodes for one without a face), as Abaqus' default allowed elastic slip
- * is 0.005 of the characteristic contact surface length. */
+/* The elastic slip of each node: the plane's elastic_slip where given, else SLIP_FRACTION of the
+ * square root of its tributary area on the skin (the mean over the nodes for one without a face),
+ * as Abaqus' default allowed elastic slip is 0.005 of the characteristic contact surface length. */
 #define SLIP_FRACTION 0.005
 static void node_sizes(const ff_model *m, plane *P) {
+  if (P->cp->elastic_slip > 0) { /* given: the same for every node */
+    for (int j = 0; j < P->n; j++) P->slip[j] = P->cp->elastic_slip;
+    return;
+  }
   double total = 0;
   int counted = 0;
   for (int f = 0; f < P->nface; f++) {

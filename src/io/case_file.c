@@ -18,6 +18,7 @@ void ff_case_init(ff_case *c) {
   c->hold_ankle = FF_HOLD_ROTATION | FF_HOLD_HORIZONTAL;
   c->method = FF_METHOD_BFGS;
   c->path_rounds = FF_CASE_PATH_ROUNDS;
+  c->elastic_slip = FF_CASE_ELASTIC_SLIP;
   c->tol_force_path = FF_CASE_TOL_FORCE_PATH;
 }
 
@@ -53,7 +54,7 @@ static int number_in(ff_yaml *y, const yaml_node_t *n, const char *what, double 
   if (*out < lo || *out > hi || (open_lo && *out == lo)) {
     char range[96];
     if (isinf(hi)) snprintf(range, sizeof(range), "%s %g", open_lo ? ">" : ">=", lo);
-    else snprintf(range, sizeof(range), "in [%g, %g]", lo, hi);
+    else snprintf(range, sizeof(range), "in %s%g, %g]", open_lo ? "(" : "[", lo, hi);
     return ff_yaml_error(y, n, "%s must be %s, found %g", what, range, *out);
   }
   return FF_OK;
@@ -107,14 +108,16 @@ static int read_shank(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
 }
 
 static int read_ground(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
-  static const char *const keys[] = {"friction", "kappa", "gap_tol", "source", "friction_path", "friction_start", NULL};
-  yaml_node_t *v[6];
+  static const char *const keys[] = {"friction", "kappa", "gap_tol", "source", "friction_path", "friction_start",
+                                     "elastic_slip", NULL};
+  yaml_node_t *v[7];
   int err;
   if ((err = ff_yaml_map(y, n, "the ground", keys, v))) return err;
   if ((err = ff_yaml_required(y, n, v[0], "friction", "the ground"))) return err;
   if ((err = number_in(y, v[0], "the friction coefficient", 0, 10, 0, &c->mu))) return err;
   if (v[1] && (err = number_in(y, v[1], "the penalty factor kappa", 0, INFINITY, 1, &c->kappa))) return err;
   if (v[2] && (err = number_in(y, v[2], "the gap tolerance (mm)", 0, INFINITY, 1, &c->gap_tol))) return err;
+  if (v[6] && (err = number_in(y, v[6], "the elastic slip (mm)", 0, 5, 1, &c->elastic_slip))) return err;
   if (v[4]) {
     if (ff_yaml_is(v[4], "ramp")) c->friction_release = 0;
     else if (ff_yaml_is(v[4], "release")) c->friction_release = 1;

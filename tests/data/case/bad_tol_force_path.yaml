@@ -1,4 +1,4 @@
-# expect: 10:26: tol_force_path must be in [0, 1], found 2
+# expect: 10:26: tol_force_path must be in (0, 1], found 2
 format: footfe-case-1
 name: t
 model: ../../../meshes/foot.yaml
