@@ -134,11 +134,11 @@ typedef struct ff_case {
  * sets; the last increment converges every round to the case's tolerances. (On midstance at
  * h = 4: 231 to 185 factorisations, 114 s to 91 s, the ground reaction within 0.1 N.) */
 #define FF_CASE_PATH_ROUNDS 1
-/* The ground's elastic slip (docs/contact.md, "Elastic slip"): 0.1 mm, where Abaqus' default of
- * 0.005 of the node size (0.02 mm at h = 4) made friction's stick-slip kink cost midstance at
- * h = 4 170 factorisations against 89, for 2 % more antero-posterior ground reaction. */
-#define FF_CASE_ELASTIC_SLIP 0.1
 #define FF_CASE_TOL_FORCE_PATH 1e-4
+/* The ground's elastic slip (docs/contact.md, "Elastic slip"): 0.1 mm. Abaqus' default, 0.005 of
+ * the node size (0.02 mm at h = 4), made the stick-slip kink cost midstance at h = 4 170
+ * factorisations against 89 at 0.1 mm, where the antero-posterior ground reaction is 2 % lower. */
+#define FF_CASE_ELASTIC_SLIP 0.1
 
 void ff_case_init(ff_case *c);
 void ff_case_free(ff_case *c);

@@ -13,10 +13,10 @@
  * augmented Lagrangian treatment of Laursen & Simo (1993): with P = I - n n and the node's position
  * x_n and tangential force t_n at the last accepted state,
  *   t_tr = t_n - k_t P (x - x_n);  stick if |t_tr| <= b (t = t_tr), else slip t = b t_tr/|t_tr|,
- * k_t = mu lam_bar / s_el at the increment's start, s_el the elastic slip allowed (0.005 of the
- * node's size, Abaqus' default), so that stick and slip part at about the same small slip whatever
- * the load; a node whose multiplier is still 0 sticks, with k_t = k, and one held closed whose
- * multiplier pulls has no friction. Within one round of Newton iterations the bound is fixed, so the
+ * k_t = mu lam_bar / s_el at the increment's start, s_el the elastic slip allowed (the plane's
+ * elastic_slip, else 0.005 of the node's size, Abaqus' default), so that stick and slip part at
+ * about the same small slip whatever the load; a node whose multiplier is still 0 sticks, with
+ * k_t = k, and one held closed whose multiplier pulls has no friction. Within one round of Newton iterations the bound is fixed, so the
  * friction law is Tresca's and its consistent tangent is symmetric: normal k n n; stick k_t P;
  * slip b k_t / |t_tr| (P - tau tau), tau = t_tr/|t_tr|. After Newton has
  * converged, lam_bar <- lam (augmentation) and a new round starts, until the largest penetration of
