@@ -20,10 +20,13 @@
  * tangent (measured on the benchmark cantilevers: 0.5 and 0.8 need the same work within 10 %,
  * 0.8 slightly fewer factorisations). */
 #define BFGS_SLOW 0.8
-/* An increment that has needed this many fresh tangents goes on by full Newton (on the standing
- * foot at h = 4: 54 factorisations and 24 s with 3, against 67 and 36 s without the switch and
- * 80 and 35 s with full Newton throughout). */
-#define BFGS_FRESH_MAX 3
+/* A round of iterations stays quasi-Newton however many fresh tangents it needs. (It used to go
+ * on by full Newton after 3, which paid on the standing foot on fixed supports before the contact
+ * rounds: 54 factorisations against 67. On the ground found by contact, h = 4, one thread, the
+ * switch cost: heel strike 438 against 360 factorisations, 243 s against 212 s, standing 88
+ * against 80, midstance 81 against 80, the same reactions; ffbench --quick the same or one
+ * factorisation fewer.) An attempt that BFGS cannot converge is still retried by full Newton
+ * (solve.c). */
 /* The previous increment's factorisation serves the next (extrapolated) increment when that
  * increment needed at most one fresh tangent, and its first step reduces the residual at least
  * by this factor; otherwise the step is not taken and the increment factorises its own tangent.
@@ -556,9 +559,6 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
   for (int it = 1; it <= max_iter; it++) {
     *iters = base + it;
     double s0 = 0;
-    /* An increment that has needed BFGS_FRESH_MAX fresh tangents is one where the updates do
-     * not help (rods going slack and taut, say): it goes on by full Newton. */
-    if (I.bfgs && I.nfresh >= BFGS_FRESH_MAX) I.bfgs = 0;
     int fresh = I.refactor || !I.bfgs;
     if (!fresh) {
       /* Quasi-Newton step; if the updated inverse does not give a descent direction, take a
@@ -639,7 +639,6 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
       base += it;
       it = 0; /* a new round: its own iteration budget, energy reference and fresh-tangent count */
       I.nfresh = 0;
-      I.bfgs = I.k_varies && method == FF_METHOD_BFGS;
       continue;
     }
     if (it >= 3 && I.rnorm > 1e8 * fmax(I.fref, o->atol_force)) {
