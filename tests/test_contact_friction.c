@@ -64,7 +64,6 @@ static void solve_tight_path(ff_model *m, ff_result *r, ff_solve_stats *ss, int 
   tc_solve(m, r, ss, &o);
 }
 
-
 int main(void) {
   const double N = P * L * L, G = E / (2 * (1 + NU));
   const int verbose = getenv("FF_TEST_VERBOSE") != NULL;

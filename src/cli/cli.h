@@ -31,12 +31,12 @@ int ff_cli_write_json(const char *path, const void *json, ff_ctx *ctx);
 /* mkdir -p. */
 int ff_cli_mkdirs(const char *path, ff_ctx *ctx);
 
-/* n jobs, `jobs` at a time, each in a child process (fork) with its share of `threads` (OpenMP
- * and OpenBLAS) and its stdout and stderr in the file log(k) names: child(k) runs there and its
- * return (0: done) is the child's exit code (non-zero: 3); done(k, ok, how, wall) runs in the
- * parent as each ends, ok when it exited with 0, how its end in words ("exit code 3", "signal
- * 11"). Returns FF_OK,
- * or FF_ERR_IO if a process cannot be started or waited for (those still running are left). */
+/* n jobs, `jobs` at a time (at most n), each in a child process (fork) with its share of
+ * `threads` (<= 0: the OpenMP runtime's default) for OpenMP and OpenBLAS, and its stdout and
+ * stderr in the file log(k) names: child(k) runs there and its return (0: done) is the child's
+ * exit code (non-zero: 3); done(k, ok, how, wall) runs in the parent as each ends, ok when it
+ * exited with 0, how its end in words ("exit code 3", "signal 11"). Returns FF_OK, or FF_ERR_IO
+ * if a process cannot be started or waited for (those still running are left). */
 typedef struct ff_cli_fork_ops {
   int (*child)(int k, void *data, int nthreads, ff_ctx *ctx);
   void (*log)(int k, void *data, char *path, size_t n);

@@ -181,6 +181,8 @@ int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void
   double *t0 = NULL;
   FF_CALLOC(ctx, pid, n);
   FF_CALLOC(ctx, t0, n);
+  if (jobs > n) jobs = n;
+  if (threads <= 0) threads = omp_get_max_threads();
   const int share = threads / jobs > 1 ? threads / jobs : 1;
   int next = 0, running = 0, finished = 0;
   while (finished < n) {

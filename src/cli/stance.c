@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <omp.h>
 
 #include "cli/cli.h"
 #include "cli/run_job.h"
@@ -176,8 +175,7 @@ static void par_done(int k, void *data, int ok, const char *how, double wall) {
 static int run_parallel(const char *cases, const char *outdir, const ff_run_opts *o, int jobs, phase *P, ff_ctx *ctx) {
   parallel A = {cases, outdir, o, P};
   const ff_cli_fork_ops ops = {.child = par_child, .log = par_log, .started = par_started, .done = par_done};
-  const int threads = o->nthreads > 0 ? o->nthreads : omp_get_max_threads();
-  return ff_cli_forked(6, jobs, threads, &ops, &A, ctx);
+  return ff_cli_forked(6, jobs, o->nthreads, &ops, &A, ctx);
 }
 
 /* ---- reference data (cases/reference/, written by tools/make_cases.py) ----------------------- */

@@ -8,8 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <omp.h>
-
 #include "cli/cli.h"
 #include "cli/run_job.h"
 #include "footfe/io.h"
@@ -335,7 +333,7 @@ int ff_cli_sweep(int argc, char **argv) {
   if (jobs > 1) {
     sweep_par A = {V, &o, cc.outdir};
     const ff_cli_fork_ops ops = {.child = sp_child, .log = sp_log, .started = sp_started, .done = sp_done};
-    FF_TRY(ff_cli_forked(n, jobs < n ? jobs : n, o.nthreads > 0 ? o.nthreads : omp_get_max_threads(), &ops, &A, &ctx));
+    FF_TRY(ff_cli_forked(n, jobs, o.nthreads, &ops, &A, &ctx));
   } else
     for (int i = 0; i < n; i++) FF_TRY(run_one(&V[i], &o, &ctx));
   if (V[0].converged) {

@@ -16,22 +16,23 @@
  * k_t = mu lam_bar / s_el at the increment's start, s_el the elastic slip allowed (the plane's
  * elastic_slip, else 0.005 of the node's size, Abaqus' default), so that stick and slip part at
  * about the same small slip whatever the load; a node whose multiplier is still 0 sticks, with
- * k_t = k, and one held closed whose multiplier pulls has no friction. Within one round of Newton iterations the bound is fixed, so the
- * friction law is Tresca's and its consistent tangent is symmetric: normal k n n; stick k_t P;
- * slip b k_t / |t_tr| (P - tau tau), tau = t_tr/|t_tr|. After Newton has
- * converged, lam_bar <- lam (augmentation) and a new round starts, until the largest penetration of
- * a loaded node is below gap_tol and lam_bar has stopped moving (by less than 1e-3 of the total
- * normal force, summed over the nodes): then the bound is mu lam, Coulomb's law, to that tolerance. The symmetric
- * factorisation is kept; the price is a round or two more where nodes slip.
+ * k_t = k, and one held closed whose multiplier pulls has no friction. Within one round of Newton
+ * iterations the bound is fixed, so the friction law is Tresca's and its consistent tangent is
+ * symmetric: normal k n n; stick k_t P; slip b k_t / |t_tr| (P - tau tau), tau = t_tr/|t_tr|.
+ * After Newton has converged, lam_bar <- lam (augmentation) and a new round starts, until the
+ * largest penetration of a loaded node is below gap_tol and lam_bar has stopped moving (by less
+ * than 1e-3 of the total normal force, summed over the nodes): then the bound is mu lam, Coulomb's
+ * law, to that tolerance. The symmetric factorisation is kept; the price is a round or two more
+ * where nodes slip.
  * Active set: within a round each node is held closed (lam = lam_bar - k g, whatever its sign)
  * or open (no force), so that the iterations see a smooth problem and converge at Newton's rate;
  * at the round's end a held-closed node pulling on the plane (lam < 0) opens and a held-open
  * node inside it (lam_bar - k g > 0) closes, and another round follows. A node that has changed
  * FLIPS_FREEZE times in an increment is held closed for the rest of the increment (its last
- * change closes it, or it stays closed), so that a node at the edge of the contact patch cannot make the rounds cycle (left
- * to the law max(0, ...) at every iteration instead, such a node makes Newton itself cycle
- * between two states); what the frozen nodes leave (a slight pull) footfe run counts and
- * reports (ff_run_ground_pull). The multipliers of the other nodes are augmented in
+ * change closes it, or it stays closed), so that a node at the edge of the contact patch cannot
+ * make the rounds cycle (left to the law max(0, ...) at every iteration instead, such a node makes
+ * Newton itself cycle between two states); what the frozen nodes leave (a slight pull) footfe
+ * run counts and reports (ff_run_ground_pull). The multipliers of the other nodes are augmented in
  * the same round as the set's changes (plane_augment).
  * Friction's active set: a node that stuck at the last accepted state is held sticking through
  * the rounds (t = t_tr even beyond the bound) until a round's end finds its trial force beyond
