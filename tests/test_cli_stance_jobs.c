@@ -109,6 +109,58 @@ int main(void) {
   /* the two standing rows are the same solve */
   const char *a = strchr(csv[0][0], ','), *b = strchr(csv[0][2], ',');
   CHECK(a && b && !strcmp(a, b), "the two standing rows differ:\n  %s\n  %s", csv[0][0], csv[0][2]);
+  /* --resume on out1 (--jobs 1's): the two standing subphases taken from it as they were (their
+   * rows whole, wall time and memory included), the broken ones tried again; then with midstance's
+   * case changed (a comment), midstance solved again and initial contact still taken. */
+  char full[6][2048];
+  snprintf(path, sizeof(path), "%s/out1/stance.csv", tmp);
+  tu_read_text(path, text, sizeof(text));
+  {
+    int r = 0;
+    for (char *line = strtok(text, "\n"); line && r < 6; line = strtok(NULL, "\n"))
+      if (!strncmp(line, names[r], strlen(names[r])) && line[strlen(names[r])] == ',')
+        snprintf(full[r++], sizeof(full[0]), "%s", line);
+    CHECK(r == 6, "out1/stance.csv: %d subphase rows", r);
+  }
+  for (int j = 0; j < 2; j++) {
+    if (j) {
+      snprintf(path, sizeof(path), "%s/cases/midstance.yaml", tmp);
+      tu_read_text(path, text, sizeof(text));
+      strcat(text, "# changed after the first run\n");
+      tu_write_text(path, text);
+    }
+    snprintf(cmd, sizeof(cmd), "'%s' stance -o '%s/out1' --h 4 --cases '%s/cases' --jobs 2 --resume > '%s/resume%d' 2>&1",
+             exe, tmp, tmp, tmp, j);
+    const double t0 = tu_wtime();
+    int rc = tu_run(cmd);
+    const double dt = tu_wtime() - t0;
+    char log[65536];
+    snprintf(path, sizeof(path), "%s/resume%d", tmp, j);
+    tu_read_text(path, log, sizeof(log));
+    CHECK(rc == 2, "stance --resume (%d): exit %d, expected 2\n%s", j, rc, log);
+    CHECK(strstr(log, "initial_contact converged in an earlier run") != NULL,
+          "stance --resume (%d): initial contact was not taken from the earlier run\n%s", j, log);
+    const int taken = strstr(log, "midstance converged in an earlier run") != NULL;
+    CHECK(taken == !j, "stance --resume (%d): midstance %s\n%s", j, j ? "taken although its case changed" : "not taken",
+          log);
+    CHECK(!strstr(log, "heel_strike converged in an earlier run"), "stance --resume: a subphase that failed was taken");
+    snprintf(path, sizeof(path), "%s/out1/stance.csv", tmp);
+    tu_read_text(path, text, sizeof(text));
+    for (int k = 0; k < 3; k += 2)
+      if (!(j && k == 2))
+        CHECK(strstr(text, full[k]) != NULL, "stance --resume (%d): %s's row is not the earlier run's:\n%s\n%s", j,
+              names[k], full[k], text);
+    if (!j) CHECK(dt < 30, "stance --resume with nothing to solve took %.1f s", dt);
+    snprintf(path, sizeof(path), "%s/out1/stance_report.md", tmp);
+    tu_read_text(path, text, sizeof(text));
+    CHECK(strstr(text, "taken from an earlier run") != NULL, "stance --resume (%d): the report does not say so", j);
+  }
+  /* out1/stance.csv after midstance solved again: the same rows as --jobs 1's */
+  snprintf(path, sizeof(path), "%s/out1/stance.csv", tmp);
+  rows(path, csv[0]);
+  for (int k = 0; k < 6; k++)
+    CHECK(!strcmp(csv[0][k], csv[1][k]), "%s: after --resume the row differs:\n  %s\n  %s", names[k], csv[0][k],
+          csv[1][k]);
   for (int j = 0; j < 2; j++) {
     snprintf(cmd, sizeof(cmd), "'%s' stance -o '%s/bad' --jobs %d > '%s/bad.log' 2>&1", exe, tmp, j ? 7 : 0, tmp);
     int rc = tu_run(cmd);
@@ -117,7 +169,9 @@ int main(void) {
     CHECK(rc == 1 && strstr(text, "--jobs"), "stance --jobs %d: exit %d, expected 1 naming the option\n%s", j ? 7 : 0,
           rc, text);
   }
-  if (!fails) printf("stance --jobs 2 and --jobs 1: the same six rows; standing converged twice alike, four not run\n");
+  if (!fails)
+    printf("stance --jobs 2 and --jobs 1: the same six rows; standing converged twice alike, four not run; --resume took "
+           "the converged ones and solved the changed one again\n");
   if (!fails && !getenv("FF_TEST_KEEP")) tu_rmrf(tmp);
   else printf("kept %s\n", tmp);
   return fails ? 1 : 0;

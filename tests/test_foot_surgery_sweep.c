@@ -4,7 +4,8 @@
  * of the normal force within which the last increment's friction rounds settle the tangential
  * tractions, docs/contact.md; measured 2e-8 to 0.08 N), records its operations in
  * summary.json, and is compared and ranked (ranking.csv lists the four with a rank each). Run
- * with --jobs 2: each case in a process of its own, the comparisons after them.
+ * with --jobs 2: each case in a process of its own, the comparisons after them. Then --resume
+ * (with --jobs 2 and without): every case taken from the first run, the same ranking.
  * ctest-label: slow
  * ctest-timeout: 5400 */
 #include <cjson/cJSON.h>
@@ -78,6 +79,30 @@ int main(void) {
   }
   CHECK(ranked == 4, "ranking.csv ranks %d of the 4 variants:\n%s", ranked, text);
   printf("%s", text);
+  /* --resume, with --jobs 2 and one after the other: all five taken from the first run as they
+   * were (nothing solved again), compared again, the same ranking. */
+  for (int j = 0; j < 2; j++) {
+    char log[65536], again[65536];
+    snprintf(cmd, sizeof(cmd),
+             "cd '%s' && '%s' sweep cases/standing.yaml cases/surgery/standing_fasciotomy_total.yaml "
+             "cases/surgery/standing_fasciotomy_medial.yaml cases/surgery/standing_tma.yaml "
+             "cases/surgery/standing_mtp1_arthrodesis.yaml -o '%s/out' --h 4 --resume%s > '%s/resume.log' 2>&1",
+             FF_SOURCE_DIR, exe, tmp, j ? "" : " --jobs 2", tmp);
+    const double t0 = tu_wtime();
+    rc = tu_run(cmd);
+    const double dt = tu_wtime() - t0;
+    snprintf(path, sizeof(path), "%s/resume.log", tmp);
+    tu_read_text(path, log, sizeof(log));
+    CHECK(rc == 0, "footfe sweep --resume%s: exit %d\n%s", j ? "" : " --jobs 2", rc, log);
+    int taken = 0;
+    for (const char *c = log; (c = strstr(c, "converged in an earlier run")) != NULL; c++) taken++;
+    CHECK(taken == 5, "footfe sweep --resume%s: %d of the 5 taken from the first run\n%s", j ? "" : " --jobs 2", taken,
+          log);
+    CHECK(dt < 120, "footfe sweep --resume with nothing to solve took %.1f s", dt);
+    snprintf(path, sizeof(path), "%s/out/ranking.csv", tmp);
+    tu_read_text(path, again, sizeof(again));
+    CHECK(!strcmp(again, text), "footfe sweep --resume%s: another ranking:\n%s", j ? "" : " --jobs 2", again);
+  }
   if (!fails) tu_rmrf(tmp);
   else fprintf(stderr, "results kept in %s\n", tmp);
   return fails ? 1 : 0;

@@ -495,3 +495,69 @@ cleanup:
   ff_surgery_free(&extra);
   return code;
 }
+
+/* ---- run records ------------------------------------------------------------------------- */
+
+typedef struct record_header {
+  char kind[8];
+  char version[24];
+  uint32_t layout[3];
+  uint64_t key;
+} record_header;
+
+/* FNV-1a over the bytes of a file (a missing file hashes as its absence). */
+static uint64_t fnv_file(uint64_t h, const char *path) {
+  FILE *f = path ? fopen(path, "rb") : NULL;
+  if (!f) return (h ^ 0xffu) * 1099511628211ull;
+  int c;
+  while ((c = getc(f)) != EOF) h = (h ^ (uint64_t)(unsigned char)c) * 1099511628211ull;
+  fclose(f);
+  return h;
+}
+
+uint64_t ff_run_key(const char *path, const ff_run_job *job, const ff_run_opts *o) {
+  uint64_t h = 14695981039346656037ull;
+  h = fnv_file(h, "/proc/self/exe");
+  h = fnv_file(h, path);
+  h = fnv_file(h, job->c.model);
+  h = fnv_file(h, job->c.tissues);
+  h = fnv_file(h, job->c.tendons);
+  unsigned char b[sizeof(double)];
+  memcpy(b, &o->h, sizeof(b));
+  for (size_t i = 0; i < sizeof(b); i++) h = (h ^ b[i]) * 1099511628211ull;
+  return h ? h : 1;
+}
+
+static void header_fill(record_header *hd, const char kind[8], const uint32_t layout[3], uint64_t key) {
+  memset(hd, 0, sizeof(*hd));
+  memcpy(hd->kind, kind, sizeof(hd->kind));
+  snprintf(hd->version, sizeof(hd->version), "%s", FF_VERSION);
+  memcpy(hd->layout, layout, sizeof(hd->layout));
+  hd->key = key;
+}
+
+FILE *ff_run_record_create(const char *path, const char kind[8], const uint32_t layout[3], uint64_t key) {
+  FILE *f = fopen(path, "wb");
+  if (!f) return NULL;
+  record_header hd;
+  header_fill(&hd, kind, layout, key);
+  if (fwrite(&hd, sizeof(hd), 1, f) != 1) {
+    fclose(f);
+    return NULL;
+  }
+  return f;
+}
+
+FILE *ff_run_record_open(const char *path, const char kind[8], const uint32_t layout[3], uint64_t key) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  record_header hd, want;
+  header_fill(&want, kind, layout, key);
+  if (fread(&hd, sizeof(hd), 1, f) != 1 || memcmp(hd.kind, want.kind, sizeof(hd.kind)) ||
+      memcmp(hd.version, want.version, sizeof(hd.version)) || memcmp(hd.layout, want.layout, sizeof(hd.layout)) ||
+      (key && hd.key != key)) {
+    fclose(f);
+    return NULL;
+  }
+  return f;
+}

@@ -3,6 +3,9 @@
 #ifndef FF_RUN_JOB_H
 #define FF_RUN_JOB_H
 
+#include <stdint.h>
+#include <stdio.h>
+
 #include "cli/cli.h"
 #include "footfe/case.h"
 #include "footfe/result.h"
@@ -43,5 +46,18 @@ void ff_run_reactions(const ff_run_job *job, double grf[3], double hold_f[3], do
  * with ff_run_post_free). */
 struct ff_run_post;
 int ff_run_write(ff_run_job *job, const char *outdir, double t_wall, struct ff_run_post *keep, ff_ctx *ctx);
+
+/* A case run's figures kept on disk as a record (footfe stance and sweep: what a child of --jobs N
+ * hands its parent, and what --resume takes instead of solving again). The record starts with a
+ * header: its kind, the footfe version, the layout (the sizes of the caller's structs) and the key
+ * of what the run depends on; the caller writes and reads the rest. */
+/* The key of a run of the case at path (loaded in job): the bytes of the footfe executable, of the
+ * case, model, tissue and tendon files, and --h. Never 0. */
+uint64_t ff_run_key(const char *path, const ff_run_job *job, const ff_run_opts *o);
+/* Create the record file with its header; NULL if it cannot be written. */
+FILE *ff_run_record_create(const char *path, const char kind[8], const uint32_t layout[3], uint64_t key);
+/* Open a record file, positioned after its header, if the header is of this kind, version and
+ * layout and (key not 0) of this key; else NULL. */
+FILE *ff_run_record_open(const char *path, const char kind[8], const uint32_t layout[3], uint64_t key);
 
 #endif

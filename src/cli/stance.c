@@ -5,6 +5,7 @@
  * seed's findings checked one by one (docs/cases.md, "The stance report"). A subphase that fails
  * is reported as such; the others go on. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,21 +36,95 @@ typedef struct phase {
   int increments, iterations, factorisations, changes, augment;
   ff_run_post post;
   int have_post;
+  uint64_t key;            /* what it was run from (ff_run_key) */
+  int resumed;             /* taken from an earlier run (--resume) */
 } phase;
 
-static int run_phase(const char *cases, const char *name, const char *outdir, const ff_run_opts *o, phase *P,
-                     ff_ctx *ctx) {
+/* ---- a subphase's figures on disk ----------------------------------------------------------
+ * Every subphase leaves its figures in DIR/.<subphase>.phase: a header (what it was run from),
+ * the struct with its post-processing's pointers emptied, then the bones and joints the report
+ * reads. The parent of --jobs N reads them from there, and --resume takes a converged subphase
+ * from there instead of solving it again, if it was run by this very footfe executable (its bytes)
+ * from the same case, model, tissue and tendon files (their bytes) at the same --h. */
+static const char phase_kind[8] = {'F', 'F', 'P', 'H', 'A', 'S', 'E', '2'};
+#define PHASE_LAYOUT {(uint32_t)sizeof(phase), (uint32_t)sizeof(ff_run_bone), (uint32_t)sizeof(ff_run_joint)}
+
+static void phase_file(char *path, size_t n, const char *outdir, const char *name) {
+  snprintf(path, n, "%s/.%s.phase", outdir, name);
+}
+
+static int phase_save(const char *path, const phase *P) {
+  const uint32_t layout[3] = PHASE_LAYOUT;
+  FILE *f = ff_run_record_create(path, phase_kind, layout, P->key);
+  if (!f) return -1;
+  /* the struct as it is, its pointers emptied (the bones and joints follow it) */
+  phase q = *P;
+  q.name = NULL;
+  memset(&q.post.grid, 0, sizeof(q.post.grid));
+  q.post.bone = NULL, q.post.joint = NULL, q.post.lig = NULL, q.post.nlig = 0;
+  q.post.xy = q.post.force = q.post.area = NULL, q.post.face = q.post.region = NULL, q.post.nface = 0;
+  int ok = fwrite(&q, sizeof(q), 1, f) == 1 &&
+           fwrite(P->post.bone, sizeof(ff_run_bone), (size_t)q.post.nbone, f) == (size_t)q.post.nbone &&
+           fwrite(P->post.joint, sizeof(ff_run_joint), (size_t)q.post.njoint, f) == (size_t)q.post.njoint;
+  return fclose(f) == 0 && ok ? 0 : -1;
+}
+
+/* key 0: any key (the parent of --jobs N reading its child's file). */
+static int phase_load(const char *path, const char *name, uint64_t key, phase *P) {
+  const uint32_t layout[3] = PHASE_LAYOUT;
+  FILE *f = ff_run_record_open(path, phase_kind, layout, key);
+  if (!f) return -1;
+  int ok = fread(P, sizeof(*P), 1, f) == 1 && P->post.nbone >= 0 && P->post.njoint >= 0 && P->post.nbone < 1000 &&
+           P->post.njoint < 1000;
+  P->name = name;
+  const int nb = ok ? P->post.nbone : 0, nj = ok ? P->post.njoint : 0;
+  P->post.nbone = P->post.njoint = 0;
+  P->post.bone = nb ? calloc((size_t)nb, sizeof(ff_run_bone)) : NULL;
+  P->post.joint = nj ? calloc((size_t)nj, sizeof(ff_run_joint)) : NULL;
+  ok = ok && (!nb || P->post.bone) && (!nj || P->post.joint) &&
+       fread(P->post.bone, sizeof(ff_run_bone), (size_t)nb, f) == (size_t)nb &&
+       fread(P->post.joint, sizeof(ff_run_joint), (size_t)nj, f) == (size_t)nj;
+  fclose(f);
+  if (!ok) {
+    ff_run_post_free(&P->post);
+    memset(P, 0, sizeof(*P));
+    P->name = name;
+    return -1;
+  }
+  P->post.nbone = nb, P->post.njoint = nj;
+  return 0;
+}
+
+/* One subphase into DIR/<name>/ and its figures into P (and DIR/.<name>.phase); with resume, a
+ * converged subphase of an earlier run of the same files is taken from DIR/.<name>.phase. */
+static int run_phase(const char *cases, const char *name, const char *outdir, const ff_run_opts *o, int resume,
+                     phase *P, ff_ctx *ctx) {
   int err = FF_OK;
-  char path[4096], dir[4096];
+  char path[4096], dir[4096], ppath[4096] = "";
   ff_run_job job;
   ff_run_job_init(&job);
   double t0 = ff_wtime();
   FF_CHECK(ctx, (size_t)snprintf(path, sizeof(path), "%s/%s.yaml", cases, name) < sizeof(path) &&
-                    (size_t)snprintf(dir, sizeof(dir), "%s/%s", outdir, name) < sizeof(dir),
+                    (size_t)snprintf(dir, sizeof(dir), "%s/%s", outdir, name) < sizeof(dir) &&
+                    strlen(outdir) + strlen(name) + 16 < sizeof(ppath),
            FF_ERR_INPUT, "the case or output folder's name is too long (%s, %s)", cases, outdir);
+  phase_file(ppath, sizeof(ppath), outdir, name);
   P->name = name;
   if (!o->quiet) printf("\n== %s (%s)\n", name, path);
   FF_TRY(ff_run_load(path, NULL, &job, ctx));
+  const uint64_t key = ff_run_key(path, &job, o);
+  if (resume) {
+    if (phase_load(ppath, name, key, P) == 0 && P->converged) {
+      P->resumed = 1; /* and so it tells the parent of --jobs N */
+      if (!o->quiet) printf("%s: converged in an earlier run of the same files (%s), taken as it is (--resume)\n", name, dir);
+      ff_run_job_free(&job);
+      return phase_save(ppath, P) ? ff_error(ctx, FF_ERR_IO, __FILE__, __LINE__, "cannot write %s", ppath) : FF_OK;
+    }
+    ff_run_post_free(&P->post);
+    memset(P, 0, sizeof(*P));
+    P->name = name;
+  }
+  P->key = key;
   P->stance_pct = job.c.has_stance_pct ? job.c.stance_pct : NAN;
   P->body_weight = job.c.body_weight;
   FF_TRY(ff_run_build(&job, o, ctx));
@@ -77,6 +152,10 @@ cleanup:
     fprintf(stderr, "footfe: %s: %s\n", name, ctx->err_msg);
     ff_error_clear(ctx);
   }
+  if (ppath[0] && phase_save(ppath, P)) {
+    fprintf(stderr, "footfe: %s: cannot write %s\n", name, ppath);
+    if (!err) err = FF_ERR_IO;
+  }
   ff_run_job_free(&job);
   return err == FF_ERR_MEMORY || err == FF_ERR_INTERNAL ? err : FF_OK; /* input and IO problems of one subphase
                                                                           are reported, the others still run */
@@ -84,49 +163,12 @@ cleanup:
 
 /* ---- subphases in parallel (--jobs N) ------------------------------------------------------
  * Each subphase runs in a child process (fork) with its share of the threads, its lines in
- * DIR/<subphase>.log; it hands its phase to the parent through DIR/.<subphase>.phase: the struct
- * with its post-processing's pointers emptied, then the bones and joints the report reads. Results
+ * DIR/<subphase>.log; it hands its phase to the parent through DIR/.<subphase>.phase. Results
  * do not depend on the thread count, so they are those of a run one after the other. */
-static int phase_save(const char *path, const phase *P) {
-  FILE *f = fopen(path, "wb");
-  if (!f) return -1;
-  /* the struct as it is, its pointers emptied (the bones and joints follow it) */
-  phase q = *P;
-  q.name = NULL;
-  memset(&q.post.grid, 0, sizeof(q.post.grid));
-  q.post.bone = NULL, q.post.joint = NULL, q.post.lig = NULL, q.post.nlig = 0;
-  q.post.xy = q.post.force = q.post.area = NULL, q.post.face = q.post.region = NULL, q.post.nface = 0;
-  int ok = fwrite(&q, sizeof(q), 1, f) == 1 &&
-           fwrite(P->post.bone, sizeof(ff_run_bone), (size_t)q.post.nbone, f) == (size_t)q.post.nbone &&
-           fwrite(P->post.joint, sizeof(ff_run_joint), (size_t)q.post.njoint, f) == (size_t)q.post.njoint;
-  return fclose(f) == 0 && ok ? 0 : -1;
-}
-
-static int phase_load(const char *path, const char *name, phase *P) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return -1;
-  int ok = fread(P, sizeof(*P), 1, f) == 1 && P->post.nbone >= 0 && P->post.njoint >= 0 && P->post.nbone < 1000 &&
-           P->post.njoint < 1000;
-  P->name = name;
-  const int nb = ok ? P->post.nbone : 0, nj = ok ? P->post.njoint : 0;
-  P->post.nbone = P->post.njoint = 0;
-  P->post.bone = nb ? calloc((size_t)nb, sizeof(ff_run_bone)) : NULL;
-  P->post.joint = nj ? calloc((size_t)nj, sizeof(ff_run_joint)) : NULL;
-  ok = ok && (!nb || P->post.bone) && (!nj || P->post.joint) &&
-       fread(P->post.bone, sizeof(ff_run_bone), (size_t)nb, f) == (size_t)nb &&
-       fread(P->post.joint, sizeof(ff_run_joint), (size_t)nj, f) == (size_t)nj;
-  fclose(f);
-  if (!ok) {
-    ff_run_post_free(&P->post);
-    return -1;
-  }
-  P->post.nbone = nb, P->post.njoint = nj;
-  return 0;
-}
-
 typedef struct parallel {
   const char *cases, *outdir;
   const ff_run_opts *o;
+  int resume;
   phase *P;
 } parallel;
 
@@ -135,17 +177,15 @@ static void par_log(int k, void *data, char *path, size_t n) {
   snprintf(path, n, "%s/%s.log", A->outdir, subphases[k]);
 }
 
-/* In the child: subphase k, its summary for the parent in DIR/.<subphase>.phase. */
+/* In the child: subphase k, its figures for the parent in DIR/.<subphase>.phase. */
 static int par_child(int k, void *data, int nthreads, ff_ctx *ctx) {
   const parallel *A = data;
   ff_run_opts oc = *A->o;
   oc.nthreads = nthreads;
   phase q;
   memset(&q, 0, sizeof(q));
-  int rc = run_phase(A->cases, subphases[k], A->outdir, &oc, &q, ctx);
-  char path[4096];
-  snprintf(path, sizeof(path), "%s/.%s.phase", A->outdir, subphases[k]);
-  if (phase_save(path, &q)) rc = FF_ERR_IO;
+  const int rc = run_phase(A->cases, subphases[k], A->outdir, &oc, A->resume, &q, ctx);
+  ff_run_post_free(&q.post);
   return rc;
 }
 
@@ -158,22 +198,25 @@ static void par_done(int k, void *data, int ok, const char *how, double wall) {
   const parallel *A = data;
   phase *P = A->P;
   char path[4096];
-  snprintf(path, sizeof(path), "%s/.%s.phase", A->outdir, subphases[k]);
-  if (!(ok && phase_load(path, subphases[k], &P[k]) == 0)) {
+  phase_file(path, sizeof(path), A->outdir, subphases[k]);
+  if (!(ok && phase_load(path, subphases[k], 0, &P[k]) == 0)) {
     memset(&P[k], 0, sizeof(P[k]));
     P[k].name = subphases[k];
     snprintf(P[k].message, sizeof(P[k].message), "its process ended abnormally (%s; see %s/%s.log)", how, A->outdir,
              subphases[k]);
     fprintf(stderr, "footfe: %s: %s\n", subphases[k], P[k].message);
   }
-  remove(path);
-  if (!A->o->quiet)
-    printf("stance: %s %s (%.0f s)\n", subphases[k],
-           P[k].converged ? "converged" : P[k].ran ? "did not converge" : "did not run", wall);
+  if (!A->o->quiet) {
+    if (P[k].resumed) printf("stance: %s converged in an earlier run (%.0f s then), taken as it is\n", subphases[k], P[k].wall);
+    else
+      printf("stance: %s %s (%.0f s)\n", subphases[k],
+             P[k].converged ? "converged" : P[k].ran ? "did not converge" : "did not run", wall);
+  }
 }
 
-static int run_parallel(const char *cases, const char *outdir, const ff_run_opts *o, int jobs, phase *P, ff_ctx *ctx) {
-  parallel A = {cases, outdir, o, P};
+static int run_parallel(const char *cases, const char *outdir, const ff_run_opts *o, int jobs, int resume, phase *P,
+                        ff_ctx *ctx) {
+  parallel A = {cases, outdir, o, resume, P};
   const ff_cli_fork_ops ops = {.child = par_child, .log = par_log, .started = par_started, .done = par_done};
   return ff_cli_forked(6, jobs, o->nthreads, &ops, &A, ctx);
 }
@@ -397,10 +440,16 @@ static int write_report(const char *path, const phase *P, const grf_ref *g, cons
     const phase *p = &P[k];
     nconv += p->converged;
     fprintf(f, "| %s | %.1f | %s | %.1f | %d | %d | %d | %d | %.0f |\n", p->name, p->stance_pct,
-            p->converged ? "yes" : "**no**", p->wall, p->increments, p->iterations, p->factorisations, p->changes,
+            p->converged ? (p->resumed ? "yes (an earlier run's)" : "yes") : "**no**", p->wall, p->increments, p->iterations, p->factorisations, p->changes,
             p->peak_mb);
   }
-  fprintf(f, "\n%d of 6 subphases converged; the whole stance took %.1f s.\n\n", nconv, wall);
+  int nres = 0;
+  for (int k = 0; k < 6; k++) nres += P[k].resumed;
+  if (nres)
+    fprintf(f, "\n%d of 6 subphases converged; this run took %.1f s, and %d of them were taken from an earlier run of "
+               "the same footfe, files and --h (--resume; their wall times are that run's).\n\n", nconv, wall, nres);
+  else
+    fprintf(f, "\n%d of 6 subphases converged; the whole stance took %.1f s.\n\n", nconv, wall);
   for (int k = 0; k < 6; k++)
     if (!P[k].converged) fprintf(f, "- %s: %s\n", P[k].name, P[k].message);
   fprintf(f, "\n## Ground reaction\n\n![ground reaction](stance_grf.png)\n\n");
@@ -458,20 +507,22 @@ cleanup:
 }
 
 static void usage_error(void) {
-  fprintf(stderr, "footfe: error: usage: footfe stance -o DIR [--h H] [--cases DIR] [--jobs N] [--threads N] [--quiet]\n");
+  fprintf(stderr, "footfe: error: usage: footfe stance -o DIR [--h H] [--cases DIR] [--jobs N] [--resume] [--threads N] [--quiet]\n");
 }
 
 int ff_cli_stance(int argc, char **argv) {
   ff_cli_common cc = {0};
   ff_run_opts o = {0};
   const char *cases = NULL;
-  int jobs = 1;
+  int jobs = 1, resume = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     int k = ff_run_option(argc, argv, &i, &cc, &o);
     if (k < 0) return FF_EXIT_INPUT;
     if (k > 0) continue;
-    if (!strcmp(a, "--cases")) {
+    if (!strcmp(a, "--resume")) {
+      resume = 1;
+    } else if (!strcmp(a, "--cases")) {
       if (!(cases = ff_cli_value(argc, argv, &i))) return FF_EXIT_INPUT;
     } else if (!strcmp(a, "--jobs")) {
       const char *v = ff_cli_value(argc, argv, &i);
@@ -510,9 +561,9 @@ int ff_cli_stance(int argc, char **argv) {
   snprintf(path, sizeof(path), "%s/reference/sip_table3.csv", cases);
   FF_TRY(read_table3(path, t3, &nt3, &ctx));
   FF_TRY(ff_cli_mkdirs(cc.outdir, &ctx));
-  if (jobs > 1) FF_TRY(run_parallel(cases, cc.outdir, &o, jobs, P, &ctx));
+  if (jobs > 1) FF_TRY(run_parallel(cases, cc.outdir, &o, jobs, resume, P, &ctx));
   else
-    for (int k = 0; k < 6; k++) FF_TRY(run_phase(cases, subphases[k], cc.outdir, &o, &P[k], &ctx));
+    for (int k = 0; k < 6; k++) FF_TRY(run_phase(cases, subphases[k], cc.outdir, &o, resume, &P[k], &ctx));
   snprintf(path, sizeof(path), "%s/stance.csv", cc.outdir);
   FF_TRY(write_csv(path, P, &ctx));
   snprintf(path, sizeof(path), "%s/stance_grf.png", cc.outdir);

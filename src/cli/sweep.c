@@ -32,16 +32,76 @@ typedef struct variant {
   double bundle_delta;
   int appear, vanish, move;
   char surgery[4096];
+  uint64_t key;              /* what it was run from (ff_run_key) */
+  int resumed;               /* taken from an earlier run (--resume) */
 } variant;
 
-/* One case run into dir (as footfe run). */
-static int run_one(variant *V, const ff_run_opts *o, ff_ctx *ctx) {
+/* ---- a variant's record on disk ------------------------------------------------------------
+ * Every case leaves its run's record in DIR/.<file stem>.variant (run_job.h: a header, then the
+ * struct, whose only pointer, path, is the parent's argv and is set again on reading). The parent
+ * of --jobs N reads it from there, and --resume takes a converged case from there instead of
+ * solving it again if it was run by this footfe from the same files at the same --h (ff_run_key). */
+static const char variant_kind[8] = {'F', 'F', 'V', 'A', 'R', 'I', 'A', '1'};
+
+static void stem(const char *path, char *out, size_t n) {
+  const char *b = strrchr(path, '/');
+  b = b ? b + 1 : path;
+  size_t len = strcspn(b, ".");
+  snprintf(out, n, "%.*s", (int)(len < n ? len : n - 1), b);
+}
+
+/* DIR/.<stem of the case file>.variant */
+static void record_file(const char *outdir, const char *case_path, char *path, size_t n) {
+  char s[256];
+  stem(case_path, s, sizeof(s));
+  snprintf(path, n, "%s/.%s.variant", outdir, s);
+}
+
+static int record_save(const char *path, const variant *V) {
+  const uint32_t layout[3] = {(uint32_t)sizeof(variant), 0, 0};
+  FILE *f = ff_run_record_create(path, variant_kind, layout, V->key);
+  if (!f) return -1;
+  const int ok = fwrite(V, sizeof(*V), 1, f) == 1;
+  return fclose(f) == 0 && ok ? 0 : -1;
+}
+
+/* Into *V (its path kept) if the record is there, of this layout and (key not 0) of this key. */
+static int record_load(const char *path, uint64_t key, variant *V) {
+  const uint32_t layout[3] = {(uint32_t)sizeof(variant), 0, 0};
+  FILE *f = ff_run_record_open(path, variant_kind, layout, key);
+  if (!f) return -1;
+  variant got; /* read aside: a short record must not overwrite what the caller holds */
+  const int ok = fread(&got, sizeof(got), 1, f) == 1;
+  fclose(f);
+  if (!ok) return -1;
+  got.path = V->path;
+  *V = got;
+  return 0;
+}
+
+/* One case run into DIR/<name>/ (as footfe run), its record into DIR/.<stem>.variant; with
+ * resume, a converged case of an earlier run of the same files taken from its record. */
+static int run_one(variant *V, const char *outdir, const ff_run_opts *o, int resume, ff_ctx *ctx) {
   int err = FF_OK;
   ff_run_job job;
   ff_run_job_init(&job);
   double t0 = ff_wtime();
+  char rpath[4200];
+  record_file(outdir, V->path, rpath, sizeof(rpath));
   if (!o->quiet) printf("\n== %s\n", V->path);
   FF_TRY(ff_run_load(V->path, NULL, &job, ctx));
+  const uint64_t key = ff_run_key(V->path, &job, o);
+  if (resume) {
+    variant was = *V;
+    if (record_load(rpath, key, &was) == 0 && was.converged) {
+      *V = was;
+      V->resumed = 1;
+      if (!o->quiet) printf("%s: converged in an earlier run of the same files (%s), taken as it is (--resume)\n", V->path, V->dir);
+      ff_run_job_free(&job);
+      return record_save(rpath, V) ? ff_error(ctx, FF_ERR_IO, __FILE__, __LINE__, "cannot write %s", rpath) : FF_OK;
+    }
+  }
+  V->key = key;
   snprintf(V->name, sizeof(V->name), "%s", job.c.name);
   FF_CHECK(ctx, (size_t)snprintf(V->dir + strlen(V->dir), sizeof(V->dir) - strlen(V->dir), "/%s", job.c.name) <
                     sizeof(V->dir) - strlen(V->dir),
@@ -66,6 +126,10 @@ cleanup:
     snprintf(V->message, sizeof(V->message), "%.*s", (int)sizeof(V->message) - 1, ctx->err_msg);
     fprintf(stderr, "footfe: %s: %s\n", V->path, ctx->err_msg);
     ff_error_clear(ctx);
+  }
+  if (record_save(rpath, V)) {
+    fprintf(stderr, "footfe: %s: cannot write %s\n", V->path, rpath);
+    if (!err) err = FF_ERR_IO;
   }
   ff_run_job_free(&job);
   return err == FF_ERR_MEMORY || err == FF_ERR_INTERNAL ? err : FF_OK;
@@ -197,42 +261,27 @@ cleanup:
 
 /* ---- variants in parallel (--jobs N) -------------------------------------------------------
  * Each case runs in a child process (ff_cli_forked) with its lines in DIR/<file stem>.log and
- * hands its variant record to the parent through DIR/.<file stem>.variant (the struct holds no
- * pointer the parent does not share: path is the parent's argv). The comparisons then run in
- * the parent, on the results the children wrote, as after a run one after the other. */
+ * hands its variant record to the parent through DIR/.<file stem>.variant. The comparisons then
+ * run in the parent, on the results the children wrote, as after a run one after the other. */
 typedef struct sweep_par {
   variant *V;
   const ff_run_opts *o;
   const char *outdir;
+  int resume;
 } sweep_par;
 
-static void stem(const char *path, char *out, size_t n) {
-  const char *b = strrchr(path, '/');
-  b = b ? b + 1 : path;
-  size_t len = strcspn(b, ".");
-  snprintf(out, n, "%.*s", (int)(len < n ? len : n - 1), b);
-}
-
-/* DIR/<prefix><stem of case k><suffix>: its log (DIR/<stem>.log) or its record (DIR/.<stem>.variant). */
-static void sp_file(const sweep_par *A, int k, const char *prefix, const char *suffix, char *path, size_t n) {
+static void sp_log(int k, void *data, char *path, size_t n) {
+  const sweep_par *A = data;
   char s[256];
   stem(A->V[k].path, s, sizeof(s));
-  snprintf(path, n, "%s/%s%s%s", A->outdir, prefix, s, suffix);
+  snprintf(path, n, "%s/%s.log", A->outdir, s);
 }
-
-static void sp_log(int k, void *data, char *path, size_t n) { sp_file(data, k, "", ".log", path, n); }
 
 static int sp_child(int k, void *data, int nthreads, ff_ctx *ctx) {
   const sweep_par *A = data;
   ff_run_opts oc = *A->o;
   oc.nthreads = nthreads;
-  int rc = run_one(&A->V[k], &oc, ctx);
-  char path[4200];
-  sp_file(A, k, ".", ".variant", path, sizeof(path));
-  FILE *f = fopen(path, "wb");
-  if (!f || fwrite(&A->V[k], sizeof(variant), 1, f) != 1) rc = FF_ERR_IO;
-  if (f && fclose(f)) rc = FF_ERR_IO;
-  return rc;
+  return run_one(&A->V[k], A->outdir, &oc, A->resume, ctx);
 }
 
 static void sp_started(int k, void *data) {
@@ -246,29 +295,24 @@ static void sp_done(int k, void *data, int ok, const char *how, double wall) {
   const sweep_par *A = data;
   variant *V = &A->V[k];
   char path[4200], log[4200];
-  sp_file(A, k, ".", ".variant", path, sizeof(path));
+  record_file(A->outdir, V->path, path, sizeof(path));
   sp_log(k, data, log, sizeof(log));
-  variant got; /* read aside: a short record must not overwrite what the parent holds */
-  FILE *f = ok ? fopen(path, "rb") : NULL;
-  ok = f && fread(&got, sizeof(got), 1, f) == 1;
-  if (f) fclose(f);
-  if (ok) {
-    got.path = V->path;
-    *V = got;
-  } else {
+  if (!(ok && record_load(path, 0, V) == 0)) {
     V->ran = V->converged = 0;
     V->wall = wall;
     snprintf(V->message, sizeof(V->message), "its process ended abnormally (%s; see %.900s)", how, log);
     fprintf(stderr, "footfe: %s: %s\n", V->path, V->message);
   }
-  remove(path);
-  if (!A->o->quiet)
-    printf("sweep: %s %s (%.0f s)\n", V->path, V->converged ? "converged" : V->ran ? "did not converge" : "did not run",
-           V->wall);
+  if (!A->o->quiet) {
+    if (V->resumed) printf("sweep: %s converged in an earlier run (%.0f s then), taken as it is\n", V->path, V->wall);
+    else
+      printf("sweep: %s %s (%.0f s)\n", V->path, V->converged ? "converged" : V->ran ? "did not converge" : "did not run",
+             V->wall);
+  }
 }
 
 static void usage_error(void) {
-  fprintf(stderr, "footfe: error: usage: footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--jobs N] [--quiet]\n");
+  fprintf(stderr, "footfe: error: usage: footfe sweep BASE.yaml VARIANT.yaml... -o DIR [--h H] [--threads N] [--jobs N] [--resume] [--quiet]\n");
 }
 
 int ff_cli_sweep(int argc, char **argv) {
@@ -287,7 +331,7 @@ int ff_cli_sweep(int argc, char **argv) {
     free(order);
     return FF_EXIT_INPUT;
   }
-  int jobs = 1;
+  int jobs = 1, resume = 0;
   for (int i = 1; i < argc; i++) {
     int k = ff_run_option(argc, argv, &i, &cc, &o);
     if (k < 0) {
@@ -301,6 +345,10 @@ int ff_cli_sweep(int argc, char **argv) {
         code = FF_EXIT_INPUT;
         goto done;
       }
+      continue;
+    }
+    if (!strcmp(argv[i], "--resume")) {
+      resume = 1;
       continue;
     }
     if (argv[i][0] == '-') {
@@ -331,11 +379,11 @@ int ff_cli_sweep(int argc, char **argv) {
   FF_TRY(ff_cli_mkdirs(cc.outdir, &ctx));
   for (int i = 0; i < n; i++) snprintf(V[i].dir, sizeof(V[i].dir), "%s", cc.outdir);
   if (jobs > 1) {
-    sweep_par A = {V, &o, cc.outdir};
+    sweep_par A = {V, &o, cc.outdir, resume};
     const ff_cli_fork_ops ops = {.child = sp_child, .log = sp_log, .started = sp_started, .done = sp_done};
     FF_TRY(ff_cli_forked(n, jobs, o.nthreads, &ops, &A, &ctx));
   } else
-    for (int i = 0; i < n; i++) FF_TRY(run_one(&V[i], &o, &ctx));
+    for (int i = 0; i < n; i++) FF_TRY(run_one(&V[i], cc.outdir, &o, resume, &ctx));
   if (V[0].converged) {
     FF_TRY(ff_result_dir_read(V[0].dir, &rb, &ctx));
     FF_TRY(ff_sites_compute(&rb, NULL, &sb, &ctx));
