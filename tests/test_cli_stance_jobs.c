@@ -3,7 +3,9 @@
  * h = 4) and four that cannot be built (a load on a region the model lacks): with --jobs 2 and
  * with --jobs 1 the same stance.csv, column by column except the wall times and peak memories; the two standing
  * rows converged and equal to each other, the four others not run, each with its reason in the
- * report; --jobs 0 and --jobs 7 are errors naming the option. Exit code 2 (not all converged).
+ * report, and progress lines of the running ones (FOOTFE_PROGRESS_S=5); --resume takes the converged
+ * subphases from an earlier run and solves again the one whose case changed; --jobs 0 and
+ * --jobs 7 are errors naming the option. Exit code 2 (not all converged).
  * ctest-label: slow
  * ctest-timeout: 1800 */
 #include <stdio.h>
@@ -84,8 +86,9 @@ int main(void) {
   }
   char csv[2][6][2048];
   for (int j = 0; j < 2; j++) {
-    snprintf(cmd, sizeof(cmd), "'%s' stance -o '%s/out%d' --h 4 --cases '%s/cases' --jobs %d > '%s/log%d' 2>&1", exe, tmp,
-             j, tmp, j ? 1 : 2, tmp, j);
+    /* --jobs 2 with a progress line every 5 s (the default is 5 min) */
+    snprintf(cmd, sizeof(cmd), "%s'%s' stance -o '%s/out%d' --h 4 --cases '%s/cases' --jobs %d > '%s/log%d' 2>&1",
+             j ? "" : "FOOTFE_PROGRESS_S=5 ", exe, tmp, j, tmp, j ? 1 : 2, tmp, j);
     int rc = tu_run(cmd);
     snprintf(path, sizeof(path), "%s/log%d", tmp, j);
     tu_read_text(path, text, sizeof(text));
@@ -94,6 +97,14 @@ int main(void) {
     rows(path, csv[j]);
     snprintf(path, sizeof(path), "%s/out%d/stance_report.md", tmp, j);
     tu_read_text(path, text, sizeof(text));
+    if (!j) {
+      snprintf(path, sizeof(path), "%s/log0", tmp);
+      tu_read_text(path, text, sizeof(text));
+      CHECK(strstr(text, "stance: after ") && strstr(text, "midstance at load "),
+            "stance --jobs 2: no progress line of the running subphases\n%s", text);
+      snprintf(path, sizeof(path), "%s/out%d/stance_report.md", tmp, j);
+      tu_read_text(path, text, sizeof(text));
+    }
     CHECK(strstr(text, "NOSUCH") != NULL, "stance --jobs %d: the report does not give the broken cases' reason",
           j ? 1 : 2);
   }

@@ -13,8 +13,10 @@
 
 typedef struct {
   double w, u; /* mean tip deflection (z, downward positive) and axial shortening */
-  int iters;
+  int iters, capped;
 } tip;
+
+static double max_distortion = 0; /* ff_solver_options.max_distortion of the next solve */
 
 static void print_progress(void *data, const ff_progress *p) {
   printf("inc %d it %d load %.3f res %.3e energy %.3e ls %.3f\n", p->increment, p->iteration, p->load_factor, p->residual,
@@ -50,9 +52,10 @@ static tip solve_cantilever(int nx, int ny, int nz, double L, double b, double h
   ff_solver_options_default(&o);
   if (getenv("FF_TEST_VERBOSE")) o.progress = print_progress;
   if (getenv("FF_TEST_NOLS")) o.line_search = 0;
+  o.max_distortion = max_distortion;
   TM_OK(&ctx, ff_solve(&m, &o, &r, &st, &ctx));
   if (!st.converged) TM_FAIL("cantilever did not converge: %s", st.message);
-  tip t = {0, 0, st.niterations};
+  tip t = {0, 0, st.niterations, st.ncapped};
   if (getenv("FF_TEST_VERBOSE")) printf("%d elements: %d increments, %d iterations, %d cutbacks, assembly %.3f s, factor %.3f s, total %.3f s\n", m.nhex, st.nincrements, st.niterations, st.ncutbacks, st.t_assembly, st.t_factor, st.t_total);
   for (int k = 0; k <= nz; k++)
     for (int j = 0; j <= ny; j++) {
@@ -85,6 +88,18 @@ int main(void) {
     if (ew > 0.02 || eu > 0.04)
       TM_FAIL("large-deflection cantilever: w/L = %.5f (elastica 0.60325, error %.2f %%), u/L = %.5f (0.25442, %.2f %%)",
               t.w / L, 100 * ew, t.u / L, 100 * eu);
+    /* 4. The same with the corrections limited. */
+    max_distortion = 0.25;
+    tip c = solve_cantilever(100, 2, 4, L, bb, hh, "svk", "E=1000, nu=0", FF_HEX_DEFAULT, 1, P, 10);
+    max_distortion = 0;
+    if (t.capped != 0 || c.capped < 1)
+      TM_FAIL("max_distortion: %d corrections shortened without the limit, %d with it (expected 0 and some)", t.capped,
+              c.capped);
+    if (fabs(c.w - t.w) > 1e-4 * L || fabs(c.u - t.u) > 1e-4 * L)
+      TM_FAIL("max_distortion 0.25: tip (%.6f, %.6f) mm, without the limit (%.6f, %.6f) mm (more than 1e-4 L apart)", c.w,
+              c.u, t.w, t.u);
+    printf("large deflection: %d iterations; with max_distortion 0.25 %d (%d corrections shortened), tip %.2e L apart\n",
+           t.iters, c.iters, c.capped, fmax(fabs(c.w - t.w), fabs(c.u - t.u)) / L);
   }
   /* 3. Volumetric locking. */
   {

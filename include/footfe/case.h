@@ -127,6 +127,8 @@ typedef struct ff_case {
   int path_rounds;           /* rounds of iterations at most in the increments before the last (0: all the
                                 boundary terms ask for); default FF_CASE_PATH_ROUNDS */
   double tol_force_path;     /* force tolerance of those increments; default FF_CASE_TOL_FORCE_PATH */
+  double max_distortion;     /* the Newton correction's largest element distortion (ff_solver_options;
+                                0: off); default FF_CASE_MAX_DISTORTION */
 } ff_case;
 /* The load path of a case's solve (docs/contact.md, "Rounds on the load path"): the increments
  * before the last stop after one round of iterations at a force tolerance of 1e-4 (where their
@@ -135,6 +137,13 @@ typedef struct ff_case {
  * h = 4: 231 to 185 factorisations, 114 s to 91 s, the ground reaction within 0.1 N.) */
 #define FF_CASE_PATH_ROUNDS 1
 #define FF_CASE_TOL_FORCE_PATH 1e-4
+/* A Newton correction of a case's solve distorts no hex8 by more than a quarter of its size (it is
+ * shortened to that first, newton.c): the pad's skin nodes otherwise take corrections of
+ * millimetres in an iteration. The stance at h = 4: 1065 -> 788 factorisations (heel strike 360
+ * -> 241, push-off 232 -> 127, forefoot contact 151 -> 101; at 0.1 heel strike took 387, at 0.5
+ * 302), the reactions within 0.2 N. Off for decks (footfe solve): there the full Newton step of a
+ * bending-dominated body is the better one (ffbench --quick: more iterations with it on). */
+#define FF_CASE_MAX_DISTORTION 0.25
 /* The ground's elastic slip (docs/contact.md, "Elastic slip"): 0.1 mm. Abaqus' default, 0.005 of
  * the node size (0.02 mm at h = 4), made the stick-slip kink cost midstance at h = 4 170
  * factorisations against 89 at 0.1 mm, where the antero-posterior ground reaction is 2 % lower. */

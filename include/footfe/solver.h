@@ -60,6 +60,10 @@ typedef struct ff_solver_options {
                            extrapolation of the last one; 0: from the tangent predictor */
   int damped_fallback;  /* 1 (default): an indefinite tangent after the first iteration of an increment is
                            factorised as K + beta diag(K) by Cholesky; 0: always LDL' */
+  double max_distortion; /* a Newton correction that moves some hex8's nodes apart by more than
+                           this share of the element's size (beyond its mean, rigid motion) is
+                           scaled down to it, direction kept (default 0: off; the case runs
+                           take FF_CASE_MAX_DISTORTION, 0.25). newton.c */
   ff_method method;     /* FF_METHOD_BFGS (default) or FF_METHOD_NEWTON, see above */
   int max_updates;      /* BFGS: quasi-Newton updates before a fresh tangent (default 12) */
   /* Increments before a step's last (the load path, not the answer): the force tolerance there
@@ -111,6 +115,7 @@ typedef struct ff_solve_stats {
   int nldl;                /* iterations that used the LDL' factorisation */
   int ndamped;             /* iterations that used the damped Cholesky factorisation */
   int nextrapolated;       /* increments started from the extrapolated state */
+  int ncapped;             /* Newton corrections shortened to the largest element distortion allowed */
   int nfactorisations;     /* tangent factorisations (Newton iterations plus BFGS restarts) */
   int nquasi;              /* iterations taken with a BFGS-updated inverse (no factorisation) */
   int nretries;            /* increments retried with full Newton after BFGS failed */

@@ -35,13 +35,17 @@ int ff_cli_mkdirs(const char *path, ff_ctx *ctx);
  * `threads` (<= 0: the OpenMP runtime's default) for OpenMP and OpenBLAS, and its stdout and
  * stderr in the file log(k) names: child(k) runs there and its return (0: done) is the child's
  * exit code (non-zero: 3); done(k, ok, how, wall) runs in the parent as each ends, ok when it
- * exited with 0, how its end in words ("exit code 3", "signal 11"). Returns FF_OK, or FF_ERR_IO
- * if a process cannot be started or waited for (those still running are left). */
+ * exited with 0, how its end in words ("exit code 3", "signal 11"). With a name (not NULL), a
+ * progress line every FOOTFE_PROGRESS_S seconds (default 300; 0: none) while jobs run: for each,
+ * where its log's last solver line ("inc ...") stands. Returns FF_OK, or FF_ERR_IO if a process
+ * cannot be started or waited for (those still running are left). */
 typedef struct ff_cli_fork_ops {
   int (*child)(int k, void *data, int nthreads, ff_ctx *ctx);
   void (*log)(int k, void *data, char *path, size_t n);
   void (*started)(int k, void *data); /* may be NULL */
   void (*done)(int k, void *data, int ok, const char *how, double wall);
+  const char *(*name)(int k, void *data); /* may be NULL: no progress lines */
+  const char *command;                    /* the progress lines' prefix ("stance") */
 } ff_cli_fork_ops;
 int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void *data, ff_ctx *ctx);
 

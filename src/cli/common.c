@@ -175,15 +175,58 @@ int ff_cli_positional(const char *cmd, const char *what, const char *arg, const 
   return 0;
 }
 
+/* Where a job's log stands: its last solver line "inc I load L iter J ... T s" as
+ * "load L (increment I, iteration J, T s)"; "starting" before the first. */
+static void log_stand(const char *path, char *out, size_t n) {
+  snprintf(out, n, "starting");
+  FILE *f = fopen(path, "rb");
+  if (!f) return;
+  char buf[16384];
+  long size = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
+  long from = size > (long)sizeof(buf) - 1 ? size - (long)sizeof(buf) + 1 : 0;
+  size_t got = size >= 0 && fseek(f, from, SEEK_SET) == 0 ? fread(buf, 1, sizeof(buf) - 1, f) : 0;
+  fclose(f);
+  buf[got] = '\0';
+  const char *last = NULL;
+  for (const char *c = buf; (c = strstr(c, "inc ")) != NULL; c++)
+    if (c == buf || c[-1] == '\n') last = c;
+  int inc, it;
+  double load, t;
+  char kind[4];
+  if (last && sscanf(last, "inc %d load %lf iter %d %3s residual %*s energy %*s ls %*s %lf", &inc, &load, &it, kind, &t) == 5)
+    snprintf(out, n, "load %.4f (increment %d, iteration %d, %.0f s)", load, inc, it, t);
+}
+
+static void progress_line(int n, const pid_t *pid, const int *over, const ff_cli_fork_ops *ops, void *data,
+                          double since) {
+  char line[4096], stand[256], path[4096];
+  int len = snprintf(line, sizeof(line), "%s: after %.1f min:", ops->command ? ops->command : "footfe", since / 60.0);
+  for (int k = 0; k < n; k++) {
+    if (pid[k] <= 0 || over[k]) continue;
+    ops->log(k, data, path, sizeof(path));
+    log_stand(path, stand, sizeof(stand));
+    if (len < (int)sizeof(line))
+      len += snprintf(line + len, sizeof(line) - (size_t)len, " %s at %s;", ops->name(k, data), stand);
+  }
+  if (len > 0 && len < (int)sizeof(line) && line[len - 1] == ';') line[len - 1] = '\0';
+  printf("%s\n", line);
+  fflush(stdout);
+}
+
 int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void *data, ff_ctx *ctx) {
   int err = FF_OK;
   pid_t *pid = NULL;
   double *t0 = NULL;
+  int *over = NULL;
   FF_CALLOC(ctx, pid, n);
   FF_CALLOC(ctx, t0, n);
+  FF_CALLOC(ctx, over, n);
   if (jobs > n) jobs = n;
   if (threads <= 0) threads = omp_get_max_threads();
   const int share = threads / jobs > 1 ? threads / jobs : 1;
+  const char *ps = getenv("FOOTFE_PROGRESS_S");
+  const double every = ops->name ? (ps ? atof(ps) : 300.0) : 0.0, tstart = ff_wtime();
+  double next_line = tstart + every;
   int next = 0, running = 0, finished = 0;
   while (finished < n) {
     while (running < jobs && next < n) {
@@ -208,12 +251,24 @@ int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void
       if (ops->started) ops->started(k, data);
     }
     int status = 0;
-    const pid_t w = waitpid(-1, &status, 0);
+    pid_t w;
+    if (every > 0) { /* poll, a progress line now and then */
+      while ((w = waitpid(-1, &status, WNOHANG)) == 0) {
+        if (ff_wtime() >= next_line) {
+          progress_line(n, pid, over, ops, data, ff_wtime() - tstart);
+          next_line += every * ceil((ff_wtime() - next_line) / every + 1e-9);
+        }
+        usleep(200000);
+      }
+    } else {
+      w = waitpid(-1, &status, 0);
+    }
     FF_CHECK(ctx, w > 0, FF_ERR_IO, "waiting for the processes failed");
     int k = 0;
     while (k < n && pid[k] != w) k++;
     if (k == n) continue;
     running--, finished++;
+    over[k] = 1;
     char how[64];
     snprintf(how, sizeof(how), "%s %d", WIFSIGNALED(status) ? "signal" : "exit code",
              WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
@@ -222,5 +277,6 @@ int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void
 cleanup:
   free(pid);
   free(t0);
+  free(over);
   return err;
 }

@@ -159,6 +159,7 @@ int ff_run_solve(ff_run_job *job, const ff_run_opts *o, ff_ctx *ctx) {
   if (c->tol_energy > 0) opt.tol_energy = c->tol_energy;
   opt.path_rounds = c->path_rounds;
   opt.tol_force_path = c->tol_force_path;
+  opt.max_distortion = c->max_distortion;
   opt.progress = solve_progress;
   opt.progress_data = (void *)&o->quiet;
   FF_TRY(ff_result_alloc(&job->r, &job->cm.fm.model, ctx));
@@ -312,6 +313,7 @@ static int write_summary(const char *path, const ff_run_job *job, const ff_run_p
   cJSON_AddNumberToObject(s, "cutbacks", st->ncutbacks);
   cJSON_AddNumberToObject(s, "augmentations", st->naugment);
   cJSON_AddNumberToObject(s, "contact_state_changes", st->contact_changes);
+  cJSON_AddNumberToObject(s, "shortened_corrections", st->ncapped);
   cJSON_AddNumberToObject(s, "max_penetration_mm", st->max_penetration);
   cJSON_AddNumberToObject(s, "wall_time_s", t_wall);
   cJSON_AddNumberToObject(s, "solve_time_s", st->t_total);

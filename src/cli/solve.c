@@ -166,6 +166,7 @@ static int write_summary(const char *path, const ff_model *m, const ff_solver_op
   cJSON_AddNumberToObject(root, "ldlt_factorisations", st->nldl);
   cJSON_AddNumberToObject(root, "damped_factorisations", st->ndamped);
   cJSON_AddNumberToObject(root, "extrapolated_increments", st->nextrapolated);
+  cJSON_AddNumberToObject(root, "shortened_corrections", st->ncapped);
   cJSON_AddNumberToObject(root, "overstretched_rods", st->overstretched_rods);
   cJSON_AddNumberToObject(root, "threads", st->nthreads);
   cJSON_AddNumberToObject(root, "peak_memory_bytes", (double)ff_peak_rss());

@@ -64,8 +64,8 @@ static int phase_save(const char *path, const phase *P) {
   q.post.bone = NULL, q.post.joint = NULL, q.post.lig = NULL, q.post.nlig = 0;
   q.post.xy = q.post.force = q.post.area = NULL, q.post.face = q.post.region = NULL, q.post.nface = 0;
   int ok = fwrite(&q, sizeof(q), 1, f) == 1 &&
-           fwrite(P->post.bone, sizeof(ff_run_bone), (size_t)q.post.nbone, f) == (size_t)q.post.nbone &&
-           fwrite(P->post.joint, sizeof(ff_run_joint), (size_t)q.post.njoint, f) == (size_t)q.post.njoint;
+           (q.post.nbone <= 0 || fwrite(P->post.bone, sizeof(ff_run_bone), (size_t)q.post.nbone, f) == (size_t)q.post.nbone) &&
+           (q.post.njoint <= 0 || fwrite(P->post.joint, sizeof(ff_run_joint), (size_t)q.post.njoint, f) == (size_t)q.post.njoint);
   return fclose(f) == 0 && ok ? 0 : -1;
 }
 
@@ -81,9 +81,8 @@ static int phase_load(const char *path, const char *name, uint64_t key, phase *P
   P->post.nbone = P->post.njoint = 0;
   P->post.bone = nb ? calloc((size_t)nb, sizeof(ff_run_bone)) : NULL;
   P->post.joint = nj ? calloc((size_t)nj, sizeof(ff_run_joint)) : NULL;
-  ok = ok && (!nb || P->post.bone) && (!nj || P->post.joint) &&
-       fread(P->post.bone, sizeof(ff_run_bone), (size_t)nb, f) == (size_t)nb &&
-       fread(P->post.joint, sizeof(ff_run_joint), (size_t)nj, f) == (size_t)nj;
+  ok = ok && (!nb || (P->post.bone && fread(P->post.bone, sizeof(ff_run_bone), (size_t)nb, f) == (size_t)nb)) &&
+       (!nj || (P->post.joint && fread(P->post.joint, sizeof(ff_run_joint), (size_t)nj, f) == (size_t)nj));
   fclose(f);
   if (!ok) {
     ff_run_post_free(&P->post);
@@ -189,6 +188,11 @@ static int par_child(int k, void *data, int nthreads, ff_ctx *ctx) {
   return rc;
 }
 
+static const char *par_name(int k, void *data) {
+  (void)data;
+  return subphases[k];
+}
+
 static void par_started(int k, void *data) {
   const parallel *A = data;
   if (!A->o->quiet) printf("stance: %s started (its lines in %s/%s.log)\n", subphases[k], A->outdir, subphases[k]);
@@ -217,7 +221,8 @@ static void par_done(int k, void *data, int ok, const char *how, double wall) {
 static int run_parallel(const char *cases, const char *outdir, const ff_run_opts *o, int jobs, int resume, phase *P,
                         ff_ctx *ctx) {
   parallel A = {cases, outdir, o, resume, P};
-  const ff_cli_fork_ops ops = {.child = par_child, .log = par_log, .started = par_started, .done = par_done};
+  const ff_cli_fork_ops ops = {.child = par_child, .log = par_log, .started = par_started, .done = par_done,
+                               .name = o->quiet ? NULL : par_name, .command = "stance"};
   return ff_cli_forked(6, jobs, o->nthreads, &ops, &A, ctx);
 }
 

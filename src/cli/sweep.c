@@ -284,6 +284,11 @@ static int sp_child(int k, void *data, int nthreads, ff_ctx *ctx) {
   return run_one(&A->V[k], A->outdir, &oc, A->resume, ctx);
 }
 
+static const char *sp_name(int k, void *data) {
+  const sweep_par *A = data;
+  return A->V[k].path;
+}
+
 static void sp_started(int k, void *data) {
   const sweep_par *A = data;
   char log[4200];
@@ -380,7 +385,8 @@ int ff_cli_sweep(int argc, char **argv) {
   for (int i = 0; i < n; i++) snprintf(V[i].dir, sizeof(V[i].dir), "%s", cc.outdir);
   if (jobs > 1) {
     sweep_par A = {V, &o, cc.outdir, resume};
-    const ff_cli_fork_ops ops = {.child = sp_child, .log = sp_log, .started = sp_started, .done = sp_done};
+    const ff_cli_fork_ops ops = {.child = sp_child, .log = sp_log, .started = sp_started, .done = sp_done,
+                                 .name = o.quiet ? NULL : sp_name, .command = "sweep"};
     FF_TRY(ff_cli_forked(n, jobs, o.nthreads, &ops, &A, &ctx));
   } else
     for (int i = 0; i < n; i++) FF_TRY(run_one(&V[i], cc.outdir, &o, resume, &ctx));

@@ -247,16 +247,40 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
  * multipliers settle alongside instead of waiting for it. */
 #define FRICTION_TOL 1e-3
 #define FRICTION_HOLD_TOL 1e-3 /* a held stick is wrong beyond this share of the bound */
+#define GRAZE_TOL 1e-6         /* a frozen node's pull at most this share of the plane's force grazes it */
 static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   plane *P = data;
   if (!P->have_k) return 0;
-  double worst = 0, dlam = 0, lsum = 0;
+  double worst = 0, dlam = 0, lsum = 0, total = 0;
   int changed = 0;
+  for (int j = 0; j < P->n; j++) { /* the normal force the plane carries, for the grazing nodes below */
+    node_eval e;
+    eval_node(P, j, s->u, &e, NULL);
+    if (e.lam > 0) total += e.lam;
+  }
   for (int j = 0; j < P->n; j++) {
     node_eval e;
     eval_node(P, j, s->u, &e, NULL);
+    const double lt = P->lam_bar[j] - P->k[j] * e.g;
+    if (P->mode[j] == NODE_CLOSED && P->flips[j] + 1 >= FLIPS_FREEZE && P->flips[j] <= FLIPS_FREEZE && lt < 0 &&
+        -lt <= GRAZE_TOL * total) {
+      /* A node held closed that pulls by no more than GRAZE_TOL of the plane's force (the cases'
+       * force tolerance) grazes the plane: it opens, even as its third change or frozen. Should it
+       * then sink into the plane beyond gap_tol it closes for good (below), with its slight pull. */
+      changed = 1;
+      P->flips[j] = FLIPS_FREEZE + 1;
+      P->mode[j] = NODE_OPEN | NODE_FLIPPED;
+      P->lam_bar[j] = 0.0;
+      continue;
+    }
+    if (P->mode[j] == NODE_OPEN && P->flips[j] == FLIPS_FREEZE + 1 && -e.g > P->gap_tol) {
+      changed = 1;
+      P->flips[j]++;
+      P->mode[j] = NODE_CLOSED | NODE_FLIPPED;
+      P->lam_bar[j] = 0.0;
+      continue;
+    }
     if (P->mode[j] != NODE_FREE && P->flips[j] < FLIPS_FREEZE) {
-      const double lt = P->lam_bar[j] - P->k[j] * e.g;
       const int wrong = (P->mode[j] == NODE_CLOSED && lt < 0) || (P->mode[j] == NODE_OPEN && lt > 0);
       /* The last change a node may make leaves it closed: frozen open it could sit inside the
        * ground with no force (push-off at h = 4: one node 0.034 mm in, an 89 N hole in the

@@ -20,6 +20,7 @@ void ff_case_init(ff_case *c) {
   c->path_rounds = FF_CASE_PATH_ROUNDS;
   c->elastic_slip = FF_CASE_ELASTIC_SLIP;
   c->tol_force_path = FF_CASE_TOL_FORCE_PATH;
+  c->max_distortion = FF_CASE_MAX_DISTORTION;
 }
 
 void ff_case_free(ff_case *c) {
@@ -160,8 +161,8 @@ static int read_ankle(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
 static int read_solver(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
   static const char *const keys[] = {"method",         "tol_force",      "tol_energy",  "dt0",
                                      "dtmin",          "dtmax",          "max_increments", "max_iterations",
-                                     "path_rounds",    "tol_force_path", NULL};
-  yaml_node_t *v[10];
+                                     "path_rounds",    "tol_force_path", "max_distortion", NULL};
+  yaml_node_t *v[11];
   int err;
   if ((err = ff_yaml_map(y, n, "the solver controls", keys, v))) return err;
   if (v[0]) {
@@ -179,6 +180,7 @@ static int read_solver(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
   if (v[8] && (err = ff_yaml_int(y, v[8], "path_rounds (0: every round the contact asks for)", 0, &c->path_rounds)))
     return err;
   if (v[9] && (err = number_in(y, v[9], "tol_force_path", 0, 1, 1, &c->tol_force_path))) return err;
+  if (v[10] && (err = number_in(y, v[10], "max_distortion (0: off)", 0, 1, 0, &c->max_distortion))) return err;
   if (c->dtmin > 0 && c->dt0 > 0 && c->dtmin > c->dt0)
     return ff_yaml_error(y, v[4], "dtmin %g is larger than dt0 %g", c->dtmin, c->dt0);
   return FF_OK;

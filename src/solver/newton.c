@@ -414,6 +414,30 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
   return eta;
 }
 
+/* The largest distortion a correction du makes of a hex8: over the elements, the largest
+ * departure of a node's du from the element's mean du, over the element's size (a rigid motion
+ * distorts nothing). */
+static double correction_distortion(const solver_state *s, const double *du) {
+  const ff_model *m = s->m;
+  double worst = 0;
+  if (!s->hex_size) return 0;
+#pragma omp parallel for reduction(max : worst) schedule(static)
+  for (int e = 0; e < m->nhex; e++) {
+    const int *c = m->hex + 8 * e;
+    double mean[3] = {0, 0, 0}, d2 = 0;
+    for (int a = 0; a < 8; a++)
+      for (int i = 0; i < 3; i++) mean[i] += 0.125 * du[3 * c[a] + i];
+    for (int a = 0; a < 8; a++) {
+      double q = 0;
+      for (int i = 0; i < 3; i++) q += (du[3 * c[a] + i] - mean[i]) * (du[3 * c[a] + i] - mean[i]);
+      if (q > d2) d2 = q;
+    }
+    const double r = sqrt(d2) / s->hex_size[e];
+    if (r > worst) worst = r;
+  }
+  return worst;
+}
+
 /* ---- BFGS bookkeeping --------------------------------------------------------------------- */
 
 /* After a step of length eta from a fresh or updated direction: store the pair (s, y) =
@@ -585,6 +609,21 @@ attempt_result ff_newton_increment(solver_state *s, int step, int incr, double l
       char b[256];
       ff_log(s->ctx, FF_LOG_DEBUG, "iteration %d: largest correction %.3g mm at node %s", base + it, sqrt(b2),
              ff_solver_node_where(s->m, best, b, sizeof(b)));
+    }
+    if (o->max_distortion > 0) {
+      /* A correction that would distort an element by more than max_distortion of its size is
+       * shortened to it before the line search (the pad's skin nodes, pressed onto the ground or
+       * swung with a toe, take corrections of several millimetres in one iteration, far past the
+       * state the tangent describes). */
+      const double dist = correction_distortion(s, s->du);
+      if (dist > o->max_distortion) {
+        const double f = o->max_distortion / dist;
+        for (int d = 0; d < n; d++) s->du[d] *= f;
+        s0 *= f;
+        s->st->ncapped++;
+        ff_log(s->ctx, FF_LOG_DEBUG, "iteration %d: correction shortened to %.3g of it (it distorted an element by %.3g "
+               "of its size)", base + it, f, dist);
+      }
     }
     const double rprev = I.rnorm; /* the residual at the current iterate */
     if (I.bfgs) memcpy(s->Rold, s->R, sizeof(double) * (size_t)n);

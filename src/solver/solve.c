@@ -147,7 +147,8 @@ static void state_free(solver_state *s) {
   ff_linsol_destroy(&s->ls);
   ff_system_destroy(&s->S);
   double *arrays[] = {s->u,   s->u_n,    s->fint,   s->fext,  s->R,     s->du, s->du_presc, s->utrial, s->u_prev,
-                      s->extrap, s->ubar0, s->ubar1, s->f0,   s->f1,    s->bs, s->by,       s->brho,   s->Rold};
+                      s->extrap, s->ubar0, s->ubar1, s->f0,   s->f1,    s->bs, s->by,       s->brho,   s->Rold,
+                      s->hex_size};
   for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++) free(arrays[i]);
   free(s->fixed);
 }
@@ -158,6 +159,22 @@ static int state_alloc(solver_state *s, ff_ctx *ctx) {
                        &s->utrial, &s->u_prev, &s->extrap, &s->ubar0, &s->ubar1, &s->f0, &s->f1};
   for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++) FF_CALLOC(ctx, *arrays[i], s->n);
   FF_CALLOC(ctx, s->fixed, s->n);
+  if (s->m->nhex > 0) {
+    const ff_model *m = s->m;
+    FF_CALLOC(ctx, s->hex_size, m->nhex);
+    for (int e = 0; e < m->nhex; e++) {
+      const int *c = m->hex + 8 * e;
+      double xc[3] = {0, 0, 0}, r2 = 0;
+      for (int a = 0; a < 8; a++)
+        for (int i = 0; i < 3; i++) xc[i] += 0.125 * m->x[3 * c[a] + i];
+      for (int a = 0; a < 8; a++) {
+        double d2 = 0;
+        for (int i = 0; i < 3; i++) d2 += (m->x[3 * c[a] + i] - xc[i]) * (m->x[3 * c[a] + i] - xc[i]);
+        if (d2 > r2) r2 = d2;
+      }
+      s->hex_size[e] = sqrt(r2);
+    }
+  }
   if (s->opt->method == FF_METHOD_BFGS) {
     s->max_upd = s->opt->max_updates > 0 ? s->opt->max_updates : 12;
     FF_CALLOC(ctx, s->bs, (size_t)s->max_upd * s->n);

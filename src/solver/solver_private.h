@@ -45,6 +45,7 @@ typedef struct solver_state {
   int carry_augment;      /* ... and was accepted: the next increment starts with the update (newton.c) */
   double fnorm_trial;     /* ||f_ext|| of the increment being tried */
   double fnorm_committed; /* ||f_ext|| of the last accepted state (0 before the first) */
+  double *hex_size;       /* each hex8's reference size: its largest centroid-to-node distance (mm) */
   double t0;
   int cap_res;
   int bad_elem;
