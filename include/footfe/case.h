@@ -137,9 +137,9 @@ typedef struct ff_case {
  * h = 4: 231 to 185 factorisations, 114 s to 91 s, the ground reaction within 0.1 N.) */
 #define FF_CASE_PATH_ROUNDS 1
 #define FF_CASE_TOL_FORCE_PATH 1e-4
-/* A Newton correction of a case's solve distorts no hex8 by more than a quarter of its size (it is
- * shortened to that first, newton.c): the pad's skin nodes otherwise take corrections of
- * millimetres in an iteration. The stance at h = 4: 1065 -> 788 factorisations (heel strike 360
+/* A Newton correction of a case's solve moves no hex8's nodes by more than a quarter of its size
+ * away from their mean move (a turn of 14 degrees; it is shortened to that first, newton.c): the
+ * pad's skin nodes otherwise take corrections of millimetres in an iteration. The stance at h = 4: 1065 -> 788 factorisations (heel strike 360
  * -> 241, push-off 232 -> 127, forefoot contact 151 -> 101; at 0.1 heel strike took 387, at 0.5
  * 302), the reactions within 0.2 N. Off for decks (footfe solve): there the full Newton step of a
  * bending-dominated body is the better one (ffbench --quick: more iterations with it on). */

@@ -60,9 +60,9 @@ typedef struct ff_solver_options {
                            extrapolation of the last one; 0: from the tangent predictor */
   int damped_fallback;  /* 1 (default): an indefinite tangent after the first iteration of an increment is
                            factorised as K + beta diag(K) by Cholesky; 0: always LDL' */
-  double max_distortion; /* a Newton correction that moves some hex8's nodes apart by more than
-                           this share of the element's size (beyond its mean, rigid motion) is
-                           scaled down to it, direction kept (default 0: off; the case runs
+  double max_distortion; /* a Newton correction that moves some hex8's nodes by more than this
+                           share of the element's size away from their mean move (a turn counts
+                           its angle in radians) is scaled down to it, direction kept (default 0: off; the case runs
                            take FF_CASE_MAX_DISTORTION, 0.25). newton.c */
   ff_method method;     /* FF_METHOD_BFGS (default) or FF_METHOD_NEWTON, see above */
   int max_updates;      /* BFGS: quasi-Newton updates before a fresh tangent (default 12) */

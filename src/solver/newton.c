@@ -415,8 +415,8 @@ static double line_search(solver_state *s, int it, double s0, double rprev, iter
 }
 
 /* The largest distortion a correction du makes of a hex8: over the elements, the largest
- * departure of a node's du from the element's mean du, over the element's size (a rigid motion
- * distorts nothing). */
+ * departure of a node's du from the element's mean du, over the element's size. A translation
+ * counts nothing; a turn of the element counts its angle in radians (0.25: 14 degrees). */
 static double correction_distortion(const solver_state *s, const double *du) {
   const ff_model *m = s->m;
   double worst = 0;

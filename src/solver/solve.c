@@ -159,7 +159,7 @@ static int state_alloc(solver_state *s, ff_ctx *ctx) {
                        &s->utrial, &s->u_prev, &s->extrap, &s->ubar0, &s->ubar1, &s->f0, &s->f1};
   for (size_t i = 0; i < sizeof(arrays) / sizeof(arrays[0]); i++) FF_CALLOC(ctx, *arrays[i], s->n);
   FF_CALLOC(ctx, s->fixed, s->n);
-  if (s->m->nhex > 0) {
+  if (s->m->nhex > 0 && s->opt->max_distortion > 0) { /* the correction limit's element sizes (newton.c) */
     const ff_model *m = s->m;
     FF_CALLOC(ctx, s->hex_size, m->nhex);
     for (int e = 0; e < m->nhex; e++) {
