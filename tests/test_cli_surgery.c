@@ -58,6 +58,8 @@ int main(void) {
   expect_fail("sweep without variants", a, "usage: footfe sweep");
   snprintf(a, sizeof(a), "sweep cases/standing.yaml cases/surgery/standing_tma.yaml cases/nosuch.yaml -o %s/out", tmp);
   expect_fail("sweep with a missing case", a, "cases/nosuch.yaml");
+  snprintf(a, sizeof(a), "sweep cases/standing.yaml cases/standing.yaml -o %s/out", tmp);
+  expect_fail("sweep with one case twice", a, "are both named 'standing'");
   snprintf(a, sizeof(a), "sweep cases/standing.yaml cases/standing.yaml --bogus -o %s/out", tmp);
   expect_fail("sweep with an unknown option", a, "unknown option '--bogus'");
   snprintf(a, sizeof(a), "sweep cases/standing.yaml cases/standing.yaml --jobs 0 -o %s/out", tmp);

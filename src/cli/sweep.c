@@ -378,8 +378,21 @@ int ff_cli_sweep(int argc, char **argv) {
     ff_run_job job;
     ff_run_job_init(&job);
     err = ff_run_load(V[i].path, NULL, &job, &ctx);
+    if (!err) snprintf(V[i].name, sizeof(V[i].name), "%s", job.c.name);
     ff_run_job_free(&job);
     FF_TRY(err);
+    /* each case has a folder DIR/<name>/, a log and a record DIR/.<file stem>.*: none shared */
+    char si[256], sj[256];
+    stem(V[i].path, si, sizeof(si));
+    for (int j = 0; j < i; j++) {
+      stem(V[j].path, sj, sizeof(sj));
+      FF_CHECK(&ctx, strcmp(V[i].name, V[j].name), FF_ERR_INPUT,
+               "%s and %s are both named '%s' (their results would share %s/%s/): give each case a name of its own",
+               V[j].path, V[i].path, V[i].name, cc.outdir, V[i].name);
+      FF_CHECK(&ctx, strcmp(si, sj), FF_ERR_INPUT,
+               "%s and %s have the same file name stem '%s' (their logs and records in %s would be one): rename one",
+               V[j].path, V[i].path, si, cc.outdir);
+    }
   }
   FF_TRY(ff_cli_mkdirs(cc.outdir, &ctx));
   for (int i = 0; i < n; i++) snprintf(V[i].dir, sizeof(V[i].dir), "%s", cc.outdir);
