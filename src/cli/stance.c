@@ -47,15 +47,15 @@ typedef struct phase {
  * from there instead of solving it again, if it was run by this very footfe executable (its bytes)
  * from the same case, model, tissue and tendon files (their bytes) at the same --h. */
 static const char phase_kind[8] = {'F', 'F', 'P', 'H', 'A', 'S', 'E', '2'};
-#define PHASE_LAYOUT {(uint32_t)sizeof(phase), (uint32_t)sizeof(ff_run_bone), (uint32_t)sizeof(ff_run_joint)}
+static const uint32_t phase_layout[3] = {(uint32_t)sizeof(phase), (uint32_t)sizeof(ff_run_bone),
+                                         (uint32_t)sizeof(ff_run_joint)};
 
 static void phase_file(char *path, size_t n, const char *outdir, const char *name) {
   snprintf(path, n, "%s/.%s.phase", outdir, name);
 }
 
 static int phase_save(const char *path, const phase *P) {
-  const uint32_t layout[3] = PHASE_LAYOUT;
-  FILE *f = ff_run_record_create(path, phase_kind, layout, P->key);
+  FILE *f = ff_run_record_create(path, phase_kind, phase_layout, P->key);
   if (!f) return -1;
   /* the struct as it is, its pointers emptied (the bones and joints follow it) */
   phase q = *P;
@@ -69,10 +69,16 @@ static int phase_save(const char *path, const phase *P) {
   return fclose(f) == 0 && ok ? 0 : -1;
 }
 
+/* P emptied (its post-processing freed), named again. */
+static void phase_reset(phase *P, const char *name) {
+  ff_run_post_free(&P->post);
+  memset(P, 0, sizeof(*P));
+  P->name = name;
+}
+
 /* key 0: any key (the parent of --jobs N reading its child's file). */
 static int phase_load(const char *path, const char *name, uint64_t key, phase *P) {
-  const uint32_t layout[3] = PHASE_LAYOUT;
-  FILE *f = ff_run_record_open(path, phase_kind, layout, key);
+  FILE *f = ff_run_record_open(path, phase_kind, phase_layout, key);
   if (!f) return -1;
   int ok = fread(P, sizeof(*P), 1, f) == 1 && P->post.nbone >= 0 && P->post.njoint >= 0 && P->post.nbone < 1000 &&
            P->post.njoint < 1000;
@@ -85,9 +91,7 @@ static int phase_load(const char *path, const char *name, uint64_t key, phase *P
        (!nj || (P->post.joint && fread(P->post.joint, sizeof(ff_run_joint), (size_t)nj, f) == (size_t)nj));
   fclose(f);
   if (!ok) {
-    ff_run_post_free(&P->post);
-    memset(P, 0, sizeof(*P));
-    P->name = name;
+    phase_reset(P, name);
     return -1;
   }
   P->post.nbone = nb, P->post.njoint = nj;
@@ -119,9 +123,7 @@ static int run_phase(const char *cases, const char *name, const char *outdir, co
       ff_run_job_free(&job);
       return phase_save(ppath, P) ? ff_error(ctx, FF_ERR_IO, __FILE__, __LINE__, "cannot write %s", ppath) : FF_OK;
     }
-    ff_run_post_free(&P->post);
-    memset(P, 0, sizeof(*P));
-    P->name = name;
+    phase_reset(P, name); /* an earlier run that did not converge, or none */
   }
   P->key = key;
   P->stance_pct = job.c.has_stance_pct ? job.c.stance_pct : NAN;

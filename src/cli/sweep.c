@@ -42,6 +42,7 @@ typedef struct variant {
  * of --jobs N reads it from there, and --resume takes a converged case from there instead of
  * solving it again if it was run by this footfe from the same files at the same --h (ff_run_key). */
 static const char variant_kind[8] = {'F', 'F', 'V', 'A', 'R', 'I', 'A', '1'};
+static const uint32_t variant_layout[3] = {(uint32_t)sizeof(variant), 0, 0};
 
 static void stem(const char *path, char *out, size_t n) {
   const char *b = strrchr(path, '/');
@@ -58,8 +59,7 @@ static void record_file(const char *outdir, const char *case_path, char *path, s
 }
 
 static int record_save(const char *path, const variant *V) {
-  const uint32_t layout[3] = {(uint32_t)sizeof(variant), 0, 0};
-  FILE *f = ff_run_record_create(path, variant_kind, layout, V->key);
+  FILE *f = ff_run_record_create(path, variant_kind, variant_layout, V->key);
   if (!f) return -1;
   const int ok = fwrite(V, sizeof(*V), 1, f) == 1;
   return fclose(f) == 0 && ok ? 0 : -1;
@@ -67,8 +67,7 @@ static int record_save(const char *path, const variant *V) {
 
 /* Into *V (its path kept) if the record is there, of this layout and (key not 0) of this key. */
 static int record_load(const char *path, uint64_t key, variant *V) {
-  const uint32_t layout[3] = {(uint32_t)sizeof(variant), 0, 0};
-  FILE *f = ff_run_record_open(path, variant_kind, layout, key);
+  FILE *f = ff_run_record_open(path, variant_kind, variant_layout, key);
   if (!f) return -1;
   variant got; /* read aside: a short record must not overwrite what the caller holds */
   const int ok = fread(&got, sizeof(got), 1, f) == 1;
