@@ -35,6 +35,12 @@ static void run(int nlgeom, double p) {
   o.tol_force = 1e-9; /* so that the balance checked below to 1e-6 is not the residual's */
   tc_solve(&m, &r, &ss, &o);
   CHECK(ss.converged, "nlgeom %d: not converged: %s", nlgeom, ss.message);
+  /* With contact, a step's second increment starts from the tangent predictor, not from the
+   * extrapolation of the first (which brings the body onto the plane); the others extrapolate. */
+  if (nlgeom && ss.ncutbacks == 0)
+    CHECK(ss.nincrements >= 3 && ss.nextrapolated == ss.nincrements - 2,
+          "nlgeom: %d increments, %d started from the extrapolation (expected all but the first two)", ss.nincrements,
+          ss.nextrapolated);
   const ff_set *S = &m.nset[sole];
   double total = 0, worst = 0, pen = 0;
   const double a = (L / NX) * (L / NY);

@@ -323,6 +323,7 @@ static int write_summary(const char *path, const ff_run_job *job, const ff_run_p
   cJSON_AddNumberToObject(ts, "factorisation", st->t_factor);
   cJSON_AddNumberToObject(ts, "solution", st->t_solve);
   cJSON_AddNumberToObject(s, "factor_nonzeros", st->nnz_factor);
+  cJSON_AddNumberToObject(s, "factor_flops", st->flops_factor);
   cJSON_AddNumberToObject(s, "peak_memory_bytes", (double)ff_peak_rss());
   cJSON_AddNumberToObject(s, "dofs", st->ndof);
   cJSON_AddNumberToObject(root, "nodes", m->nnode);
