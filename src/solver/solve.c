@@ -440,7 +440,7 @@ static int solve_step(solver_state *s, int step, ff_result *r, int *cap_inc, int
      * not from the step's first increment, which brings the body down onto the plane, a motion
      * the load does not scale (initial contact at h = 2: the extrapolated start pushed the foot
      * into the ground with a residual of 8e8 N, and the increment cut back after 25 iterations
-     * of full Newton; at h = 4 the same factorisations either way). */
+     * of full Newton; the stance at h = 4: 790 -> 841 factorisations, 272.5 -> 265.1 s). */
     int use_extrap = nlgeom && o->extrapolate && ninc > (s->m->ncontact > 0) && dt_prev > 0;
     if (use_extrap)
       for (int d = 0; d < s->n; d++) s->extrap[d] = (dt / dt_prev) * (s->u[d] - s->u_prev[d]);
