@@ -56,14 +56,15 @@ typedef struct ff_solver_options {
   double grow;          /* increment growth after an easy increment (default 1.5) */
   int easy_iter;        /* an increment needing at most this many iterations is easy (default 5) */
   double cutback;       /* increment factor on failure (default 0.25) */
-  int extrapolate;      /* 1 (default): start each increment after a step's first from the linear
-                           extrapolation of the last one; 0: from the tangent predictor */
+  int extrapolate;      /* 1 (default): start each increment after a step's first (with contact, after
+                           its second: the first brings the body onto the plane) from the linear
+                           extrapolation of the last one; 0: from the tangent predictor. solve.c */
   int damped_fallback;  /* 1 (default): an indefinite tangent after the first iteration of an increment is
                            factorised as K + beta diag(K) by Cholesky; 0: always LDL' */
   double max_distortion; /* a Newton correction that moves some hex8's nodes by more than this
                            share of the element's size away from their mean move (a turn counts
-                           its angle in radians) is scaled down to it, direction kept (default 0: off; the case runs
-                           take FF_CASE_MAX_DISTORTION, 0.25). newton.c */
+                           its angle in radians) is scaled down to it, direction kept (default 0:
+                           off; the case runs take FF_CASE_MAX_DISTORTION, 0.25). newton.c */
   ff_method method;     /* FF_METHOD_BFGS (default) or FF_METHOD_NEWTON, see above */
   int max_updates;      /* BFGS: quasi-Newton updates before a fresh tangent (default 12) */
   /* Increments before a step's last (the load path, not the answer): the force tolerance there
