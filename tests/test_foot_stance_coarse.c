@@ -18,9 +18,11 @@
  * to refresh it after a deliberate change of the model or the solver (say so in the commit). The
  * solve converges to 1e-6 of the load in its last increment, but the increments before it stop
  * at 1e-4 (the load path, docs/contact.md) and friction is path dependent, so the figures repeat
- * across thread counts to about 1e-4; the bands are GOLD_TOL (0.5 %) on reactions, region forces
- * and stresses, 2 % on the contact area and the peak pressure (node-sized quantities), and 30 %
- * on iterations and factorisations (a regression that doubles them should not pass silently). */
+ * across thread counts to about 1e-4; the bands are GOLD_TOL (0.5 %) on reactions, region forces,
+ * SIP (with an absolute floor of 5e-4: e_h is near zero here) and stresses, 2 % on the contact
+ * area and the peak pressure (node-sized quantities), and 30 % on iterations and factorisations
+ * (a regression that doubles them should not pass silently). Last refreshed for the tendons
+ * that run on along their path on the foot (docs/cases.md, "Along the tendon's path"). */
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -33,6 +35,7 @@ static int fails = 0;
 #define CHECK(cond, ...) TU_CHECK(fails, cond, __VA_ARGS__)
 
 #define GOLD_TOL 5e-3
+#define SIP_FLOOR 5e-4 /* absolute, on top of GOLD_TOL: e_h is near zero here (its measured sd is 0.02) */
 
 typedef struct figures {
   double ground[3];      /* N */
@@ -49,15 +52,15 @@ static const char *const sip_names[5] = {"h", "m", "f", "e_h", "e_mh"};
 static const char *const bone_names[4] = {"calcaneus", "talus", "metatarsal_1", "toe_1"};
 
 static const figures gold = {
-    .ground = {102.186, 69.5177, 759.234},
-    .moment_share = 0.162539,
-    .regions = {120.355, 152.17, 191.481, 58.6578, 139.345},
-    .area = 8775,
-    .peak = 0.709573,
-    .sip = {1.50488, 0.365836, 3.49089, 0.0520506, 0.185369},
-    .vm_p99 = {11.0162, 19.939, 41.3781, 16.0642},
-    .iterations = 202,
-    .factorisations = 81,
+    .ground = {76.2195, 142.877, 759.234},
+    .moment_share = 0.152507,
+    .regions = {174.459, 193.677, 127.431, 73.4024, 84.0042},
+    .area = 8850,
+    .peak = 0.576434,
+    .sip = {2.22194, 0.489683, 2.92446, 0.000257252, 0.165831},
+    .vm_p99 = {11.5568, 20.8, 41.9629, 16.1365},
+    .iterations = 217,
+    .factorisations = 89,
 };
 
 static const cJSON *path(const cJSON *o, const char *a, const char *b) {
@@ -75,12 +78,14 @@ static double vec(const cJSON *o, const char *a, const char *b, int i) {
   return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
-static int near(const char *what, double got, double want, double rel) {
-  if (fabs(got - want) <= rel * fabs(want)) return 1;
+static int near_floor(const char *what, double got, double want, double rel, double floor_abs) {
+  if (fabs(got - want) <= rel * fabs(want) + floor_abs) return 1;
   fprintf(stderr, "test_foot_stance_coarse: %s = %.6g, golden %.6g (%+.3f %%, tolerance %.3g %%)\n", what, got,
           want, want != 0 ? 100.0 * (got - want) / want : INFINITY, 100.0 * rel);
   return 0;
 }
+
+static int near(const char *what, double got, double want, double rel) { return near_floor(what, got, want, rel, 0.0); }
 
 static void print_figures(const figures *F) {
   printf("static const figures gold = {\n    .ground = {%.6g, %.6g, %.6g},\n    .moment_share = %.6g,\n", F->ground[0],
@@ -122,7 +127,7 @@ static void golden(const cJSON *S) {
   CHECK(near("peak pressure (MPa)", F.peak, gold.peak, 0.02), "golden: peak pressure");
   for (int i = 0; i < 5; i++) {
     snprintf(what, sizeof(what), "SIP %s", sip_names[i]);
-    CHECK(near(what, F.sip[i], gold.sip[i], GOLD_TOL), "golden: %s", what);
+    CHECK(near_floor(what, F.sip[i], gold.sip[i], GOLD_TOL, SIP_FLOOR), "golden: %s", what);
   }
   for (int i = 0; i < 4; i++) {
     snprintf(what, sizeof(what), "%s 99th percentile von Mises (MPa)", bone_names[i]);

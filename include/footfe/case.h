@@ -163,6 +163,8 @@ int ff_case_check(const ff_case *c, const ff_foot *f, const ff_tendons *t, ff_ct
 /* ------------------------------------------------------------------------------------------ */
 /* A case as a model                                                                           */
 
+enum { FF_CHAIN_MAX = 8 }; /* path points a tendon's cables run on through (ff_case_applied.chain) */
+
 /* One load of the case as applied. Ground frame (after positioning). */
 typedef struct ff_case_applied {
   const ff_case_load *load;  /* the case's entry */
@@ -177,8 +179,12 @@ typedef struct ff_case_applied {
   char note[256];            /* where the direction comes from */
   double prev[3];            /* a tendon acting where it leaves its bone: the path point it heads for */
   int prev_bone;             /* ... and that point's bone (-1 if none or the shank): the pull is then
-                                cables from the loaded nodes to that point's node (model.h ff_cable)
-                                and the dead load (F, nnodes 1, at) at that node */
+                                cables from the loaded nodes to that point's node (model.h ff_cable),
+                                on from there through the chain's nodes, and the dead load (F,
+                                nnodes 1, at) at the last of them */
+  double chain[FF_CHAIN_MAX][3]; /* the tendon's further path points on the foot, from prev towards the
+                                leg, up to its pulley or the shank (both exclusive) */
+  int chain_bone[FF_CHAIN_MAX], nchain; /* their bones, and how many */
   int cable0, ncable;        /* its cables in the model's list */
 } ff_case_applied;
 

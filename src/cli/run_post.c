@@ -57,6 +57,7 @@ static int plantar(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx) {
     xyn[2 * v + 1] = job->cm.x_neutral[3 * v + 1];
   }
   FF_TRY(ff_model_skin_faces(m, &quad, NULL, &nq, ctx));
+  int nsole = 0;
   FF_CALLOC(ctx, p->face, 4 * (size_t)nq);
   for (int f = 0; f < nq; f++) {
     const int *q = quad + 4 * f;
@@ -71,9 +72,22 @@ static int plantar(const ff_run_job *job, ff_run_post *p, ff_ctx *ctx) {
     if (!(d1[0] * d2[1] - d1[1] * d2[0] < 0)) continue;
     int touch = 0;
     for (int a = 0; a < 4; a++) touch |= p->force[q[a]] > 0;
-    if (!touch) continue;
+    if (!touch) {
+      /* kept after the touching ones: the sole, should nothing touch the ground */
+      memcpy(p->face + 4 * (nq - 1 - nsole), q, 4 * sizeof(int));
+      nsole++;
+      continue;
+    }
     memcpy(p->face + 4 * p->nface, q, 4 * sizeof(int));
     p->nface++;
+  }
+  if (p->nface == 0 && nsole > 0) {
+    /* Nothing touches (loads that lift the foot, held at the ankle): the grid over the sole,
+     * every sensor at zero, so that the outputs say so instead of failing. */
+    memmove(p->face, p->face + 4 * (nq - nsole), 4 * (size_t)nsole * sizeof(int));
+    p->nface = nsole;
+    ff_log(ctx, FF_LOG_WARN, "%s: no skin node touches the ground at the solution: the plantar pressure is zero "
+           "everywhere (the ground carries nothing; the ankle hold carries the loads)", job->c.path);
   }
   const ff_foot *f = &job->f;
   FF_CALLOC(ctx, box, 4 * (size_t)(f->nplantar > 0 ? f->nplantar : 1));
@@ -451,9 +465,13 @@ int ff_run_report(const char *path, const ff_run_job *job, const ff_run_post *p,
           100 * mh / (W * cm->foot_length), W, cm->foot_length);
   const ff_plantar_grid *g = &p->grid;
   fprintf(f, "## Plantar pressure\n\n![plantar pressure](plantar_pressure.png)\n\n");
-  fprintf(f, "Sensors of %g mm (`plantar_pressure.csv`); contact area %.0f mm^2, peak %.0f kPa, centre of pressure "
-             "(%.1f, %.1f) mm; vertical force %.1f N (grid %.1f N).\n\n",
-          g->pitch, g->contact_area, 1e3 * g->peak, g->cop[0], g->cop[1], g->force, g->grid_force);
+  if (g->grid_force > 0)
+    fprintf(f, "Sensors of %g mm (`plantar_pressure.csv`); contact area %.0f mm^2, peak %.0f kPa, centre of pressure "
+               "(%.1f, %.1f) mm; vertical force %.1f N (grid %.1f N).\n\n",
+            g->pitch, g->contact_area, 1e3 * g->peak, g->cop[0], g->cop[1], g->force, g->grid_force);
+  else
+    fprintf(f, "Sensors of %g mm (`plantar_pressure.csv`): **nothing touches the ground**; the loads, which the ankle "
+               "hold carries, do not press the foot onto it. No centre of pressure and no SIP.\n\n", g->pitch);
   fprintf(f, "| region | N | share | peak (kPa) |\n|---|---:|---:|---:|\n");
   for (int i = 0; i < g->nregion; i++)
     fprintf(f, "| %s | %.1f | %.3f | %.0f |\n", g->regions[i].name, g->regions[i].force, g->regions[i].share,

@@ -107,7 +107,10 @@ static int part_on_bone(const ff_foot_region *g, int body) {
  * the bone of the tendon's last point; *via_bone -1 otherwise. A tendon that splits into slips on
  * several bones (EDL and FDL on the four lesser toes; their path follows one, the third) acts
  * so on each: the path's points are carried over to the other slips by the shift between the
- * region's parts (via_load). */
+ * region's parts (via_load). From the next bone on, the tendon runs on along its path points on
+ * the foot up to the one before its pulley (whose reaction is a load of its own) or the shank
+ * (ap->chain): cables of the whole tension between their nodes, the net force at the last one
+ * (via_part; docs/cases.md, "Along the tendon's path"). */
 static void tendon_leaves(const ff_case_model *cm, const double *Rank, const ff_foot *f, const ff_case_load *l,
                           const ff_tendon *t, double *d, double *via, int *via_bone, ff_case_applied *ap) {
   const int n = t->npoint, j = leave_index(t), body = t->point[n - 1].body;
@@ -125,9 +128,16 @@ static void tendon_leaves(const ff_case_model *cm, const double *Rank, const ff_
   *via_bone = body;
   pose_point(cm, Rank, &t->point[j - 1], ap->prev);
   ap->prev_bone = t->point[j - 1].body >= 0 ? t->point[j - 1].body : -1;
+  ap->nchain = 0;
+  if (ap->prev_bone >= 0 && j - 1 != t->pulley_index)
+    for (int k = j - 2; k >= 0 && k > t->pulley_index && t->point[k].body >= 0 && ap->nchain < FF_CHAIN_MAX; k--) {
+      pose_point(cm, Rank, &t->point[k], ap->chain[ap->nchain]);
+      ap->chain_bone[ap->nchain++] = t->point[k].body;
+    }
   snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): its net force on %s%s, where it leaves it at path point %d "
-           "towards %d of %d", t->name, t->muscle ? t->muscle : "?", f->bone[body].name,
-           g->npart > 1 ? " (and its slips on the region's other bones, shifted)" : "", j + 1, j, n);
+           "towards %d of %d%s%s", t->name, t->muscle ? t->muscle : "?", f->bone[body].name,
+           g->npart > 1 ? " (and its slips on the region's other bones, shifted)" : "", j + 1, j, n,
+           ap->nchain ? ", delivered along its path at " : "", ap->nchain ? f->bone[ap->chain_bone[ap->nchain - 1]].name : "");
 }
 
 /* Direction of load l in the neutral frame (unit), its note and (pulleys) the wrap resultant;
@@ -333,11 +343,12 @@ static int nearest_other_bone(const ff_hexmesh *hm, int nbone, int not, const do
 
 /* One slip of via_load: force F (direction d) on the surface nodes of bone within radius r of
  * point p (the nearest one if none lies that close), split as the load asks into `parts`; with
- * prev_bone >= 0, as cables towards the node of prev_bone nearest to prev, and the dead pull
- * there. */
+ * prev_bone >= 0, as cables towards the node of prev_bone nearest to prev, on from there by one
+ * cable of the slip's whole tension to the node nearest each of ap's chain points in turn (a bone
+ * without surface nodes, removed by surgery, is passed over), and the dead pull at the last. */
 static int via_part(const ff_case *c, const ff_case_load *l, const ff_foot *f, ff_case_model *cm, int bone, double r,
-                    int parts, const double *p, const double *prev, int prev_bone, const double *F, const double *d,
-                    double *w, int *nnodes, double *at, ff_ctx *ctx) {
+                    int parts, const double *p, const double *prev, int prev_bone, const ff_case_applied *ap,
+                    const double *F, const double *d, double *w, int *nnodes, double *at, ff_ctx *ctx) {
   int err = FF_OK;
   ff_model *m = &cm->fm.model;
   const ff_hexmesh *hm = &cm->fm.hm;
@@ -374,11 +385,23 @@ static int via_part(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
     m->cable = nc;
     for (int q = 0; q < set.n; q++)
       if (w[q] > 0) m->cable[m->ncable++] = (ff_cable){.a = set.item[q], .p = P, .tension = T * w[q]};
+    ff_log(ctx, FF_LOG_DEBUG, "load %s: %d cables of %.1f N in all to node %d (%.1f mm from its path point on %s)",
+           l->name, set.n, T, m->node_id ? m->node_id[P] : P + 1, dist, f->bone[prev_bone].name);
+    for (int k = 0; k < ap->nchain; k++) {
+      double dk;
+      const int Q = ff_hexmesh_nearest_node(hm, ap->chain_bone[k], FF_NODE_BONE_SURFACE, ap->chain[k], &dk);
+      if (Q < 0 || Q == P) continue;
+      nc = realloc(m->cable, sizeof(*nc) * (size_t)(m->ncable + 1));
+      FF_CHECK(ctx, nc != NULL, FF_ERR_MEMORY, "out of memory");
+      m->cable = nc;
+      m->cable[m->ncable++] = (ff_cable){.a = P, .p = Q, .tension = T};
+      ff_log(ctx, FF_LOG_DEBUG, "load %s: cable of %.1f N on to node %d (%.1f mm from its path point on %s)", l->name,
+             T, m->node_id ? m->node_id[Q] : Q + 1, dk, f->bone[ap->chain_bone[k]].name);
+      P = Q;
+    }
     ff_set one = {.n = 1, .item = &P};
     double w1 = 1.0;
     FF_TRY(add_region_load(m, &m->step[0], &one, &w1, F, nnodes, at, ctx));
-    ff_log(ctx, FF_LOG_DEBUG, "load %s: %d cables of %.1f N in all to node %d (%.1f mm from its path point on %s)",
-           l->name, set.n, T, m->node_id ? m->node_id[P] : P + 1, dist, f->bone[prev_bone].name);
   } else {
     FF_TRY(add_region_load(m, &m->step[0], &set, w, F, nnodes, at, ctx));
   }
@@ -410,7 +433,7 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
   at[0] = at[1] = at[2] = 0;
   if (g->npart == 1) {
     FF_TRY(via_part(c, l, f, cm, bone, g->part[0].radius, l->split == FF_SPLIT_PARTS ? l->parts : 0, p, ap->prev,
-                    ap->prev_bone, F, d, w, nnodes, at, ctx));
+                    ap->prev_bone, ap, F, d, w, nnodes, at, ctx));
   } else {
     double c0[3];
     set_centroid(m, region_set(m, l->region, k0 + 1), c0);
@@ -431,7 +454,7 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
       if (k != k0 && qbone >= 0) nearest_other_bone(&cm->fm.hm, f->nbone, g->part[k].bone, qk, &qbone, &dist);
       const int parts = part_split(l, share);
       int nk = 0;
-      FF_TRY(via_part(c, l, f, cm, g->part[k].bone, g->part[k].radius, parts, pk, qk, qbone, Fk, d, w, &nk, atk, ctx));
+      FF_TRY(via_part(c, l, f, cm, g->part[k].bone, g->part[k].radius, parts, pk, qk, qbone, ap, Fk, d, w, &nk, atk, ctx));
       *nnodes += nk;
       for (int i = 0; i < 3; i++) at[i] += share * atk[i];
     }

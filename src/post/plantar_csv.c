@@ -18,9 +18,14 @@ static void pressure_header(FILE *fp, const ff_plantar_grid *g) {
   if (g->shear) fprintf(fp, "# shear_x_mpa, shear_y_mpa: mean tangential traction over the sensor (MPa)\n");
   fprintf(fp, "# pitch_mm = %.9g, sensor (0,0) corner_mm = (%.9g, %.9g), nx = %d, ny = %d, threshold_mpa = %.9g\n",
           g->pitch, g->x0, g->y0, g->nx, g->ny, g->threshold);
-  fprintf(fp, "# force_n = %.9g (sum of nodal forces), grid_force_n = %.9g, contact_area_mm2 = %.9g, "
-              "cop_mm = (%.9g, %.9g), peak_mpa = %.9g\n",
-          g->force, g->grid_force, g->contact_area, g->cop[0], g->cop[1], g->peak);
+  if (g->grid_force > 0)
+    fprintf(fp, "# force_n = %.9g (sum of nodal forces), grid_force_n = %.9g, contact_area_mm2 = %.9g, "
+                "cop_mm = (%.9g, %.9g), peak_mpa = %.9g\n",
+            g->force, g->grid_force, g->contact_area, g->cop[0], g->cop[1], g->peak);
+  else
+    fprintf(fp, "# force_n = %.9g (sum of nodal forces), grid_force_n = %.9g, contact_area_mm2 = %.9g, "
+                "cop_mm = none (no pressure), peak_mpa = %.9g\n",
+            g->force, g->grid_force, g->contact_area, g->peak);
   fprintf(fp, "x_mm,y_mm,i,j,pressure_mpa,pressure_kpa,contact,coverage,region%s\n",
           g->shear ? ",shear_x_mpa,shear_y_mpa" : "");
 }
