@@ -16,7 +16,10 @@
  *    quarter of the 16 N per toe, on from there to the navicular (point 4, the last before the
  *    pulley) with the same quarter, and no load in REG_FDL at the tips;
  *  - TS, whose previous point is on the shank, keeps the last segment's pull at its insertion
- *    region (every loaded node in REG_TS).
+ *    region (every loaded node in REG_TS);
+ *  - each load's moment about the ankle centre, (at - ref) x F from its resultant and the
+ *    centroid of its nodes (plus the pair's second force), sums to the moment of the nodal loads
+ *    (1e-9 of it: the nodal forces of one load are parallel, so the two agree to round-off).
  * Tolerances: directions 1e-12 (unit vectors turned by the same rotation), forces 1e-9 relative
  * (sums of a few doubles), distances 1e-9 mm beyond the radius (coordinates moved by one rigid
  * motion). */
@@ -250,6 +253,14 @@ int main(void) {
     CHECK(fdl->nnodes == 4, "FDL: the dead pull on %d nodes, expected one per slip (each at its navicular node)", fdl->nnodes);
   }
 
+  /* Each load's moment about the ankle (from its resultant and centroid) sums to the loads' own. */
+  double Ms[3] = {0, 0, 0};
+  for (int i = 0; i < cm.napplied; i++)
+    for (int k = 0; k < 3; k++) Ms[k] += cm.applied[i].M[k];
+  const double Mn = sqrt(cm.M[0] * cm.M[0] + cm.M[1] * cm.M[1] + cm.M[2] * cm.M[2]);
+  for (int k = 0; k < 3; k++)
+    CHECK(fabs(Ms[k] - cm.M[k]) <= 1e-9 * Mn, "the loads' moments sum to %.12g N mm about axis %d, the nodal loads "
+          "to %.12g", Ms[k], k, cm.M[k]);
   ff_case_model_free(&cm);
   ff_tendons_free(&td);
   ff_tissues_free(&t);

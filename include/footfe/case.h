@@ -174,6 +174,8 @@ typedef struct ff_case_applied {
   int nnodes;                /* nodes loaded */
   double F2[3], at2[3];      /* a pair's second force (on region_to) and where it acts */
   int nnodes2;
+  double M[3];               /* its moment about the ankle centre (N mm): (at - ref) x F, plus
+                                (at2 - ref) x F2 for a pair; the loads' sum is ff_case_model.M */
   double wrap;               /* pulleys: |sum T (u_in + u_out)| of the case's tendons around it (N), the
                                 wrap resultant Table 2's reaction is compared with; else 0 */
   char note[256];            /* where the direction comes from */

@@ -108,11 +108,13 @@ static void print_loads(const ff_run_job *job) {
   const ff_case_model *cm = &job->cm;
   const double W = job->c.body_weight;
   printf("loads (ground frame: x forward, y medial, z up; N):\n");
-  printf("  %-11s %-15s %8s  %-11s %26s %5s  %s\n", "load", "region", "force", "direction", "vector", "nodes", "note");
+  printf("  %-11s %-15s %8s  %-11s %26s %5s %29s  %s\n", "load", "region", "force", "direction", "vector", "nodes",
+         "moment about the ankle (N m)", "note");
   for (int i = 0; i < cm->napplied; i++) {
     const ff_case_applied *a = &cm->applied[i];
-    printf("  %-11s %-15s %8.1f  %-11s (%7.3f, %7.3f, %7.3f) %5d  %s", a->load->name, a->load->region, a->load->force,
-           direction_name(a->load->direction), a->dir[0], a->dir[1], a->dir[2], a->nnodes + a->nnodes2, a->note);
+    printf("  %-11s %-15s %8.1f  %-11s (%7.3f, %7.3f, %7.3f) %5d  (%7.2f, %7.2f, %7.2f)  %s", a->load->name,
+           a->load->region, a->load->force, direction_name(a->load->direction), a->dir[0], a->dir[1], a->dir[2],
+           a->nnodes + a->nnodes2, a->M[0] / 1000, a->M[1] / 1000, a->M[2] / 1000, a->note);
     if (a->wrap > 0) printf("; Table 2's reaction %.0f N", a->load->force);
     printf("\n");
   }

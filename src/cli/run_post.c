@@ -436,14 +436,15 @@ int ff_run_report(const char *path, const ff_run_job *job, const ff_run_post *p,
           c->shank_source ? c->shank_source : "no source given", c->mu,
           c->friction_release ? "the skin sticking through the load ramp and friction released at the full load"
                               : "acting along the load ramp (from its second increment on)");
-  fprintf(f, "## Loads\n\nGround frame (x forward, y medial, z up).\n\n| load | region | N | direction | vector | nodes "
-             "| source and line of action |\n|---|---|---:|---|---|---:|---|\n");
+  fprintf(f, "## Loads\n\nGround frame (x forward, y medial, z up); each load's moment about the ankle centre.\n\n"
+             "| load | region | N | direction | vector | nodes | moment (N m) | source and line of action |\n"
+             "|---|---|---:|---|---|---:|---|---|\n");
   for (int i = 0; i < cm->napplied; i++) {
     const ff_case_applied *a = &cm->applied[i];
-    fprintf(f, "| %s | %s%s%s | %.1f | %s | (%.3f, %.3f, %.3f) | %d | %s; %s |\n", a->load->name, a->load->region,
-            a->load->region_to ? " / " : "", a->load->region_to ? a->load->region_to : "", a->load->force,
-            dir_name(a->load->direction), a->dir[0], a->dir[1], a->dir[2], a->nnodes + a->nnodes2,
-            a->load->source ? a->load->source : "", a->note);
+    fprintf(f, "| %s | %s%s%s | %.1f | %s | (%.3f, %.3f, %.3f) | %d | (%.2f, %.2f, %.2f) | %s; %s |\n", a->load->name,
+            a->load->region, a->load->region_to ? " / " : "", a->load->region_to ? a->load->region_to : "",
+            a->load->force, dir_name(a->load->direction), a->dir[0], a->dir[1], a->dir[2], a->nnodes + a->nnodes2,
+            a->M[0] / 1e3, a->M[1] / 1e3, a->M[2] / 1e3, a->load->source ? a->load->source : "", a->note);
   }
   fprintf(f, "\nSum of the loads (%.1f, %.1f, %.1f) N = (%.3f, %.3f, %.3f) BW; their moment about the ankle centre "
              "(%.2f, %.2f, %.2f) N m.\n\n",

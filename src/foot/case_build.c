@@ -604,9 +604,25 @@ cleanup:
   return err;
 }
 
+static void moment_add(const double *ref, const double *at, const double *F, double *M) {
+  const double r[3] = {at[0] - ref[0], at[1] - ref[1], at[2] - ref[2]};
+  M[0] += r[1] * F[2] - r[2] * F[1];
+  M[1] += r[2] * F[0] - r[0] * F[2];
+  M[2] += r[0] * F[1] - r[1] * F[0];
+}
+
+/* The loads' sum and moment about the ankle from the step's nodal loads, and each load's moment
+ * from its resultant and the centroid of its loaded nodes (exact for a load whose nodal forces
+ * are parallel, which every load's are: the nodal shares of one force). */
 static void sum_loads(ff_case_model *cm) {
   memset(cm->F, 0, sizeof(cm->F));
   memset(cm->M, 0, sizeof(cm->M));
+  for (int i = 0; i < cm->napplied; i++) {
+    ff_case_applied *a = &cm->applied[i];
+    memset(a->M, 0, sizeof(a->M));
+    moment_add(cm->ankle_ref, a->at, a->F, a->M);
+    if (a->nnodes2) moment_add(cm->ankle_ref, a->at2, a->F2, a->M);
+  }
   const ff_model *m = &cm->fm.model;
   const ff_step *st = &m->step[0];
   for (int q = 0; q < st->nload; q++) {
