@@ -126,6 +126,24 @@ static inline int tu_mkdtemp(char *dir, size_t n, const char *prefix) {
   return mkdtemp(dir) ? 0 : -1;
 }
 
+/* Copy cases/<name>.yaml of the source tree src to <dir>/cases/<name>_<tag>.yaml (its name in
+ * dst, size n), with its ../meshes/ and ../materials/ paths pointing into src and the sed
+ * expression edit (may be NULL) applied: a shipped case changed for one test. 0 on success. */
+static inline int tu_case_copy(const char *src, const char *name, const char *dir, const char *tag, const char *edit,
+                               char *dst, size_t n) {
+  if ((size_t)snprintf(dst, n, "%s/cases/%s_%s.yaml", dir, name, tag) >= n) return -1;
+  size_t len = 3 * strlen(src) + strlen(name) + strlen(dir) + strlen(dst) + (edit ? strlen(edit) : 0) + 256;
+  char *cmd = malloc(len);
+  if (!cmd) return -1;
+  snprintf(cmd, len,
+           "mkdir -p '%s/cases' && sed -e 's#\\.\\./meshes/#%s/meshes/#g' -e 's#\\.\\./materials/#%s/materials/#g' "
+           "%s%s%s '%s/cases/%s.yaml' > '%s'",
+           dir, src, src, edit ? "-e '" : "", edit ? edit : "", edit ? "'" : "", src, name, dst);
+  int rc = tu_run(cmd);
+  free(cmd);
+  return rc;
+}
+
 /* The number printed right after key in text (NAN if key is not there). */
 static inline double tu_number_after(const char *text, const char *key) {
   const char *p = text ? strstr(text, key) : NULL;

@@ -41,14 +41,10 @@ int main(void) {
         "toe-off dry run does not say the ankle holds the foot down:\n%s", text);
 
   /* The same case without the vertical hold: the ground alone cannot balance it. */
-  char src[1024], dst[512];
-  snprintf(src, sizeof(src), "%s/cases/toe_off.yaml", FF_SOURCE_DIR);
-  snprintf(dst, sizeof(dst), "%s/cases/toe_off_free.yaml", tmp);
-  snprintf(cmd, sizeof(cmd),
-           "mkdir -p '%s/cases' && sed -e 's#\\.\\./meshes/#%s/meshes/#g' -e 's#\\.\\./materials/#%s/materials/#g' "
-           "-e 's#hold: \\[rotation, horizontal, vertical\\]#hold: [rotation, horizontal]#' '%s' > '%s'",
-           tmp, FF_SOURCE_DIR, FF_SOURCE_DIR, src, dst);
-  CHECK(tu_run(cmd) == 0, "could not write %s", dst);
+  char dst[512];
+  CHECK(tu_case_copy(FF_SOURCE_DIR, "toe_off", tmp, "free",
+                     "s#hold: \\[rotation, horizontal, vertical\\]#hold: [rotation, horizontal]#", dst, sizeof(dst)) == 0,
+        "could not write %s", dst);
   snprintf(cmd, sizeof(cmd), "grep -q 'hold: \\[rotation, horizontal\\]}' '%s'", dst);
   CHECK(tu_run(cmd) == 0, "%s: the vertical hold was not taken out", dst);
   snprintf(out, sizeof(out), "%s/free", tmp);

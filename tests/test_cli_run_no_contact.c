@@ -39,16 +39,11 @@ int main(void) {
     return 1;
   }
   static char text[1 << 20];
-  char tmp[256], cmd[4096], path[768], src[1024], dst[512], out[512];
+  char tmp[256], cmd[4096], path[768], dst[512], out[512];
   if (tu_mkdtemp(tmp, sizeof(tmp), "ff_cli_nocontact")) return 1;
-  snprintf(src, sizeof(src), "%s/cases/toe_off.yaml", FF_SOURCE_DIR);
-  snprintf(dst, sizeof(dst), "%s/cases/ta_only.yaml", tmp);
-  /* Every load line but TA's taken out; the model, tendons and tissues from the source tree. */
-  snprintf(cmd, sizeof(cmd),
-           "mkdir -p '%s/cases' && sed -e 's#\\.\\./meshes/#%s/meshes/#g' -e 's#\\.\\./materials/#%s/materials/#g' "
-           "-e '/^  - {load: /{/{load: TA,/!d}' '%s' > '%s'",
-           tmp, FF_SOURCE_DIR, FF_SOURCE_DIR, src, dst);
-  CHECK(tu_run(cmd) == 0, "could not write %s", dst);
+  /* Every load line but TA's taken out. */
+  CHECK(tu_case_copy(FF_SOURCE_DIR, "toe_off", tmp, "ta_only", "/^  - {load: /{/{load: TA,/!d}", dst, sizeof(dst)) == 0,
+        "could not write %s", dst);
   snprintf(cmd, sizeof(cmd), "test $(grep -c '^  - {load: ' '%s') -eq 1 && grep -q '{load: TA,' '%s'", dst, dst);
   CHECK(tu_run(cmd) == 0, "%s: expected TA as the only load", dst);
 
