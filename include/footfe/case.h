@@ -112,6 +112,9 @@ typedef struct ff_case {
   double kappa, gap_tol;     /* contact controls (0: defaults) */
   double elastic_slip;       /* ground: elastic_slip (mm), friction's slip before sliding; default
                                 FF_CASE_ELASTIC_SLIP */
+  double touch_within;       /* ground: touch_within (mm), the skin nodes the first increment starts
+                                in contact with (ff_contact_plane.close_within); default
+                                FF_CASE_TOUCH_WITHIN */
   int friction_start_stick;  /* ground: friction_start: stick (1) | coulomb (0, the default); docs/contact.md */
   unsigned hold_ankle;       /* FF_HOLD_* bits: what the ankle reference point holds */
   double ankle_stiffness;    /* rotational hold, N mm/rad (0: default) */
@@ -148,6 +151,7 @@ typedef struct ff_case {
  * the node size (0.02 mm at h = 4), made the stick-slip kink cost midstance at h = 4 170
  * factorisations against 89 at 0.1 mm, where the antero-posterior ground reaction is 2 % lower. */
 #define FF_CASE_ELASTIC_SLIP 0.1
+#define FF_CASE_TOUCH_WITHIN 0.5
 
 void ff_case_init(ff_case *c);
 void ff_case_free(ff_case *c);

@@ -56,6 +56,7 @@ typedef struct plane {
   const int *node;    /* the set's node indices */
   double p[3], nrm[3];
   double kappa, gap_tol, mu;
+  double close_within;/* ff_contact_plane.close_within (mm) */
   int stick_first;    /* each increment's first round sticks (ff_contact_plane.stick_first) */
   double *k;          /* n: penalty stiffness (N/mm) */
   double *slip;       /* n: elastic slip allowed before a node slides (mm): SLIP_FRACTION of its size */
@@ -220,14 +221,20 @@ static void coulomb_on(plane *P) {
 static void plane_begin_increment(void *data, double load_ratio, double release) {
   plane *P = data;
   const double r = isfinite(load_ratio) && load_ratio > 0 ? load_ratio : 1.0;
+  /* Before anything has touched, a foot set on the plane at its lowest node would fall through
+   * the first iterations onto it (a correction of tens of millimetres, shortened, then a round
+   * per ring of nodes that closes): nodes within close_within of it start closed instead. */
+  int touched = 0;
+  for (int j = 0; j < P->n && !touched; j++) touched = P->state_c[j] != FF_CONTACT_OPEN;
+  const double g_closed = touched ? 0.0 : P->close_within;
   for (int j = 0; j < P->n; j++) {
     P->lam_bar[j] = r * P->lam_c[j];
     P->kt[j] = 0.0; /* stick with the normal penalty until the friction rounds set it */
     /* The active set starts as the accepted state left it: closed where the node was in contact
-     * or touched the plane. */
+     * or touched the plane (or, before anything touched, came within close_within of it). */
     const double g = (P->xt[3 * j] - P->p[0]) * P->nrm[0] + (P->xt[3 * j + 1] - P->p[1]) * P->nrm[1] +
                      (P->xt[3 * j + 2] - P->p[2]) * P->nrm[2];
-    P->mode[j] = P->state_c[j] != FF_CONTACT_OPEN || g <= 0.0 ? NODE_CLOSED : NODE_OPEN;
+    P->mode[j] = P->state_c[j] != FF_CONTACT_OPEN || g <= g_closed ? NODE_CLOSED : NODE_OPEN;
     P->flips[j] = 0;
     P->fmode[j] = P->state_c[j] == FF_CONTACT_SLIP ? FRIC_FREE : FRIC_STICK;
   }
@@ -505,6 +512,7 @@ int ff_term_contact_plane(const ff_model *m, int kc, ff_term *t, ff_ctx *ctx) {
   for (int i = 0; i < 3; i++) P->p[i] = cp->point[i], P->nrm[i] = cp->normal[i] / nl;
   P->kappa = cp->kappa > 0 ? cp->kappa : 100.0;
   P->gap_tol = cp->gap_tol > 0 ? cp->gap_tol : 1e-3;
+  P->close_within = cp->close_within > 0 ? cp->close_within : 0.0;
   P->mu = cp->mu;
   P->stick_first = cp->stick_first;
   FF_CALLOC(ctx, P->k, P->n);

@@ -705,6 +705,7 @@ int ff_case_build(const ff_case *c, const ff_foot *f, const ff_tissues *tis, con
   g->gap_tol = c->gap_tol;
   g->stick_first = c->friction_start_stick;
   g->elastic_slip = c->elastic_slip;
+  g->close_within = c->touch_within;
   FF_TRY(position(c, f, cm, ctx));
   sum_loads(cm);
 cleanup:

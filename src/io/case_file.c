@@ -19,6 +19,7 @@ void ff_case_init(ff_case *c) {
   c->method = FF_METHOD_BFGS;
   c->path_rounds = FF_CASE_PATH_ROUNDS;
   c->elastic_slip = FF_CASE_ELASTIC_SLIP;
+  c->touch_within = FF_CASE_TOUCH_WITHIN;
   c->tol_force_path = FF_CASE_TOL_FORCE_PATH;
   c->max_distortion = FF_CASE_MAX_DISTORTION;
 }
@@ -110,8 +111,8 @@ static int read_shank(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
 
 static int read_ground(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
   static const char *const keys[] = {"friction", "kappa", "gap_tol", "source", "friction_path", "friction_start",
-                                     "elastic_slip", NULL};
-  yaml_node_t *v[7];
+                                     "elastic_slip", "touch_within", NULL};
+  yaml_node_t *v[8];
   int err;
   if ((err = ff_yaml_map(y, n, "the ground", keys, v))) return err;
   if ((err = ff_yaml_required(y, n, v[0], "friction", "the ground"))) return err;
@@ -119,6 +120,8 @@ static int read_ground(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
   if (v[1] && (err = number_in(y, v[1], "the penalty factor kappa", 0, INFINITY, 1, &c->kappa))) return err;
   if (v[2] && (err = number_in(y, v[2], "the gap tolerance (mm)", 0, INFINITY, 1, &c->gap_tol))) return err;
   if (v[6] && (err = number_in(y, v[6], "the elastic slip (mm)", 0, 5, 1, &c->elastic_slip))) return err;
+  if (v[7] && (err = number_in(y, v[7], "the first contact's reach touch_within (mm)", 0, 5, 0, &c->touch_within)))
+    return err;
   if (v[4]) {
     if (ff_yaml_is(v[4], "ramp")) c->friction_release = 0;
     else if (ff_yaml_is(v[4], "release")) c->friction_release = 1;
