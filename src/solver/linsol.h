@@ -4,6 +4,7 @@
  *   cholmod  symmetric matrices (upper triangle): supernodal Cholesky on a METIS ordering of the
  *            node graph; for a matrix that is not positive definite a damped Cholesky of
  *            A + beta diag(A) on request, or the exact simplicial LDL' of the same ordering
+ *            (above 20 000 dofs UMFPACK's LU instead)
  *   umfpack  any square matrix, symmetric (upper triangle, expanded inside) or full: LU with
  *            threshold partial pivoting, e.g. for indefinite, saddle-point or unsymmetric systems
  *
@@ -23,7 +24,8 @@ typedef struct ff_linsol_private *ff_linsol;
 typedef enum {
   FF_LINSOL_OK = 0,        /* factorised exactly by the backend's first method: cholmod's supernodal
                               Cholesky (so A is positive definite), umfpack's LU (any nonsingular A) */
-  FF_LINSOL_INDEFINITE = 1,/* not positive definite: factorised by LDL' instead (cholmod) */
+  FF_LINSOL_INDEFINITE = 1,/* not positive definite: factorised by LDL' instead (cholmod; above 20 000
+                              dofs by UMFPACK's LU, the inertia then unknown) */
   FF_LINSOL_SINGULAR = 2,  /* singular (zero or tiny pivot at dof *bad_dof, -1 if unknown): no usable factor */
   FF_LINSOL_DAMPED = 3     /* not positive definite: A + beta diag(A) factorised by Cholesky instead (cholmod) */
 } ff_linsol_status;
@@ -59,7 +61,8 @@ int ff_linsol_create_by_name(const char *backend, ff_linsol_storage storage, int
  * positive definite and allow_damped is set, A + beta diag(A) is tried by supernodal Cholesky for
  * beta = 1e-6, 1e-4, 1e-2, 1 (a Levenberg-Marquardt step, damped relative to each dof's own
  * stiffness so soft tissue next to bone is not swamped, as a scalar shift would); otherwise, or
- * if that fails, the exact but slower simplicial LDL'. umfpack: LU of A whatever allow_damped.
+ * if that fails, the exact but slower simplicial LDL' (above 20 000 dofs UMFPACK's multifrontal LU,
+ * far faster there). umfpack: LU of A whatever allow_damped.
  * *beta receives the damping used (0 if none). */
 int ff_linsol_factor(ff_linsol ls, const double *val, int allow_damped, ff_linsol_status *status, int *bad_dof,
                      double *beta, ff_ctx *ctx);

@@ -11,6 +11,9 @@
 
 /* Systems up to this many dofs count as small (supernode amalgamation, see set_amalgamation). */
 #define FF_SMALL_SYSTEM 15000
+/* An indefinite matrix of more dofs than this is factorised by UMFPACK's multifrontal LU instead
+ * of the simplicial LDL' (factor_indefinite). */
+#define FF_LDL_SIMPLICIAL_MAX 20000
 
 typedef struct cholmod_content {
   cholmod_common cm;
@@ -23,6 +26,8 @@ typedef struct cholmod_content {
   double *scale;        /* n: S */
   double *sval;         /* nnz: values of S A S */
   cholmod_dense *B;     /* work vector */
+  ff_linsol lu;         /* umfpack on the same pattern: the indefinite fallback of large systems */
+  int use_lu;           /* the last factorisation is lu's */
 } cholmod_content;
 
 static const char *ordering_name(int ord) {
@@ -58,6 +63,7 @@ static void cholmod_destroy(ff_linsol ls) {
   if (!c) return;
   if (c->L) cholmod_free_factor(&c->L, &c->cm);
   if (c->Ldl) cholmod_free_factor(&c->Ldl, &c->cm);
+  if (c->lu) ff_linsol_destroy(&c->lu);
   if (c->B) cholmod_free_dense(&c->B, &c->cm);
   free(c->perm);
   free(c->scale);
@@ -192,11 +198,32 @@ static int factor_ldl(ff_linsol ls, cholmod_content *c, ff_linsol_status *status
   return FF_OK;
 }
 
+/* The exact factorisation of an indefinite matrix. Small systems: the simplicial LDL' (which gives
+ * the inertia). Large ones: UMFPACK's LU on the same pattern (analysed on first need), whose
+ * frontal matrices go through dense BLAS where the simplicial factorisation works column by
+ * column: measured on heel strike's tangents, at h = 2 (241 269 dofs) the LDL' took 6-8 minutes
+ * where the supernodal Cholesky takes 20 s (docs/solver.md). The inertia is then not known. */
+static int factor_indefinite(ff_linsol ls, cholmod_content *c, const double *val, ff_linsol_status *status,
+                             int *bad_dof, ff_ctx *ctx) {
+  if (ls->n <= FF_LDL_SIMPLICIAL_MAX) return factor_ldl(ls, c, status, bad_dof, ctx);
+  int err = FF_OK;
+  if (!c->lu) FF_TRY(ff_linsol_create_by_name("umfpack", FF_LINSOL_UPPER, ls->n, ls->colptr, ls->rowind, &c->lu, ctx));
+  ff_linsol_status st;
+  double beta;
+  FF_TRY(ff_linsol_factor(c->lu, val, 0, &st, bad_dof, &beta, ctx));
+  *status = st == FF_LINSOL_SINGULAR ? FF_LINSOL_SINGULAR : FF_LINSOL_INDEFINITE;
+  c->use_lu = st != FF_LINSOL_SINGULAR;
+  ls->st.neg_pivots = -1;
+cleanup:
+  return err;
+}
+
 static int cholmod_factor_values(ff_linsol ls, const double *val, int allow_damped, ff_linsol_status *status,
                                  int *bad_dof, double *beta_used, ff_ctx *ctx) {
   cholmod_content *c = ls->content;
   c->damped = 0;
   c->use_ldl = 0;
+  c->use_lu = 0;
   c->A.x = (void *)val;
   c->A.xtype = CHOLMOD_REAL;
   cholmod_factorize(&c->A, c->L, &c->cm);
@@ -217,12 +244,13 @@ static int cholmod_factor_values(ff_linsol ls, const double *val, int allow_damp
     if (rc == FF_OK) *status = FF_LINSOL_DAMPED;
     if (rc != FF_ERR_NUMERIC) return rc;
   }
-  return factor_ldl(ls, c, status, bad_dof, ctx);
+  return factor_indefinite(ls, c, val, status, bad_dof, ctx);
 }
 
 static int cholmod_solve_values(ff_linsol ls, const double *b, double *x, ff_ctx *ctx) {
   cholmod_content *c = ls->content;
   const int n = ls->n;
+  if (c->use_lu) return ff_linsol_solve(c->lu, b, x, ctx);
   double *bx = c->B->x;
   if (c->damped)
     for (int i = 0; i < n; i++) bx[i] = c->scale[i] * b[i];

@@ -248,10 +248,13 @@ static attempt_result factor_status(solver_state *s, int step, int incr, int it,
     const ff_linsol_stats *ls = ff_linsol_get_stats(s->ls);
     char b[256] = "?";
     if (ls->minor >= 0) ff_solver_node_where(s->m, ls->minor / 3, b, sizeof(b));
+    char inertia[64] = "";
+    if (ls->neg_pivots >= 0) snprintf(inertia, sizeof(inertia), "; %d negative pivots", ls->neg_pivots);
     ff_log(s->ctx, FF_LOG_WARN,
            "tangent not positive definite (step %d, increment %d, iteration %d; Cholesky stopped at node %s dof "
-           "%d; %d negative pivots): using LDL' factorisation",
-           step + 1, incr, it, b, ls->minor >= 0 ? ls->minor % 3 + 1 : 0, ls->neg_pivots);
+           "%d%s): using %s",
+           step + 1, incr, it, b, ls->minor >= 0 ? ls->minor % 3 + 1 : 0, inertia,
+           ls->neg_pivots >= 0 ? "LDL' factorisation" : "an LU factorisation (UMFPACK)");
     s->st->used_ldl = 1;
   }
   return ATT_OK;
