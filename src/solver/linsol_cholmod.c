@@ -202,7 +202,8 @@ static int factor_ldl(ff_linsol ls, cholmod_content *c, ff_linsol_status *status
  * the inertia). Large ones: UMFPACK's LU on the same pattern (analysed on first need), whose
  * frontal matrices go through dense BLAS where the simplicial factorisation works column by
  * column: measured on heel strike's tangents, at h = 2 (241 269 dofs) the LDL' took 6-8 minutes
- * where the supernodal Cholesky takes 20 s (docs/solver.md). The inertia is then not known. */
+ * where the supernodal Cholesky takes 20 s (README.md, "Linear algebra"). The inertia is then
+ * not known. */
 static int factor_indefinite(ff_linsol ls, cholmod_content *c, const double *val, ff_linsol_status *status,
                              int *bad_dof, ff_ctx *ctx) {
   if (ls->n <= FF_LDL_SIMPLICIAL_MAX) return factor_ldl(ls, c, status, bad_dof, ctx);
