@@ -7,7 +7,6 @@
  * relative in the max norm (cond_2 of A is 1950: the bound of two backward-stable solves,
  * 10 n eps cond, is 9e-9); a second factorisation with other values (sigma = 0.9, cond 1270) on
  * the same pattern solves as well.
- * a second factorisation with other values (sigma = 0.9) on the same pattern solves as well.
  * With damping allowed the backend factorises A + beta diag(A) instead (status DAMPED).
  * ctest-label: unit */
 #include <math.h>
