@@ -101,8 +101,9 @@ typedef struct ff_contact_plane {
   int stick_first;   /* 1: each increment's first round has every node in contact sticking (the
                         normal penalty as stick stiffness), Coulomb's bounds from the second;
                         0 (default): the bounds from the first round (docs/contact.md) */
-  double close_within; /* while no node has been in contact (the first increment), its active set
-                          starts closed at every node within this distance of the plane (mm), the
+  double close_within; /* an increment that starts with no node in contact (the first; or after the
+                          body has lifted off) starts its active set closed at every node within
+                          this distance of the plane (mm), the
                           augmented Lagrangian opening those that pull; 0 (default): only the
                           nodes on or inside it (docs/contact.md "The first active set") */
 } ff_contact_plane;

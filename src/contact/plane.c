@@ -221,9 +221,10 @@ static void coulomb_on(plane *P) {
 static void plane_begin_increment(void *data, double load_ratio, double release) {
   plane *P = data;
   const double r = isfinite(load_ratio) && load_ratio > 0 ? load_ratio : 1.0;
-  /* Before anything has touched, a foot set on the plane at its lowest node would fall through
-   * the first iterations onto it (a correction of tens of millimetres, shortened, then a round
-   * per ring of nodes that closes): nodes within close_within of it start closed instead. */
+  /* With nothing in contact at the last accepted state (the first increment, or a body lifted
+   * off), a foot set on the plane at its lowest node would fall through the first iterations
+   * onto it (a correction of tens of millimetres, shortened, then a round per ring of nodes that
+   * closes): nodes within close_within of it start closed instead. */
   int touched = 0;
   for (int j = 0; j < P->n && !touched; j++) touched = P->state_c[j] != FF_CONTACT_OPEN;
   const double g_closed = touched ? 0.0 : P->close_within;
@@ -231,7 +232,7 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
     P->lam_bar[j] = r * P->lam_c[j];
     P->kt[j] = 0.0; /* stick with the normal penalty until the friction rounds set it */
     /* The active set starts as the accepted state left it: closed where the node was in contact
-     * or touched the plane (or, before anything touched, came within close_within of it). */
+     * or touched the plane (or, with nothing in contact, came within close_within of it). */
     const double g = (P->xt[3 * j] - P->p[0]) * P->nrm[0] + (P->xt[3 * j + 1] - P->p[1]) * P->nrm[1] +
                      (P->xt[3 * j + 2] - P->p[2]) * P->nrm[2];
     P->mode[j] = P->state_c[j] != FF_CONTACT_OPEN || g <= g_closed ? NODE_CLOSED : NODE_OPEN;
