@@ -28,6 +28,7 @@ typedef struct cholmod_content {
   cholmod_dense *B;     /* work vector */
   ff_linsol lu;         /* umfpack on the same pattern: the indefinite fallback of large systems */
   int use_lu;           /* the last factorisation is lu's */
+  int lu_failed;        /* umfpack could not factorise (memory): the LDL' from then on */
 } cholmod_content;
 
 static const char *ordering_name(int ord) {
@@ -206,12 +207,23 @@ static int factor_ldl(ff_linsol ls, cholmod_content *c, ff_linsol_status *status
  * not known. */
 static int factor_indefinite(ff_linsol ls, cholmod_content *c, const double *val, ff_linsol_status *status,
                              int *bad_dof, ff_ctx *ctx) {
-  if (ls->n <= FF_LDL_SIMPLICIAL_MAX) return factor_ldl(ls, c, status, bad_dof, ctx);
+  if (ls->n <= FF_LDL_SIMPLICIAL_MAX || c->lu_failed) return factor_ldl(ls, c, status, bad_dof, ctx);
   int err = FF_OK;
-  if (!c->lu) FF_TRY(ff_linsol_create_by_name("umfpack", FF_LINSOL_UPPER, ls->n, ls->colptr, ls->rowind, &c->lu, ctx));
-  ff_linsol_status st;
+  ff_linsol_status st = FF_LINSOL_OK;
   double beta;
-  FF_TRY(ff_linsol_factor(c->lu, val, 0, &st, bad_dof, &beta, ctx));
+  if (!c->lu) err = ff_linsol_create_by_name("umfpack", FF_LINSOL_UPPER, ls->n, ls->colptr, ls->rowind, &c->lu, ctx);
+  if (!err) err = ff_linsol_factor(c->lu, val, 0, &st, bad_dof, &beta, ctx);
+  if (err == FF_ERR_MEMORY || err == FF_ERR_NUMERIC) {
+    /* UMFPACK's int version runs out of its integers or of memory on the largest tangents (push-off
+     * at h = 2): the LDL', slow but within CHOLMOD's own memory, from then on. */
+    ff_log(ctx, FF_LOG_WARN, "LU of the indefinite tangent failed (%s): using the simplicial LDL' instead",
+           ctx->err_msg);
+    ff_error_clear(ctx);
+    ff_linsol_destroy(&c->lu);
+    c->lu_failed = 1;
+    return factor_ldl(ls, c, status, bad_dof, ctx);
+  }
+  FF_TRY(err);
   *status = st == FF_LINSOL_SINGULAR ? FF_LINSOL_SINGULAR : FF_LINSOL_INDEFINITE;
   c->use_lu = st != FF_LINSOL_SINGULAR;
   ls->st.neg_pivots = -1;
