@@ -144,7 +144,8 @@ typedef struct ff_case {
  * away from their mean move (a turn of 14 degrees; it is shortened to that first, newton.c): the
  * pad's skin nodes otherwise take corrections of millimetres in an iteration. The stance at
  * h = 4: 1065 -> 788 factorisations (heel strike 360 -> 241, push-off 232 -> 127, forefoot
- * contact 151 -> 101; at 0.1 heel strike took 387, at 0.5 302), the reactions within 0.2 N. Off for decks (footfe solve): there the full Newton step of a
+ * contact 151 -> 101; at 0.1 heel strike took 387, at 0.5 302), the reactions within 0.2 N.
+ * Off for decks (footfe solve): there the full Newton step of a
  * bending-dominated body is the better one (ffbench --quick: more iterations with it on). */
 #define FF_CASE_MAX_DISTORTION 0.25
 /* The ground's elastic slip (docs/contact.md, "Elastic slip"): 0.1 mm. Abaqus' default, 0.005 of

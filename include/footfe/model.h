@@ -103,9 +103,9 @@ typedef struct ff_contact_plane {
                         0 (default): the bounds from the first round (docs/contact.md) */
   double close_within; /* an increment that starts with no node in contact (the first; or after the
                           body has lifted off) starts its active set closed at every node within
-                          this distance of the plane (mm), the
-                          augmented Lagrangian opening those that pull; 0 (default): only the
-                          nodes on or inside it (docs/contact.md "The first active set") */
+                          this distance of the plane (mm), the augmented Lagrangian opening
+                          those that pull; 0 (default): only the nodes on or inside it
+                          (docs/contact.md "The first active set") */
 } ff_contact_plane;
 
 /* A coupling of a node set to a reference point (src/contact/coupling.c): the reference point

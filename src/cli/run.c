@@ -338,7 +338,8 @@ static int write_summary(const char *path, const ff_run_job *job, const ff_run_p
   cJSON_AddNumberToObject(pl, "vertical_force_N", g->force);
   cJSON_AddNumberToObject(pl, "contact_area_mm2", g->contact_area);
   cJSON_AddNumberToObject(pl, "peak_pressure_MPa", g->peak);
-  cJSON_AddItemToObject(pl, "centre_of_pressure_mm", g->grid_force > 0 ? cJSON_CreateDoubleArray(g->cop, 2) : cJSON_CreateNull());
+  cJSON_AddItemToObject(pl, "centre_of_pressure_mm",
+                        g->grid_force > 0 ? cJSON_CreateDoubleArray(g->cop, 2) : cJSON_CreateNull());
   cJSON *regs = cJSON_AddObjectToObject(pl, "regions_N");
   for (int i = 0; i < g->nregion; i++) cJSON_AddNumberToObject(regs, g->regions[i].name, g->regions[i].force);
   cJSON *sip = cJSON_AddObjectToObject(pl, "sip");

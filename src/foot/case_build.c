@@ -137,7 +137,8 @@ static void tendon_leaves(const ff_case_model *cm, const double *Rank, const ff_
   snprintf(ap->note, sizeof(ap->note), "tendon %s (%s): its net force on %s%s, where it leaves it at path point %d "
            "towards %d of %d%s%s", t->name, t->muscle ? t->muscle : "?", f->bone[body].name,
            g->npart > 1 ? " (and its slips on the region's other bones, shifted)" : "", j + 1, j, n,
-           ap->nchain ? ", delivered along its path at " : "", ap->nchain ? f->bone[ap->chain_bone[ap->nchain - 1]].name : "");
+           ap->nchain ? ", delivered along its path at " : "",
+           ap->nchain ? f->bone[ap->chain_bone[ap->nchain - 1]].name : "");
 }
 
 /* Direction of load l in the neutral frame (unit), its note and (pulleys) the wrap resultant;
@@ -454,7 +455,8 @@ static int via_load(const ff_case *c, const ff_case_load *l, const ff_foot *f, f
       if (k != k0 && qbone >= 0) nearest_other_bone(&cm->fm.hm, f->nbone, g->part[k].bone, qk, &qbone, &dist);
       const int parts = part_split(l, share);
       int nk = 0;
-      FF_TRY(via_part(c, l, f, cm, g->part[k].bone, g->part[k].radius, parts, pk, qk, qbone, ap, Fk, d, w, &nk, atk, ctx));
+      FF_TRY(via_part(c, l, f, cm, g->part[k].bone, g->part[k].radius, parts, pk, qk, qbone, ap, Fk, d, w, &nk, atk,
+                      ctx));
       *nnodes += nk;
       for (int i = 0; i < 3; i++) at[i] += share * atk[i];
     }
@@ -628,12 +630,9 @@ static void sum_loads(ff_case_model *cm) {
   for (int q = 0; q < st->nload; q++) {
     const ff_dof_value *l = &st->load[q];
     cm->F[l->dof] += l->value;
-    double r[3], f[3] = {0, 0, 0};
-    for (int i = 0; i < 3; i++) r[i] = m->x[3 * l->node + i] - cm->ankle_ref[i];
+    double f[3] = {0, 0, 0};
     f[l->dof] = l->value;
-    cm->M[0] += r[1] * f[2] - r[2] * f[1];
-    cm->M[1] += r[2] * f[0] - r[0] * f[2];
-    cm->M[2] += r[0] * f[1] - r[1] * f[0];
+    moment_add(cm->ankle_ref, m->x + 3 * l->node, f, cm->M);
   }
 }
 

@@ -200,7 +200,7 @@ static void draw_labels(cairo_t *cr, const ff_plantar_grid *g, const ff_view_fra
            g->contact_area / 100.0, g->pitch);
   ff_text_style st = ff_text(13, 0.5, 0.0);
   ff_draw_text(cr, 0.5 * W, 42, &st, buf);
-  if (g->force > 0)
+  if (g->grid_force > 0) /* the centre of pressure is the grid's (plantar_grid.c) */
     snprintf(buf, sizeof(buf), "right foot seen from above (toes up, medial side left); COP (x %.1f, y %.1f) mm",
              g->cop[0], g->cop[1]);
   else
@@ -252,7 +252,7 @@ int ff_plantar_write_png(const char *path, const ff_plantar_grid *g, const ff_pl
   draw_sensors(cv.cr, g, &f, 1e-3 * pmax_kpa);
   if (o->regions) draw_region_outlines(cv.cr, g, &f), draw_region_names(cv.cr, g, &f);
   if (o->sip) draw_sip_areas(cv.cr, g, &f, o->sip);
-  if (g->force > 0) draw_cop(cv.cr, g, &f);
+  if (g->grid_force > 0) draw_cop(cv.cr, g, &f);
   draw_labels(cv.cr, g, &f, &L, o->title, W, H);
   ff_colorbar bar = {.x = L.bar_x, .y = L.bar_y, .w = 18, .h = L.bar_h, .vmin = 0.0, .vmax = pmax_kpa, .reversed = 1,
                      .label = "pressure (kPa)"};
