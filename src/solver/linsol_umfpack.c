@@ -6,7 +6,12 @@
  * and analysed with UMFPACK's symmetric strategy on the node-graph METIS ordering of cholmod's
  * backend, which UMFPACK keeps as it is while preferring diagonal pivots. A matrix in full storage
  * gets UMFPACK's automatic strategy on METIS. The values are copied at each factorisation, as
- * UMFPACK's iterative refinement (its default, up to 2 steps) reads A again in every solve. */
+ * UMFPACK's iterative refinement (its default, up to 2 steps) reads A again in every solve.
+ *
+ * The long-index interface (umfpack_dl_*) is used throughout: with int indices UMFPACK's
+ * workspace is counted in int units, and the LU of the default foot's tangent at h = 2
+ * (241 269 dofs) ran out of them ("out of memory", status -1) with memory to spare. The pattern
+ * is therefore always held here as SuiteSparse_long (a copy of a full-storage caller's). */
 #include "solver/linsol_impl.h"
 
 #include <math.h>
@@ -19,10 +24,11 @@
  * threshold as cholmod's LDL' applies to its pivots. */
 #define FF_UMFPACK_TINY_PIVOT 1e-13
 
+typedef SuiteSparse_long uf_int;
+
 typedef struct umfpack_content {
-  int *Ap, *Ai;          /* the full pattern: the caller's (full storage) or the expansion (owned) */
-  int own_pattern;       /* Ap, Ai are the expansion */
-  int *map;              /* expansion: Ax[k] = val[map[k]] */
+  uf_int *Ap, *Ai;       /* the full pattern (owned): the caller's, copied, or the expansion */
+  uf_int *map;           /* expansion: Ax[k] = val[map[k]] (NULL for a full-storage caller) */
   double *Ax;            /* values of the last factorisation in the full pattern */
   double *w;             /* n: a copy of the right-hand side (UMFPACK's x and b must differ) */
   void *symbolic, *numeric;
@@ -35,7 +41,7 @@ static int umfpack_failed(ff_ctx *ctx, int line, const char *what, int status) {
   int code = FF_ERR_INTERNAL;
   const char *said = "unexpected status";
   switch (status) {
-    case UMFPACK_ERROR_out_of_memory: code = FF_ERR_MEMORY, said = "out of memory (or sizes beyond its integers)"; break;
+    case UMFPACK_ERROR_out_of_memory: code = FF_ERR_MEMORY, said = "out of memory"; break;
     case UMFPACK_ERROR_invalid_matrix: said = "invalid matrix"; break;
     case UMFPACK_ERROR_invalid_Symbolic_object: said = "invalid symbolic object"; break;
     case UMFPACK_ERROR_invalid_Numeric_object: said = "invalid numeric object"; break;
@@ -53,12 +59,10 @@ static int umfpack_failed(ff_ctx *ctx, int line, const char *what, int status) {
 static void umfpack_destroy(ff_linsol ls) {
   umfpack_content *c = ls->content;
   if (!c) return;
-  if (c->numeric) umfpack_di_free_numeric(&c->numeric);
-  if (c->symbolic) umfpack_di_free_symbolic(&c->symbolic);
-  if (c->own_pattern) {
-    free(c->Ap);
-    free(c->Ai);
-  }
+  if (c->numeric) umfpack_dl_free_numeric(&c->numeric);
+  if (c->symbolic) umfpack_dl_free_symbolic(&c->symbolic);
+  free(c->Ap);
+  free(c->Ai);
   free(c->map);
   free(c->Ax);
   free(c->w);
@@ -72,12 +76,10 @@ static void umfpack_destroy(ff_linsol ls) {
 static int expand_upper(ff_linsol ls, umfpack_content *c, ff_ctx *ctx) {
   int err = FF_OK;
   const int n = ls->n, *up = ls->colptr, *ui = ls->rowind;
-  int *next = NULL;
+  uf_int *next = NULL;
   long nfull = 2L * up[n];
   for (int j = 0; j < n; j++)
     if (up[j + 1] > up[j] && ui[up[j + 1] - 1] == j) nfull--; /* the diagonal, once */
-  FF_CHECK(ctx, nfull <= 0x7fffffffL, FF_ERR_MEMORY, "UMFPACK: the full matrix has more entries than int indexes");
-  c->own_pattern = 1;
   FF_CALLOC(ctx, c->Ap, n + 1);
   FF_CALLOC(ctx, c->Ai, nfull);
   FF_CALLOC(ctx, c->map, nfull);
@@ -131,21 +133,26 @@ static const char *ordering_words(double ordering, double strategy) {
 static int analyse(ff_linsol ls, umfpack_content *c, ff_ctx *ctx) {
   const int n = ls->n;
   int status = UMFPACK_ERROR_ordering_failed;
-  umfpack_di_defaults(c->control);
+  umfpack_dl_defaults(c->control);
   if (ls->storage == FF_LINSOL_UPPER) {
     c->control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
     int *perm = ff_linsol_node_ordering(n, ls->colptr, ls->rowind);
-    if (perm) status = umfpack_di_qsymbolic(n, n, c->Ap, c->Ai, NULL, perm, &c->symbolic, c->control, c->info);
+    uf_int *lperm = perm ? malloc(sizeof(uf_int) * (size_t)n) : NULL;
+    if (lperm) {
+      for (int k = 0; k < n; k++) lperm[k] = perm[k];
+      status = (int)umfpack_dl_qsymbolic(n, n, c->Ap, c->Ai, NULL, lperm, &c->symbolic, c->control, c->info);
+    }
+    free(lperm);
     free(perm);
   }
   if (status != UMFPACK_OK) {
-    if (c->symbolic) umfpack_di_free_symbolic(&c->symbolic);
+    if (c->symbolic) umfpack_dl_free_symbolic(&c->symbolic);
     c->control[UMFPACK_ORDERING] = UMFPACK_ORDERING_METIS;
-    status = umfpack_di_symbolic(n, n, c->Ap, c->Ai, NULL, &c->symbolic, c->control, c->info);
+    status = (int)umfpack_dl_symbolic(n, n, c->Ap, c->Ai, NULL, &c->symbolic, c->control, c->info);
   }
   if (status == UMFPACK_ERROR_ordering_failed) {
     c->control[UMFPACK_ORDERING] = UMFPACK_ORDERING_AMD;
-    status = umfpack_di_symbolic(n, n, c->Ap, c->Ai, NULL, &c->symbolic, c->control, c->info);
+    status = (int)umfpack_dl_symbolic(n, n, c->Ap, c->Ai, NULL, &c->symbolic, c->control, c->info);
   }
   if (status != UMFPACK_OK) return umfpack_failed(ctx, __LINE__, "analysis", status);
   ls->st.ordering = ordering_words(c->info[UMFPACK_ORDERING_USED], c->info[UMFPACK_STRATEGY_USED]);
@@ -157,14 +164,15 @@ static int analyse(ff_linsol ls, umfpack_content *c, ff_ctx *ctx) {
 /* The original column of the first pivot of U below the singularity threshold (-1 if none). */
 static int tiny_pivot_dof(ff_linsol ls, umfpack_content *c) {
   const int n = ls->n;
-  int *Q = malloc(sizeof(int) * (size_t)n), do_recip, bad = -1;
+  uf_int *Q = malloc(sizeof(uf_int) * (size_t)n), do_recip;
+  int bad = -1;
   double *D = malloc(sizeof(double) * (size_t)n);
   if (Q && D &&
-      umfpack_di_get_numeric(NULL, NULL, NULL, NULL, NULL, NULL, NULL, Q, D, &do_recip, NULL, c->numeric) == UMFPACK_OK) {
+      umfpack_dl_get_numeric(NULL, NULL, NULL, NULL, NULL, NULL, NULL, Q, D, &do_recip, NULL, c->numeric) == UMFPACK_OK) {
     double dmax = 0;
     for (int k = 0; k < n; k++) dmax = fmax(dmax, fabs(D[k]));
     for (int k = 0; k < n && bad < 0; k++)
-      if (!(fabs(D[k]) > FF_UMFPACK_TINY_PIVOT * dmax)) bad = Q[k];
+      if (!(fabs(D[k]) > FF_UMFPACK_TINY_PIVOT * dmax)) bad = (int)Q[k];
   }
   free(Q);
   free(D);
@@ -174,13 +182,14 @@ static int tiny_pivot_dof(ff_linsol ls, umfpack_content *c) {
 static int umfpack_factor_values(ff_linsol ls, const double *val, int allow_damped, ff_linsol_status *status,
                                  int *bad_dof, double *beta, ff_ctx *ctx) {
   umfpack_content *c = ls->content;
-  const int n = ls->n, nnz = c->Ap[n];
+  const int n = ls->n;
+  const uf_int nnz = c->Ap[n];
   if (c->map)
-    for (int k = 0; k < nnz; k++) c->Ax[k] = val[c->map[k]];
+    for (uf_int k = 0; k < nnz; k++) c->Ax[k] = val[c->map[k]];
   else
     memcpy(c->Ax, val, sizeof(double) * (size_t)nnz);
-  if (c->numeric) umfpack_di_free_numeric(&c->numeric);
-  int rc = umfpack_di_numeric(c->Ap, c->Ai, c->Ax, c->symbolic, &c->numeric, c->control, c->info);
+  if (c->numeric) umfpack_dl_free_numeric(&c->numeric);
+  const int rc = (int)umfpack_dl_numeric(c->Ap, c->Ai, c->Ax, c->symbolic, &c->numeric, c->control, c->info);
   if (rc < 0) return umfpack_failed(ctx, __LINE__, "factorisation", rc);
   ls->st.flops = c->info[UMFPACK_FLOPS];
   ls->st.nnz_factor = c->info[UMFPACK_LNZ] + c->info[UMFPACK_UNZ] - n;
@@ -196,7 +205,7 @@ static int umfpack_factor_values(ff_linsol ls, const double *val, int allow_damp
 static int umfpack_solve_values(ff_linsol ls, const double *b, double *x, ff_ctx *ctx) {
   umfpack_content *c = ls->content;
   memcpy(c->w, b, sizeof(double) * (size_t)ls->n);
-  int rc = umfpack_di_solve(UMFPACK_A, c->Ap, c->Ai, c->Ax, x, c->w, c->numeric, c->control, c->info);
+  const int rc = (int)umfpack_dl_solve(UMFPACK_A, c->Ap, c->Ai, c->Ax, x, c->w, c->numeric, c->control, c->info);
   if (rc < 0) return umfpack_failed(ctx, __LINE__, "solve", rc);
   return FF_OK;
 }
@@ -217,8 +226,11 @@ int ff_linsol_umfpack_create(ff_linsol ls, ff_ctx *ctx) {
   if (ls->storage == FF_LINSOL_UPPER) {
     FF_TRY(expand_upper(ls, c, ctx));
   } else {
-    c->Ap = (int *)ls->colptr;
-    c->Ai = (int *)ls->rowind;
+    const int n = ls->n, nnz = ls->colptr[n];
+    FF_CALLOC(ctx, c->Ap, n + 1);
+    FF_CALLOC(ctx, c->Ai, nnz);
+    for (int j = 0; j <= n; j++) c->Ap[j] = ls->colptr[j];
+    for (int k = 0; k < nnz; k++) c->Ai[k] = ls->rowind[k];
   }
   FF_CALLOC(ctx, c->Ax, c->Ap[ls->n]);
   FF_CALLOC(ctx, c->w, ls->n);
