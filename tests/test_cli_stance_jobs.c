@@ -4,7 +4,8 @@
  * with --jobs 1 the same stance.csv, column by column except the wall times and peak memories; the two standing
  * rows converged and equal to each other, the four others not run, each with its reason in the
  * report, and progress lines of the running ones (FOOTFE_PROGRESS_S=5); --resume takes the converged
- * subphases from an earlier run and solves again the one whose case changed; --jobs 0 and
+ * subphases from an earlier run and solves again the one whose case changed; --jobs 2 starts the
+ * heaviest first (push-off's broken case, given 900 N, before the others' 600); --jobs 0 and
  * --jobs 7 are errors naming the option. Exit code 2 (not all converged).
  * ctest-label: slow
  * ctest-timeout: 1800 */
@@ -73,6 +74,9 @@ int main(void) {
       if (!strncmp(c, "../", 3)) {
         p += sprintf(p, "%s/", FF_SOURCE_DIR);
         c += 3;
+      } else if (k == 4 && !strncmp(c, "force: 600", 10)) {
+        p += sprintf(p, "force: 900");
+        c += 10;
       } else if (!good && !strncmp(c, "region: AJL", 11)) {
         p += sprintf(p, "region: NOSUCH");
         c += 11;
@@ -102,6 +106,8 @@ int main(void) {
       tu_read_text(path, text, sizeof(text));
       CHECK(strstr(text, "stance: after ") && strstr(text, "midstance at load "),
             "stance --jobs 2: no progress line of the running subphases\n%s", text);
+      const char *po = strstr(text, "stance: push_off started"), *ic = strstr(text, "stance: initial_contact started");
+      CHECK(po && ic && po < ic, "stance --jobs 2: push-off (the heaviest) did not start first\n%s", text);
       snprintf(path, sizeof(path), "%s/out%d/stance_report.md", tmp, j);
       tu_read_text(path, text, sizeof(text));
     }

@@ -46,6 +46,7 @@ typedef struct ff_cli_fork_ops {
   void (*done)(int k, void *data, int ok, const char *how, double wall);
   const char *(*name)(int k, void *data); /* may be NULL: no progress lines */
   const char *command;                    /* the progress lines' prefix ("stance") */
+  const int *order;                       /* the jobs in the order they start (NULL: 0, 1, ..., n-1) */
 } ff_cli_fork_ops;
 int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void *data, ff_ctx *ctx);
 

@@ -230,7 +230,8 @@ int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void
   int next = 0, running = 0, finished = 0;
   while (finished < n) {
     while (running < jobs && next < n) {
-      const int k = next++;
+      const int k = ops->order ? ops->order[next] : next;
+      next++;
       fflush(stdout);
       fflush(stderr);
       t0[k] = ff_wtime();

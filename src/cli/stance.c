@@ -220,11 +220,41 @@ static void par_done(int k, void *data, int ok, const char *how, double wall) {
   }
 }
 
+/* The order the subphases start in: the heaviest first, by the sum of their loads' newtons (a
+ * case that cannot be read counts 0 and starts last: its process reports why). The work of a
+ * subphase grows with its load (at h = 4 the solve times follow the ankle load: toe-off 14 s,
+ * initial contact 23, heel strike 26, midstance 41, forefoot contact 46, push-off 64), and
+ * started longest first the jobs end together instead of push-off running alone at the end. */
+static void heaviest_first(const char *cases, int order[6]) {
+  double w[6];
+  for (int k = 0; k < 6; k++) {
+    char path[4096];
+    ff_case c;
+    ff_ctx quiet;
+    ff_ctx_init(&quiet);
+    ff_case_init(&c);
+    w[k] = 0;
+    order[k] = k;
+    if ((size_t)snprintf(path, sizeof(path), "%s/%s.yaml", cases, subphases[k]) < sizeof(path) &&
+        ff_case_read(path, &c, &quiet) == FF_OK)
+      for (int i = 0; i < c.nload; i++) w[k] += c.load[i].force;
+    ff_case_free(&c);
+  }
+  for (int i = 1; i < 6; i++) /* insertion sort, stable: equal loads keep the stance's order */
+    for (int j = i; j > 0 && w[order[j]] > w[order[j - 1]]; j--) {
+      const int t = order[j];
+      order[j] = order[j - 1];
+      order[j - 1] = t;
+    }
+}
+
 static int run_parallel(const char *cases, const char *outdir, const ff_run_opts *o, int jobs, int resume, phase *P,
                         ff_ctx *ctx) {
   parallel A = {cases, outdir, o, resume, P};
+  int order[6];
+  heaviest_first(cases, order);
   const ff_cli_fork_ops ops = {.child = par_child, .log = par_log, .started = par_started, .done = par_done,
-                               .name = o->quiet ? NULL : par_name, .command = "stance"};
+                               .name = o->quiet ? NULL : par_name, .command = "stance", .order = order};
   return ff_cli_forked(6, jobs, o->nthreads, &ops, &A, ctx);
 }
 
