@@ -250,6 +250,7 @@ int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void
       }
       running++;
       if (ops->started) ops->started(k, data);
+      fflush(stdout); /* the line is out now, also into a file */
     }
     int status = 0;
     pid_t w;
@@ -274,6 +275,7 @@ int ff_cli_forked(int n, int jobs, int threads, const ff_cli_fork_ops *ops, void
     snprintf(how, sizeof(how), "%s %d", WIFSIGNALED(status) ? "signal" : "exit code",
              WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
     ops->done(k, data, WIFEXITED(status) && WEXITSTATUS(status) == 0, how, ff_wtime() - t0[k]);
+    fflush(stdout);
   }
 cleanup:
   free(pid);
