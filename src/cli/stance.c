@@ -214,6 +214,8 @@ static void par_done(int k, void *data, int ok, const char *how, double wall) {
   }
   if (!A->o->quiet) {
     if (P[k].resumed) printf("stance: %s converged in an earlier run (%.0f s then), taken as it is\n", subphases[k], P[k].wall);
+    else if (!ok)
+      printf("stance: %s ended abnormally (%s, after %.0f s)\n", subphases[k], how, wall);
     else
       printf("stance: %s %s (%.0f s)\n", subphases[k],
              P[k].converged ? "converged" : P[k].ran ? "did not converge" : "did not run", wall);
