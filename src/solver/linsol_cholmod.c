@@ -214,8 +214,9 @@ static int factor_indefinite(ff_linsol ls, cholmod_content *c, const double *val
   if (!c->lu) err = ff_linsol_create_by_name("umfpack", FF_LINSOL_UPPER, ls->n, ls->colptr, ls->rowind, &c->lu, ctx);
   if (!err) err = ff_linsol_factor(c->lu, val, 0, &st, bad_dof, &beta, ctx);
   if (err == FF_ERR_MEMORY) {
-    /* UMFPACK's int version runs out of its integers or of memory on the largest tangents (push-off
-     * at h = 2): the LDL', slow but within CHOLMOD's own memory, from then on. */
+    /* Should UMFPACK run out of memory on the largest tangents (its int version ran out of its
+     * integers on push-off at h = 2; the long one, used now, did not): the LDL', slow but within
+     * CHOLMOD's own memory, from then on. */
     ff_log(ctx, FF_LOG_WARN, "LU of the indefinite tangent failed (%s): using the simplicial LDL' instead",
            ctx->err_msg);
     ff_error_clear(ctx);
