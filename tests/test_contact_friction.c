@@ -8,8 +8,10 @@
  *    reason naming the slip on the plane, not crash and not report a converged state.
  *  - the sole moved 0.05 mm sideways (prescribed), under N: every sole node slips and the
  *    friction forces' magnitudes sum to mu N to 1e-3 (the augmented Lagrangian stops when the slip
- *    bounds move by less than 1e-3 of the total normal force), opposing the motion (along x to
- *    1e-3: the slip directions fan out by the sole's lateral expansion);
+ *    bounds move by less than friction_tol, 1e-2 by default, of the total normal force; here,
+ *    with no coupling of shear and normal load through the sole, they settle in 3 rounds to
+ *    2e-4), opposing the motion (along x to 1e-3: the slip directions fan out by the sole's
+ *    lateral expansion);
  *  - the same stick and slide in a large-deformation step of four increments, with friction
  *    released after the load ramp and with friction along it (ff_step.friction_ramp), each with
  *    the exact rounds in every increment, with one round on the load path, and with that and

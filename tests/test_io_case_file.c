@@ -61,7 +61,8 @@ static void shipped(void) {
           "%s: AJL", path);
     /* At toe-off the shank carries the foot (docs/cases.md, "Toe-off"). */
     const unsigned hold = FF_HOLD_ROTATION | FF_HOLD_HORIZONTAL | (!strcmp(want[k].name, "toe_off") ? FF_HOLD_VERTICAL : 0u);
-    CHECK(c.mu == 0.6 && c.hold_ankle == hold && c.body_weight == 600, "%s: ground, ankle hold, body weight", path);
+    CHECK(c.mu == 0.6 && c.hold_ankle == hold && c.body_weight == 600 && c.friction_tol == 0,
+          "%s: ground, ankle hold, body weight", path);
     for (int i = 0; i < c.nload; i++)
       CHECK(c.load[i].source != NULL, "%s: load %s has no source", path, c.load[i].name);
     ff_case_free(&c);
@@ -119,9 +120,34 @@ static void bad_files(void) {
   }
 }
 
+/* ground: friction_tol reaches the case (ff_contact_plane.friction_tol; the shipped cases leave
+ * the default, 0). */
+static void friction_tol(void) {
+  char path[] = "/tmp/ff_case_ftol_XXXXXX";
+  int fd = mkstemp(path);
+  CHECK(fd >= 0, "mkstemp");
+  if (fd < 0) return;
+  FILE *fp = fdopen(fd, "w");
+  fprintf(fp,
+          "format: footfe-case-1\nname: t\nmodel: %s/meshes/foot.yaml\ntendons: %s/meshes/tendons.yaml\n"
+          "position: {inclination_deg: 0}\nground: {friction: 0.6, friction_tol: 0.005}\n"
+          "loads:\n  - {load: AJL, force: 600, region: AJL, direction: tibial_axis}\n",
+          FF_SOURCE_DIR, FF_SOURCE_DIR);
+  fclose(fp);
+  ff_ctx ctx;
+  ff_ctx_init(&ctx);
+  ff_case c;
+  int err = ff_case_read(path, &c, &ctx);
+  CHECK(err == FF_OK && c.friction_tol == 0.005, "friction_tol: error %d (%s), read %g", err, ctx.err_msg,
+        err == FF_OK ? c.friction_tol : 0.0);
+  if (err == FF_OK) ff_case_free(&c);
+  remove(path);
+}
+
 int main(void) {
   shipped();
   bad_files();
+  friction_tol();
   ff_ctx ctx;
   ff_ctx_init(&ctx);
   ff_case c;

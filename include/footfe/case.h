@@ -110,6 +110,7 @@ typedef struct ff_case {
   int friction_release;      /* ground: friction_path: release (1): stick through the load ramp, release at full
                                 load; ramp (0, the default): friction along the load ramp */
   double kappa, gap_tol;     /* contact controls (0: defaults) */
+  double friction_tol;       /* ground: friction_tol, ff_contact_plane.friction_tol (0: default) */
   double elastic_slip;       /* ground: elastic_slip (mm), friction's slip before sliding; default
                                 FF_CASE_ELASTIC_SLIP */
   double touch_within;       /* ground: touch_within (mm), the skin nodes the first increment starts

@@ -95,6 +95,9 @@ typedef struct ff_contact_plane {
                         stiffness at that node (the tangent's diagonal); <= 0: default (100) */
   double gap_tol;    /* augmented Lagrangian: largest penetration accepted at convergence (mm);
                         <= 0: default (1e-3 mm) */
+  double friction_tol; /* friction's rounds converge when the multipliers (which set the slip bounds
+                          mu lam) move in all by at most this share of the total normal force;
+                          <= 0: default (1e-2; docs/contact.md "Augmentation") */
   double elastic_slip; /* friction: the tangential slip a node takes elastically before it slides
                           (mm); <= 0: default, 0.005 of the square root of the node's tributary
                           area on the skin (Abaqus' default) */

@@ -21,9 +21,9 @@
  * symmetric: normal k n n; stick k_t P; slip b k_t / |t_tr| (P - tau tau), tau = t_tr/|t_tr|.
  * After Newton has converged, lam_bar <- lam (augmentation) and a new round starts, until the
  * largest penetration of a loaded node is below gap_tol and lam_bar has stopped moving (by less
- * than 1e-3 of the total normal force, summed over the nodes): then the bound is mu lam, Coulomb's
- * law, to that tolerance. The symmetric factorisation is kept; the price is a round or two more
- * where nodes slip.
+ * than friction_tol, 1e-2 by default, of the total normal force, summed over the nodes): then the
+ * bound is mu lam, Coulomb's law, to that tolerance. The symmetric factorisation is kept; the
+ * price is a round or two more where nodes slip.
  * Active set: within a round each node is held closed (lam = lam_bar - k g, whatever its sign)
  * or open (no force), so that the iterations see a smooth problem and converge at Newton's rate;
  * at the round's end a held-closed node pulling on the plane (lam < 0) opens and a held-open
@@ -51,11 +51,13 @@
 
 typedef struct plane {
   const ff_model *m;
+  ff_ctx *ctx;        /* for the rounds' debug lines */
   const ff_contact_plane *cp;
   int n;              /* candidate nodes */
   const int *node;    /* the set's node indices */
   double p[3], nrm[3];
   double kappa, gap_tol, mu;
+  double friction_tol;/* ff_contact_plane.friction_tol, or FRICTION_TOL */
   double close_within;/* ff_contact_plane.close_within (mm) */
   int stick_first;    /* each increment's first round sticks (ff_contact_plane.stick_first) */
   double *k;          /* n: penalty stiffness (N/mm) */
@@ -247,20 +249,25 @@ static void plane_begin_increment(void *data, double load_ratio, double release)
 }
 
 /* Converged round: no node on the wrong side of its hold, penetration within gap_tol, and (with
- * friction) the multipliers, which set the slip bounds, moved in all by less than FRICTION_TOL of
- * the total normal force, so that the friction forces are within that share of Coulomb's.
+ * friction) the multipliers, which set the slip bounds, moved in all by less than friction_tol of
+ * the total normal force, so that the friction forces are within that share of Coulomb's. The
+ * default, FRICTION_TOL: where the skin's shear and normal loads are coupled the rounds contract
+ * slowly, each slip bound mu lam_bar moving the normal forces it comes from (push-off at h = 3:
+ * by 0.82 to 0.9 a round, and at h = 2 its last increment did not settle in 20 rounds at 1e-3);
+ * at 1e-2 its ground reaction differs by 0.33 N (0.1 %) from that at 3e-3.
  * Otherwise the nodes on the wrong side open or close, and in the same round the multipliers of
  * the others are augmented, lam_bar <- lam: at the edge of a patch that peels or spreads (the
  * friction release lets the skin relax) the set takes a round for every ring of nodes, and the
  * multipliers settle alongside instead of waiting for it. */
-#define FRICTION_TOL 1e-3
+#define FRICTION_TOL 1e-2 /* default of friction_tol */
 #define FRICTION_HOLD_TOL 1e-3 /* a held stick is wrong beyond this share of the bound */
 #define GRAZE_TOL 1e-6         /* a frozen node's pull at most this share of the plane's force grazes it */
 static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   plane *P = data;
   if (!P->have_k) return 0;
   double worst = 0, dlam = 0, lsum = 0, total = 0;
-  int changed = 0;
+  double dslip = 0, sexcess = 0;
+  int changed = 0, nopen = 0, nclose = 0, nfree = 0, nfrozen = 0;
   for (int j = 0; j < P->n; j++) { /* the normal force the plane carries, for the grazing nodes below */
     node_eval e;
     eval_node(P, j, s->u, &e, NULL);
@@ -275,14 +282,14 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
       /* A node held closed that pulls by no more than GRAZE_TOL of the plane's force (the cases'
        * force tolerance) grazes the plane: it opens, even as its third change or frozen. Should it
        * then sink into the plane beyond gap_tol it closes for good (below), with its slight pull. */
-      changed = 1;
+      changed = 1, nopen++;
       P->flips[j] = FLIPS_FREEZE + 1;
       P->mode[j] = NODE_OPEN | NODE_FLIPPED;
       P->lam_bar[j] = 0.0;
       continue;
     }
     if (P->mode[j] == NODE_OPEN && P->flips[j] == FLIPS_FREEZE + 1 && -e.g > P->gap_tol) {
-      changed = 1;
+      changed = 1, nclose++;
       P->flips[j]++;
       P->mode[j] = NODE_CLOSED | NODE_FLIPPED;
       P->lam_bar[j] = 0.0;
@@ -295,26 +302,41 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
        * balance), frozen closed it carries at most a slight pull, which is reported. */
       if (wrong && (++P->flips[j] < FLIPS_FREEZE || P->mode[j] == NODE_OPEN)) {
         changed = 1;
+        if (P->mode[j] == NODE_CLOSED) nopen++;
+        else nclose++;
         P->mode[j] = P->mode[j] == NODE_CLOSED ? NODE_OPEN : NODE_CLOSED;
         /* Opened: no force; closed: the penalty alone (lam_bar of an open node is 0) at first. */
         P->lam_bar[j] = 0.0;
         P->mode[j] |= NODE_FLIPPED;
         continue;
       }
+      if (wrong) nfrozen++;
     }
     if ((P->mode[j] & NODE_CLOSED) && P->fmode[j] == FRIC_STICK && e.tr_norm > (1 + FRICTION_HOLD_TOL) * e.cap) {
       /* The friction hold: a node held sticking whose trial force is beyond the bound follows
        * the return mapping for the rest of the increment (so it changes at most once). */
-      changed = 1;
+      changed = 1, nfree++;
       P->fmode[j] = FRIC_FREE;
     }
     if (e.lam > 0 && fabs(e.g) > worst) worst = fabs(e.g);
     dlam += fabs(e.lam - P->lam_bar[j]);
     lsum += e.lam;
+    /* for the debug line: what moves at slipping nodes, and sticks beyond the bound of the new lam */
+    const double cap_new = P->cap_factor * P->mu * fmax(e.lam, 0);
+    if (e.state == FF_CONTACT_SLIP) dslip += fabs(e.lam - P->lam_bar[j]);
+    else if (e.state == FF_CONTACT_STICK && e.tr_norm > cap_new) sexcess += e.tr_norm - cap_new;
   }
   *measure = worst;
   const int friction = P->mu > 0 && P->friction_rounds;
-  if (!changed && worst <= P->gap_tol && (!friction || (P->coulomb && dlam <= FRICTION_TOL * lsum))) return 0;
+  if (P->ctx && P->ctx->verbosity >= FF_LOG_DEBUG)
+    ff_log(P->ctx, FF_LOG_DEBUG,
+           "contact '%s' round: %d opened, %d closed, %d frozen on the wrong side, %d let slip; largest "
+           "penetration %.3g mm (tolerance %.3g); multipliers moved %.3g of the normal force (%s%.0e), %.3g at "
+           "slipping nodes; sticks beyond their bound by %.3g",
+           P->cp->name ? P->cp->name : "contact", nopen, nclose, nfrozen, nfree, worst, P->gap_tol,
+           lsum > 0 ? dlam / lsum : 0.0, friction && P->coulomb ? "tolerance " : "not tested, ", P->friction_tol,
+           lsum > 0 ? dslip / lsum : 0.0, lsum > 0 ? sexcess / lsum : 0.0);
+  if (!changed && worst <= P->gap_tol && (!friction || (P->coulomb && dlam <= P->friction_tol * lsum))) return 0;
   for (int j = 0; j < P->n; j++) {
     if (P->mode[j] & NODE_FLIPPED) {
       P->mode[j] &= (unsigned char)~NODE_FLIPPED;
@@ -507,12 +529,14 @@ int ff_term_contact_plane(const ff_model *m, int kc, ff_term *t, ff_ctx *ctx) {
            cp->name, cp->mu);
   FF_CALLOC(ctx, P, 1);
   P->m = m;
+  P->ctx = ctx;
   P->cp = cp;
   P->n = m->nset[cp->nset].n;
   P->node = m->nset[cp->nset].item;
   for (int i = 0; i < 3; i++) P->p[i] = cp->point[i], P->nrm[i] = cp->normal[i] / nl;
   P->kappa = cp->kappa > 0 ? cp->kappa : 100.0;
   P->gap_tol = cp->gap_tol > 0 ? cp->gap_tol : 1e-3;
+  P->friction_tol = cp->friction_tol > 0 ? cp->friction_tol : FRICTION_TOL;
   P->close_within = cp->close_within > 0 ? cp->close_within : 0.0;
   P->mu = cp->mu;
   P->stick_first = cp->stick_first;

@@ -702,6 +702,7 @@ int ff_case_build(const ff_case *c, const ff_foot *f, const ff_tissues *tis, con
   g->mu = c->mu;
   g->kappa = c->kappa;
   g->gap_tol = c->gap_tol;
+  g->friction_tol = c->friction_tol;
   g->stick_first = c->friction_start_stick;
   g->elastic_slip = c->elastic_slip;
   g->close_within = c->touch_within;

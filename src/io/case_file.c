@@ -111,14 +111,17 @@ static int read_shank(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
 
 static int read_ground(ff_yaml *y, const yaml_node_t *n, ff_case *c) {
   static const char *const keys[] = {"friction", "kappa", "gap_tol", "source", "friction_path", "friction_start",
-                                     "elastic_slip", "touch_within", NULL};
-  yaml_node_t *v[8];
+                                     "elastic_slip", "touch_within", "friction_tol", NULL};
+  yaml_node_t *v[9];
   int err;
   if ((err = ff_yaml_map(y, n, "the ground", keys, v))) return err;
   if ((err = ff_yaml_required(y, n, v[0], "friction", "the ground"))) return err;
   if ((err = number_in(y, v[0], "the friction coefficient", 0, 10, 0, &c->mu))) return err;
   if (v[1] && (err = number_in(y, v[1], "the penalty factor kappa", 0, INFINITY, 1, &c->kappa))) return err;
   if (v[2] && (err = number_in(y, v[2], "the gap tolerance (mm)", 0, INFINITY, 1, &c->gap_tol))) return err;
+  if (v[8] && (err = number_in(y, v[8], "the friction tolerance (share of the normal force)", 0, 0.5, 1,
+                               &c->friction_tol)))
+    return err;
   if (v[6] && (err = number_in(y, v[6], "the elastic slip (mm)", 0, 5, 1, &c->elastic_slip))) return err;
   if (v[7] && (err = number_in(y, v[7], "the first contact's reach touch_within (mm)", 0, 5, 0, &c->touch_within)))
     return err;

@@ -33,8 +33,9 @@
  * (The 27k block of ffbench: one factorisation for the whole solve against four.) */
 #define BFGS_REUSE_GAIN 0.25
 /* Augmentation rounds (contact multipliers, the rods' slack/taut set) within one increment before it counts as not
- * converged (each round divides the penetration by about the penalty factor, 100 by default). */
-#define MAX_AUGMENT 20
+ * converged (each round divides the penetration by about the penalty factor, 100 by default; friction's rounds
+ * contract much more slowly where the skin's shear and normal loads are coupled: docs/contact.md "Augmentation"). */
+#define MAX_AUGMENT 40
 /* The load path's rounds stop (path_rounds) only where the active sets misplace at most this share
  * of the contact's force (ff_system_violation): a node left open deep inside the ground would
  * otherwise be committed there, and the next increment's update close it with a force no
