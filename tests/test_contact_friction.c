@@ -8,10 +8,10 @@
  *    reason naming the slip on the plane, not crash and not report a converged state.
  *  - the sole moved 0.05 mm sideways (prescribed), under N: every sole node slips and the
  *    friction forces' magnitudes sum to mu N to 1e-3 (the augmented Lagrangian stops when the slip
- *    bounds move by less than friction_tol, 1e-2 by default, of the total normal force; here,
- *    with no coupling of shear and normal load through the sole, they settle in 3 rounds to
- *    2e-4), opposing the motion (along x to 1e-3: the slip directions fan out by the sole's
- *    lateral expansion);
+ *    bounds move by less than friction_tol, 1e-2 by default, of the total normal force), node by
+ *    node within mu friction_tol N in all, and to 1e-9 of mu N with friction_tol at 1e-12, in
+ *    more rounds; opposing the motion (along x to 1e-3:
+ *    the slip directions fan out by the sole's lateral expansion);
  *  - the same stick and slide in a large-deformation step of four increments, with friction
  *    released after the load ramp and with friction along it (ff_step.friction_ramp), each with
  *    the exact rounds in every increment, with one round on the load path, and with that and
@@ -96,32 +96,49 @@ int main(void) {
     ff_solve_stats_free(&ss);
     ff_model_free(&m);
   }
-  { /* slides */
+  /* slides: with the default friction_tol, and with one so tight that the rounds go on until
+   * the slip bounds are Coulomb's to round-off (more rounds, and the sum exact to 1e-9) */
+  int naug_default = 0;
+  for (int tight = 0; tight <= 1; tight++) {
     ff_model m;
     int sole;
     build(&m, 1, 0, &sole, 0);
+    if (tight) m.contact[0].friction_tol = 1e-12;
+    const char *how = tight ? "slide, friction_tol 1e-12" : "slide";
     ff_result r;
     ff_solve_stats ss;
     tc_solve(&m, &r, &ss, NULL);
-    CHECK(ss.converged, "slide: not converged: %s", ss.message);
+    CHECK(ss.converged, "%s: not converged: %s", how, ss.message);
     double f[3];
     int nslip, nopen;
     sums(&m, &r, sole, f, &nslip, &nopen);
     /* Each node's friction has the magnitude mu lam (Coulomb); along x it loses a little to the
      * sole's lateral (Poisson) spreading, which turns the slip directions outwards by ~0.03 rad. */
-    double tsum = 0;
+    double tsum = 0, tnode = 0; /* node by node: | |t| - mu lam | summed */
     for (int k = 0; k < m.nset[sole].n; k++) {
       int v = m.nset[sole].item[k];
-      tsum += hypot(r.fc[3 * v], r.fc[3 * v + 1]);
+      const double t = hypot(r.fc[3 * v], r.fc[3 * v + 1]);
+      tsum += t;
+      tnode += fabs(t - MU * r.fc[3 * v + 2]);
     }
-    CHECK(fabs(tsum - MU * f[2]) < 1e-3 * MU * N, "slide: friction magnitudes sum to %.9g N, mu N = %.9g N", tsum,
+    CHECK(fabs(tsum - MU * f[2]) < 1e-3 * MU * N, "%s: friction magnitudes sum to %.12g N, mu N = %.12g N", how, tsum,
           MU * f[2]);
-    CHECK(f[0] < 0 && fabs(f[0] + MU * N) < 1e-3 * MU * N, "slide: friction along x %.9g N, mu N = %.9g N", f[0],
+    /* node by node within the tolerance's bound, mu friction_tol N */
+    const double ttol = tight ? 1e-9 : 1e-2;
+    CHECK(tnode < ttol * MU * N, "%s: the nodes' friction off mu lam by %.3g N in all (bound %.3g N)", how, tnode,
+          ttol * MU * N);
+    CHECK(f[0] < 0 && fabs(f[0] + MU * N) < 1e-3 * MU * N, "%s: friction along x %.9g N, mu N = %.9g N", how, f[0],
           -MU * N);
-    CHECK(nslip == m.nset[sole].n, "slide: %d of %d sole nodes slip", nslip, m.nset[sole].n);
+    CHECK(nslip == m.nset[sole].n, "%s: %d of %d sole nodes slip", how, nslip, m.nset[sole].n);
+    if (tight)
+      CHECK(ss.naugment > naug_default, "%s: %d rounds, no more than the default tolerance's %d", how, ss.naugment,
+            naug_default);
+    else
+      naug_default = ss.naugment;
     if (verbose)
-      printf("slide: friction %.9g N (mu N %.6g), normal %.9g N, %d of %d slipping, %d augmentations\n", f[0], MU * N, f[2],
-             nslip, m.nset[sole].n, ss.naugment);
+      printf("%s: friction %.9g N (mu N %.6g), node by node %.3e of mu N off mu lam, normal %.9g N, %d of %d "
+             "slipping, %d augmentations\n",
+             how, f[0], MU * N, tnode / (MU * N), f[2], nslip, m.nset[sole].n, ss.naugment);
     ff_result_free(&r);
     ff_solve_stats_free(&ss);
     ff_model_free(&m);
