@@ -485,8 +485,9 @@ int ff_cli_run(int argc, char **argv) {
       fprintf(stderr, "footfe: warning: the ground and ankle reactions do not balance the loads: %.3g N left over "
               "(more than 1e-6 of the forces)\n", imb);
     if (npull > 0)
-      fprintf(stderr, "footfe: warning: %d skin nodes pull on the ground (largest %.3g N): their contact hold was frozen "
-              "after repeated changes (docs/contact.md)\n", npull, pull);
+      fprintf(stderr, "footfe: warning: %d skin node%s on the ground (largest %.3g N): %s contact hold was frozen "
+              "after repeated changes (docs/contact.md)\n", npull, npull == 1 ? " pulls" : "s pull", pull,
+              npull == 1 ? "its" : "their");
   }
   if (!job.st.converged) {
     fprintf(stderr, "footfe: did not converge: %s: %s\n", ff_reason_name(job.st.reason), job.st.message);
