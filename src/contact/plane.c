@@ -266,7 +266,8 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
   plane *P = data;
   if (!P->have_k) return 0;
   double worst = 0, dlam = 0, lsum = 0, total = 0;
-  double dslip = 0, sexcess = 0;
+  double dslip = 0, sexcess = 0; /* the debug line's: what moves at slipping nodes, sticks beyond the new bound */
+  const int debug = P->ctx && P->ctx->verbosity >= FF_LOG_DEBUG;
   int changed = 0, nopen = 0, nclose = 0, nfree = 0, nfrozen = 0;
   for (int j = 0; j < P->n; j++) { /* the normal force the plane carries, for the grazing nodes below */
     node_eval e;
@@ -321,14 +322,15 @@ static int plane_augment(void *data, const ff_term_state *s, double *measure) {
     if (e.lam > 0 && fabs(e.g) > worst) worst = fabs(e.g);
     dlam += fabs(e.lam - P->lam_bar[j]);
     lsum += e.lam;
-    /* for the debug line: what moves at slipping nodes, and sticks beyond the bound of the new lam */
-    const double cap_new = P->cap_factor * P->mu * fmax(e.lam, 0);
-    if (e.state == FF_CONTACT_SLIP) dslip += fabs(e.lam - P->lam_bar[j]);
-    else if (e.state == FF_CONTACT_STICK && e.tr_norm > cap_new) sexcess += e.tr_norm - cap_new;
+    if (debug) {
+      const double cap_new = P->cap_factor * P->mu * fmax(e.lam, 0);
+      if (e.state == FF_CONTACT_SLIP) dslip += fabs(e.lam - P->lam_bar[j]);
+      else if (e.state == FF_CONTACT_STICK && e.tr_norm > cap_new) sexcess += e.tr_norm - cap_new;
+    }
   }
   *measure = worst;
   const int friction = P->mu > 0 && P->friction_rounds;
-  if (P->ctx && P->ctx->verbosity >= FF_LOG_DEBUG)
+  if (debug)
     ff_log(P->ctx, FF_LOG_DEBUG,
            "contact '%s' round: %d opened, %d closed, %d frozen on the wrong side, %d let slip; largest "
            "penetration %.3g mm (tolerance %.3g); multipliers moved %.3g of the normal force (%s%.0e), %.3g at "
